@@ -1,0 +1,6 @@
+//! stub
+/// stub
+#[derive(Debug)]
+pub enum EvalError {}
+/// stub
+pub trait Scalar {}

@@ -1,0 +1,272 @@
+//! Exact numbers: decimal literals, folded powers and radicals with square factors removed.
+
+use super::{Expr, Node, Rational, MAX_FOLDED_BITS, MAX_FOLDED_EXPONENT};
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Pow, Signed, ToPrimitive, Zero};
+use std::sync::Arc;
+
+/// Why a numeric literal was refused.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum NumberError {
+    /// The text is not a number.
+    #[error("malformed number")]
+    Malformed,
+    /// The decimal exponent is too large to hold exactly.
+    #[error("exponent too large (at most {max} in absolute value)")]
+    ExponentTooLarge {
+        /// The largest accepted exponent.
+        max: u32,
+    },
+}
+
+/// The largest decimal exponent accepted in a literal such as `1e300`.
+pub const MAX_DECIMAL_EXPONENT: u32 = 1000;
+
+/// Parses a decimal literal exactly: `8.16` is 204/25 and `2.5e-3` is 1/400.
+///
+/// Accepts `digits[.digits][(e|E)[+-]digits]` and `.digits`; no sign (unary minus is an
+/// operator of the expression language).
+pub fn parse_decimal(text: &str) -> Result<Rational, NumberError> {
+    let (mantissa, exponent) = match text.find(['e', 'E']) {
+        Some(i) => (&text[..i], Some(&text[i + 1..])),
+        None => (text, None),
+    };
+    let (int_part, frac_part) = match mantissa.find('.') {
+        Some(i) => (&mantissa[..i], &mantissa[i + 1..]),
+        None => (mantissa, ""),
+    };
+    let digits_ok = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
+    if (int_part.is_empty() && frac_part.is_empty()) || !digits_ok(int_part) || !digits_ok(frac_part)
+    {
+        return Err(NumberError::Malformed);
+    }
+    let mut exp10: i64 = 0;
+    if let Some(e) = exponent {
+        let (neg, digits) = match e.as_bytes().first() {
+            Some(b'-') => (true, &e[1..]),
+            Some(b'+') => (false, &e[1..]),
+            _ => (false, e),
+        };
+        if digits.is_empty() || !digits_ok(digits) {
+            return Err(NumberError::Malformed);
+        }
+        let too_large = NumberError::ExponentTooLarge {
+            max: MAX_DECIMAL_EXPONENT,
+        };
+        let v: i64 = digits.parse().map_err(|_| too_large.clone())?;
+        if v > i64::from(MAX_DECIMAL_EXPONENT) {
+            return Err(too_large);
+        }
+        exp10 = if neg { -v } else { v };
+    }
+    let all_digits = format!("{int_part}{frac_part}");
+    let mantissa: BigInt = if all_digits.is_empty() {
+        BigInt::zero()
+    } else {
+        all_digits.parse().map_err(|_| NumberError::Malformed)?
+    };
+    exp10 -= frac_part.len() as i64;
+    let ten = BigInt::from(10);
+    let q = if exp10 >= 0 {
+        Rational::from_integer(mantissa * Pow::pow(&ten, exp10.unsigned_abs()))
+    } else {
+        Rational::new(mantissa, Pow::pow(&ten, exp10.unsigned_abs()))
+    };
+    Ok(q)
+}
+
+fn symbolic_pow(b: &Rational, e: &Rational) -> Expr {
+    Expr::from_node(Node::Pow(Expr::num(b.clone()), Expr::num(e.clone())))
+}
+
+/// `b ^ n` for an integer `n`, if the result is small enough to fold.
+fn int_pow(b: &Rational, n: &BigInt) -> Option<Rational> {
+    let k = n.magnitude().to_u32()?;
+    if k > MAX_FOLDED_EXPONENT {
+        return None;
+    }
+    let bits = b.numer().bits().max(b.denom().bits());
+    if bits.saturating_mul(u64::from(k)) > MAX_FOLDED_BITS {
+        return None;
+    }
+    if b.is_zero() && n.is_negative() {
+        return None;
+    }
+    let p = Pow::pow(b, k);
+    Some(if n.is_negative() { p.recip() } else { p })
+}
+
+/// Splits `n > 0` as `outside^q * inside` with `inside` free of small `q`-th power factors.
+fn extract_root(n: &BigInt, q: u32) -> (BigInt, BigInt) {
+    let mut inside = n.clone();
+    let mut outside = BigInt::one();
+    let r = inside.nth_root(q);
+    if Pow::pow(&r, q) == inside {
+        return (r, BigInt::one());
+    }
+    let mut p: u32 = 2;
+    while p <= 1000 {
+        let pq = Pow::pow(BigInt::from(p), q);
+        if pq > inside {
+            break;
+        }
+        while (&inside % &pq).is_zero() {
+            inside /= &pq;
+            outside *= p;
+        }
+        p += if p == 2 { 1 } else { 2 };
+    }
+    let r = inside.nth_root(q);
+    if Pow::pow(&r, q) == inside {
+        outside *= r;
+        inside = BigInt::one();
+    }
+    (outside, inside)
+}
+
+/// `base ^ exp` for exact numbers, folded where the result is rational and small, with
+/// perfect powers taken out of radicals and denominators rationalised:
+/// `sqrt(100) = 10`, `sqrt(553/25) = sqrt(553)/5`, `2^(-1/2) = sqrt(2)/2`.
+pub(super) fn numeric_pow(base: &Rational, exp: &Rational) -> Expr {
+    if exp.is_zero() {
+        return Expr::one();
+    }
+    if base.is_one() || exp.is_one() {
+        return Expr::num(base.clone());
+    }
+    if base.is_zero() {
+        return if exp.is_positive() {
+            Expr::zero()
+        } else {
+            symbolic_pow(base, exp)
+        };
+    }
+    if exp.is_integer() {
+        return match int_pow(base, exp.numer()) {
+            Some(q) => Expr::num(q),
+            None => symbolic_pow(base, exp),
+        };
+    }
+    if base.is_negative() {
+        if base == &-Rational::one() {
+            return symbolic_pow(base, exp);
+        }
+        // (-b)^e stays a power of -1 times b^e only for real-valued odd roots; keep it whole.
+        return symbolic_pow(base, exp);
+    }
+    let q = match exp.denom().to_u32() {
+        Some(q) if q <= 64 => q,
+        _ => return symbolic_pow(base, exp),
+    };
+    // exp = n + r/q with 0 < r < q.
+    let n = exp.numer().div_floor(exp.denom());
+    let r_big = exp.numer() - &n * exp.denom();
+    let r = match r_big.to_u32() {
+        Some(r) => r,
+        None => return symbolic_pow(base, exp),
+    };
+    let Some(whole) = int_pow(base, &n) else {
+        return symbolic_pow(base, exp);
+    };
+    // base^(r/q) = numer^(r/q) * denom^((q-r)/q) / denom.
+    let numer = base.numer();
+    let denom = base.denom();
+    let mut coeff = whole;
+    let mut factors: Vec<Expr> = Vec::new();
+    let mut radical = |n: &BigInt, r: u32, coeff: &mut Rational| {
+        if n.is_one() || r == 0 {
+            return;
+        }
+        // n^(r/q) = (n^r)^(1/q) only for small n^r; otherwise keep n^(r/q) as it is.
+        if n.bits().saturating_mul(u64::from(r)) > 4096 {
+            factors.push(symbolic_pow(
+                &Rational::from_integer(n.clone()),
+                &Rational::new(BigInt::from(r), BigInt::from(q)),
+            ));
+            return;
+        }
+        let (out, inside) = extract_root(&Pow::pow(n, r), q);
+        *coeff *= Rational::from_integer(out);
+        if !inside.is_one() {
+            // inside^(1/q), reduced: a perfect power of the radicand lowers the index.
+            factors.push(reduced_root(inside, q));
+        }
+    };
+    radical(numer, r, &mut coeff);
+    if !denom.is_one() {
+        radical(denom, q - r, &mut coeff);
+        coeff /= Rational::from_integer(denom.clone());
+    }
+    factors.insert(0, Expr::num(coeff));
+    // Build directly: the pieces are canonical powers of distinct positive integers.
+    let mut fs: Vec<Expr> = factors.into_iter().filter(|f| !f.is_one()).collect();
+    if fs.len() >= 2 {
+        let radicals: Vec<Expr> = fs.drain(1..).collect();
+        let merged = merge_same_exponent(radicals);
+        fs.extend(merged);
+    }
+    match fs.len() {
+        0 => Expr::one(),
+        1 => fs.pop().expect("one"),
+        _ => {
+            let coeff_is_num = fs[0].as_num().is_some();
+            let mut rest: Vec<Expr> = if coeff_is_num {
+                fs.drain(1..).collect()
+            } else {
+                fs.drain(..).collect()
+            };
+            rest.sort();
+            let mut all = fs;
+            all.extend(rest);
+            if all.len() == 1 {
+                all.pop().expect("one")
+            } else {
+                Expr(Arc::new(Node::Mul(all)))
+            }
+        }
+    }
+}
+
+/// `inside^(1/q)`: if `inside` is a perfect `d`-th power for `d | q`, the index drops.
+fn reduced_root(inside: BigInt, q: u32) -> Expr {
+    let mut base = inside;
+    let mut index = q;
+    for d in (2..=q).rev() {
+        if index % d != 0 {
+            continue;
+        }
+        let r = base.nth_root(d);
+        if Pow::pow(&r, d) == base {
+            base = r;
+            index /= d;
+        }
+    }
+    if index == 1 {
+        return Expr::num(Rational::from_integer(base));
+    }
+    symbolic_pow(
+        &Rational::from_integer(base),
+        &Rational::new(BigInt::one(), BigInt::from(index)),
+    )
+}
+
+fn merge_same_exponent(radicals: Vec<Expr>) -> Vec<Expr> {
+    let mut by_exp: std::collections::BTreeMap<Expr, BigInt> = std::collections::BTreeMap::new();
+    let mut other = Vec::new();
+    for f in radicals {
+        match f.node() {
+            Node::Pow(b, e) if b.as_num().is_some_and(|q| q.is_integer()) => {
+                *by_exp.entry(e.clone()).or_insert_with(BigInt::one) *= b.as_num().expect("num").numer();
+            }
+            _ => other.push(f),
+        }
+    }
+    for (e, b) in by_exp {
+        other.push(Expr(Arc::new(Node::Pow(
+            Expr::num(Rational::from_integer(b)),
+            e,
+        ))));
+    }
+    other
+}

@@ -1,0 +1,6 @@
+//! stub
+/// stub
+#[derive(Debug)]
+pub enum OpError {}
+/// stub
+pub struct Polynomial;

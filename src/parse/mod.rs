@@ -1,0 +1,1 @@
+//! The expression parser (stub, being written).
