@@ -1,1 +1,121 @@
-//! stub
+//! Differentiation (by a symbol, and by time with the chain rule) and Taylor expansion.
+
+use super::{Expr, Func, Node, OpError, Rational, Symbol};
+use num_bigint::BigInt;
+use std::collections::BTreeMap;
+
+impl Expr {
+    /// The derivative, where `d(s)` gives the derivative of each symbol. This one mechanism
+    /// serves both `diff` (by a symbol) and `diff_t` (by time, through the chain rule).
+    pub fn diff_by(&self, d: &dyn Fn(&Symbol) -> Expr) -> Result<Expr, OpError> {
+        Ok(match self.node() {
+            Node::Num(_) | Node::Pi => Expr::zero(),
+            Node::Sym(s) => d(s),
+            Node::Add(ts) => Expr::add(
+                ts.iter()
+                    .map(|t| t.diff_by(d))
+                    .collect::<Result<Vec<_>, _>>()?,
+            ),
+            Node::Mul(fs) => {
+                let mut terms = Vec::with_capacity(fs.len());
+                for (i, f) in fs.iter().enumerate() {
+                    let df = f.diff_by(d)?;
+                    if df.is_zero() {
+                        continue;
+                    }
+                    let mut prod = Vec::with_capacity(fs.len());
+                    prod.extend(fs[..i].iter().cloned());
+                    prod.push(df);
+                    prod.extend(fs[i + 1..].iter().cloned());
+                    terms.push(Expr::mul(prod));
+                }
+                Expr::add(terms)
+            }
+            Node::Pow(b, e) => {
+                let de = e.diff_by(d)?;
+                if !de.is_zero() {
+                    return Err(OpError::VariableExponent(self.to_string()));
+                }
+                let db = b.diff_by(d)?;
+                if db.is_zero() {
+                    return Ok(Expr::zero());
+                }
+                Expr::mul([
+                    e.clone(),
+                    Expr::pow(b.clone(), Expr::sub(e, &Expr::one())),
+                    db,
+                ])
+            }
+            Node::Func(f, u) => {
+                let du = u.diff_by(d)?;
+                if du.is_zero() {
+                    return Ok(Expr::zero());
+                }
+                let outer = match f {
+                    Func::Sin => Expr::cos(u.clone()),
+                    Func::Cos => Expr::neg(&Expr::sin(u.clone())),
+                    Func::Tan => Expr::powi(&Expr::cos(u.clone()), -2),
+                    Func::Exp => self.clone(),
+                };
+                Expr::mul([outer, du])
+            }
+        })
+    }
+
+    /// The partial derivative with respect to `s` (every other symbol is held fixed).
+    pub fn diff(&self, s: &Symbol) -> Result<Expr, OpError> {
+        self.diff_by(&|x: &Symbol| {
+            if x == s {
+                Expr::one()
+            } else {
+                Expr::zero()
+            }
+        })
+    }
+
+    /// The total time derivative, where `coordinate` depends on time: `t` gives 1, the
+    /// coordinate with `k` primes gives the same name with `k + 1` primes, parameters give 0.
+    pub fn diff_t(&self, coordinate: &str) -> Result<Expr, OpError> {
+        self.diff_by(&|x: &Symbol| {
+            if x.is_time() {
+                Expr::one()
+            } else if x.name() == coordinate {
+                Expr::sym(x.derivative(x.primes().saturating_add(1)))
+            } else {
+                Expr::zero()
+            }
+        })
+    }
+
+    /// The Taylor polynomial of total degree `order` about 0, jointly in `vars`.
+    ///
+    /// Each variable `v` is scaled as `eps * v`, the result is expanded in `eps` to `order`,
+    /// and `eps` is set back to 1: terms of joint degree up to `order` are kept.
+    pub fn series(&self, vars: &[Symbol], order: u32) -> Result<Expr, OpError> {
+        let eps = Symbol::new("\u{3b5}");
+        let eps_e = Expr::sym(eps.clone());
+        let scale: BTreeMap<Symbol, Expr> = vars
+            .iter()
+            .map(|v| (v.clone(), Expr::mul([eps_e.clone(), Expr::sym(v.clone())])))
+            .collect();
+        let mut f = self.subs(&scale);
+        let at_zero: BTreeMap<Symbol, Expr> = [(eps.clone(), Expr::zero())].into_iter().collect();
+        let mut terms = Vec::new();
+        let mut factorial = BigInt::from(1);
+        for k in 0..=order {
+            if k > 0 {
+                f = f.diff(&eps)?;
+                factorial *= BigInt::from(k);
+            }
+            let c = f.subs(&at_zero);
+            if c.is_undefined() {
+                return Err(OpError::NotAnalytic(self.to_string()));
+            }
+            terms.push(Expr::mul([
+                Expr::num(Rational::new(BigInt::from(1), factorial.clone())),
+                c,
+            ]));
+        }
+        Ok(Expr::add(terms).expand())
+    }
+}

@@ -9,7 +9,8 @@
 //!
 //! **Invariants** (checked with `debug_assert!` in the constructors):
 //! - `Add` has at least two terms, no `Add` child, at most one `Num` child (the constant, which
-//!   sorts first) and no two terms with the same non-numeric part.
+//!   comes first) and no two terms with the same non-numeric part; the other terms are ordered
+//!   by their non-numeric parts, so `e` and `-e` list their terms in the same order.
 //! - `Mul` has at least two factors, no `Mul` child, at most one `Num` child (the coefficient,
 //!   first, never 0 or 1), and no two factors with the same base. A `Mul` is never
 //!   `[Num, Add]`: a number times a sum is distributed.
@@ -408,12 +409,9 @@ impl Expr {
         match out.len() {
             0 => Expr::zero(),
             1 => out.pop().expect("one term"),
-            _ => {
-                // A sum whose terms all are multiples of one sum cannot arise: `c*(a+b)` is
-                // distributed when built. Sorting by the full term keeps the order total.
-                out.sort();
-                Expr::from_node(Node::Add(out))
-            }
+            // Terms stay in the order of their non-numeric parts, which negation does not
+            // change: that makes `is_negative_form` exclusive between `e` and `-e`.
+            _ => Expr::from_node(Node::Add(out)),
         }
     }
 
@@ -724,9 +722,15 @@ macro_rules! impl_binop {
     };
 }
 
-impl_binop!(Add, add, |a: &Expr, b: &Expr| Expr::add([a.clone(), b.clone()]));
+impl_binop!(Add, add, |a: &Expr, b: &Expr| Expr::add([
+    a.clone(),
+    b.clone()
+]));
 impl_binop!(Sub, sub, Expr::sub);
-impl_binop!(Mul, mul, |a: &Expr, b: &Expr| Expr::mul([a.clone(), b.clone()]));
+impl_binop!(Mul, mul, |a: &Expr, b: &Expr| Expr::mul([
+    a.clone(),
+    b.clone()
+]));
 impl_binop!(Div, div, Expr::div);
 
 impl std::ops::Neg for Expr {

@@ -37,7 +37,9 @@ pub fn parse_decimal(text: &str) -> Result<Rational, NumberError> {
         None => (mantissa, ""),
     };
     let digits_ok = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
-    if (int_part.is_empty() && frac_part.is_empty()) || !digits_ok(int_part) || !digits_ok(frac_part)
+    if (int_part.is_empty() && frac_part.is_empty())
+        || !digits_ok(int_part)
+        || !digits_ok(frac_part)
     {
         return Err(NumberError::Malformed);
     }
@@ -257,7 +259,8 @@ fn merge_same_exponent(radicals: Vec<Expr>) -> Vec<Expr> {
     for f in radicals {
         match f.node() {
             Node::Pow(b, e) if b.as_num().is_some_and(|q| q.is_integer()) => {
-                *by_exp.entry(e.clone()).or_insert_with(BigInt::one) *= b.as_num().expect("num").numer();
+                *by_exp.entry(e.clone()).or_insert_with(BigInt::one) *=
+                    b.as_num().expect("num").numer();
             }
             _ => other.push(f),
         }

@@ -1,0 +1,258 @@
+//! Canonical-form checks, one line a case, built with the constructors (no parser here).
+
+use super::*;
+
+fn x() -> Expr {
+    Expr::var("x")
+}
+fn y() -> Expr {
+    Expr::var("y")
+}
+fn n(k: i64) -> Expr {
+    Expr::int(k)
+}
+fn q(a: i64, b: i64) -> Expr {
+    Expr::ratio(a, b)
+}
+
+#[track_caller]
+fn same(a: Expr, b: Expr) {
+    assert_eq!(a.node(), b.node());
+}
+
+#[test]
+fn numbers_fold() {
+    same(n(2) + n(3), n(5));
+    same(q(1, 2) + q(1, 3), q(5, 6));
+    same(n(6) * q(1, 4), q(3, 2));
+    same(Expr::powi(&q(2, 3), -2), q(9, 4));
+    same(n(7) - n(7), n(0));
+}
+
+#[test]
+fn like_terms_collect_and_zeros_drop() {
+    same(x() + x(), n(2) * x());
+    same(x() - x(), n(0));
+    same(x() * x(), Expr::powi(&x(), 2));
+    same(x() * Expr::powi(&x(), -1), n(1));
+    same(n(3) * x() + y() - n(2) * x(), x() + y());
+    same((x() + y()) + (n(1) + x()), n(1) + n(2) * x() + y());
+    same(n(0) * x(), n(0));
+    same(n(1) * x(), x());
+}
+
+#[test]
+fn order_is_independent_of_construction() {
+    same(x() + y(), y() + x());
+    same(x() * y() * n(3), n(3) * y() * x());
+    same(
+        Expr::add([Expr::sin(x()), y(), n(4), Expr::powi(&x(), 2)]),
+        Expr::add([n(4), Expr::powi(&x(), 2), y(), Expr::sin(x())]),
+    );
+}
+
+#[test]
+fn numbers_distribute_over_sums() {
+    same(n(2) * (x() + y()), n(2) * x() + n(2) * y());
+    same(-(x() - y()), y() - x());
+}
+
+#[test]
+fn radicals_lose_square_factors() {
+    same(Expr::sqrt(n(100)), n(10));
+    same(Expr::sqrt(q(553, 25)), Expr::sqrt(n(553)) / n(5));
+    same(Expr::sqrt(n(8)), n(2) * Expr::sqrt(n(2)));
+    same(Expr::sqrt(n(2)) * Expr::sqrt(n(2)), n(2));
+    same(Expr::sqrt(n(2)) * Expr::sqrt(n(3)), Expr::sqrt(n(6)));
+    same(Expr::sqrt(q(1, 2)), Expr::sqrt(n(2)) / n(2));
+    same(Expr::pow(n(8), q(1, 3)), n(2));
+    same(Expr::pow(n(4), q(3, 2)), n(8));
+    same(Expr::sqrt(n(4) * x()), n(2) * Expr::sqrt(x()));
+}
+
+#[test]
+fn powers_of_powers() {
+    same(Expr::powi(&Expr::powi(&x(), 2), 3), Expr::powi(&x(), 6));
+    same(Expr::powi(&Expr::sqrt(x()), 2), x());
+    same(Expr::pow(Expr::sqrt(x()), q(1, 2)), Expr::pow(x(), q(1, 4)));
+    // (x^2)^(1/2) = |x| is not x: it stays.
+    let r = Expr::sqrt(Expr::powi(&x(), 2));
+    assert!(matches!(r.node(), Node::Pow(_, _)));
+    assert_ne!(r, x());
+    same(Expr::powi(&(n(2) * x()), 2), n(4) * Expr::powi(&x(), 2));
+}
+
+#[test]
+fn trigonometric_values_and_parity() {
+    same(Expr::sin(n(0)), n(0));
+    same(Expr::cos(n(0)), n(1));
+    same(Expr::sin(-x()), -Expr::sin(x()));
+    same(Expr::cos(-x()), Expr::cos(x()));
+    same(Expr::sin(y() - x()), -Expr::sin(x() - y()));
+    same(Expr::sin(Expr::pi()), n(0));
+    same(Expr::cos(Expr::pi()), n(-1));
+    same(Expr::sin(Expr::pi() / n(2)), n(1));
+    same(Expr::cos(n(4) * Expr::pi()), n(1));
+    same(Expr::func(Func::Exp, n(0)), n(1));
+    same(Expr::func(Func::Tan, -x()), -Expr::func(Func::Tan, x()));
+}
+
+#[test]
+fn negative_form_is_exclusive() {
+    for e in [
+        x() - y(),
+        y() - x(),
+        n(3) - x(),
+        -n(2) * x() * y(),
+        x() + n(2),
+    ] {
+        assert_ne!(
+            e.is_negative_form(),
+            (-&e).is_negative_form(),
+            "{:?}",
+            e.node()
+        );
+    }
+}
+
+#[test]
+fn expand_multiplies_out() {
+    let e = Expr::powi(&(x() + n(1)), 2).expand();
+    same(e, Expr::powi(&x(), 2) + n(2) * x() + n(1));
+    let e = ((x() + y()) * (x() - y())).expand();
+    same(e, Expr::powi(&x(), 2) - Expr::powi(&y(), 2));
+    let e = (Expr::sin(x() * (n(1) + y())) * (n(1) + x())).expand();
+    same(
+        e,
+        Expr::sin(x() + x() * y()) + x() * Expr::sin(x() + x() * y()),
+    );
+}
+
+#[test]
+fn polynomial_collects_coefficients() {
+    let xpp = Symbol::with_primes("x", 2);
+    let e = Expr::var("m") * Expr::sym(xpp.clone()) + Expr::var("k") * x() - Expr::var("F");
+    let p = e.polynomial_in(&Symbol::new("x")).expect("polynomial");
+    same(p.coeff(1), Expr::var("k"));
+    same(
+        p.coeff(0),
+        Expr::var("m") * Expr::sym(xpp.clone()) - Expr::var("F"),
+    );
+    assert_eq!(p.degree(), 1);
+    let bad = Expr::sin(x()) + x();
+    assert!(bad.polynomial_in(&Symbol::new("x")).is_err());
+}
+
+#[test]
+fn common_denominators_cancel() {
+    let e = n(1) / x() + n(1) / y();
+    let (num, den) = e.as_numer_denom();
+    same(num, x() + y());
+    same(den, x() * y());
+    // (x^2 y + x y) / (x y^2) = (x + 1) / y
+    let e = (Expr::powi(&x(), 2) * y() + x() * y()) / (x() * Expr::powi(&y(), 2));
+    same(e.together(), (x() + n(1)) / y());
+    // identical factors: (2a - 2b)/(a - b) = 2
+    let a = Expr::var("a");
+    let b = Expr::var("b");
+    same(((n(2) * &a - n(2) * &b) / (&a - &b)).together(), n(2));
+    // the resonance residual: X (w^2 - v^2) - f with X = f/(w^2 - v^2)
+    let (w, v, f) = (Expr::var("w"), Expr::var("v"), Expr::var("f"));
+    let d = Expr::powi(&w, 2) - Expr::powi(&v, 2);
+    let r = &f / &d * Expr::powi(&w, 2) - &f / &d * Expr::powi(&v, 2) - &f;
+    assert!(r.is_identically_zero());
+    // nested: 1/(k/m - v^2) * (k - m v^2) / m = 1
+    let (k, m) = (Expr::var("k"), Expr::var("m"));
+    let inner = &k / &m - Expr::powi(&v, 2);
+    let r = (&k - &m * Expr::powi(&v, 2)) / &m / inner - n(1);
+    assert!(r.is_identically_zero());
+    assert!(!(x() - y()).is_identically_zero());
+}
+
+#[test]
+fn derivatives() {
+    let xs = Symbol::new("x");
+    same(
+        Expr::sin(Expr::powi(&x(), 2)).diff(&xs).expect("diff"),
+        n(2) * x() * Expr::cos(Expr::powi(&x(), 2)),
+    );
+    same(
+        Expr::sqrt(x()).diff(&xs).expect("diff"),
+        Expr::pow(x(), q(-1, 2)) / n(2),
+    );
+    assert!(Expr::pow(x(), x()).diff(&xs).is_err());
+    let xp = Expr::sym(Symbol::with_primes("x", 1));
+    let xpp = Expr::sym(Symbol::with_primes("x", 2));
+    same(x().diff_t("x").expect("diff"), xp.clone());
+    same(
+        Expr::powi(&xp, 2).diff_t("x").expect("diff"),
+        n(2) * &xp * &xpp,
+    );
+    same(
+        Expr::cos(Expr::var("w") * Expr::time())
+            .diff_t("x")
+            .expect("diff"),
+        -Expr::var("w") * Expr::sin(Expr::var("w") * Expr::time()),
+    );
+}
+
+#[test]
+fn series_linearises() {
+    let th = Symbol::new("theta");
+    let t = Expr::sym(th.clone());
+    same(
+        Expr::sin(t.clone())
+            .series(&[th.clone()], 1)
+            .expect("series"),
+        t.clone(),
+    );
+    same(
+        Expr::cos(t.clone())
+            .series(&[th.clone()], 1)
+            .expect("series"),
+        n(1),
+    );
+    same(
+        (Expr::sin(t.clone()) * Expr::cos(t.clone()))
+            .series(&[th.clone()], 1)
+            .expect("series"),
+        t.clone(),
+    );
+    same(
+        Expr::cos(t.clone())
+            .series(&[th.clone()], 2)
+            .expect("series"),
+        n(1) - Expr::powi(&t, 2) / n(2),
+    );
+    let tp = Symbol::with_primes("theta", 1);
+    let e = Expr::sin(t.clone()) * Expr::powi(&Expr::sym(tp.clone()), 2) + Expr::sym(tp.clone());
+    same(
+        e.series(&[th.clone(), tp.clone()], 1).expect("series"),
+        Expr::sym(tp),
+    );
+    assert!((n(1) / t.clone()).series(&[th], 1).is_err());
+}
+
+#[test]
+fn evaluation_errors_are_values() {
+    let env: BTreeMap<Symbol, f64> = [(Symbol::new("x"), 0.0)].into_iter().collect();
+    assert_eq!((n(1) / x()).eval_f64(&env), Err(EvalError::DivisionByZero));
+    assert_eq!(
+        y().eval_f64(&env),
+        Err(EvalError::UnknownSymbol("y".to_string()))
+    );
+    assert_eq!((x() + n(2)).eval_f64(&env), Ok(2.0));
+    let z = Expr::pow(n(0), n(-1));
+    assert!(z.is_undefined());
+    assert_eq!(z.eval_f64(&env), Err(EvalError::DivisionByZero));
+}
+
+#[test]
+fn complex_evaluation() {
+    use num_complex::Complex64;
+    let env: BTreeMap<Symbol, Complex64> = [(Symbol::new("x"), Complex64::new(0.0, 1.0))]
+        .into_iter()
+        .collect();
+    let v = Expr::powi(&x(), 2).eval_complex(&env).expect("eval");
+    assert!((v - Complex64::new(-1.0, 0.0)).norm() < 1e-15);
+}
