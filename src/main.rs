@@ -1,1 +1,242 @@
-fn main() {}
+//! The `harmonic` command line (Contract 2 of DESIGN.md). Thin: parse arguments, call the
+//! library, print. Exit codes: 0 success, 1 the input is wrong, 2 usage error.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use harmonic::report::Failure;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "harmonic", version, about = "A derivation engine for forced mechanical vibration")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum StepsFormat {
+    Text,
+    Markdown,
+    Latex,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Derive every file (or every .toml file in every directory) and write DIR/NAME/*.
+    Derive {
+        /// Derivation files or directories of them.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "generated")]
+        out: PathBuf,
+        /// Print the derivation as JSON on stdout and write no files (one file only).
+        #[arg(long)]
+        json: bool,
+        /// No progress lines on stderr.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Print the steps of a derivation.
+    Steps {
+        /// The derivation file.
+        file: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: StepsFormat,
+    },
+    /// Evaluate the response: one line per time, "t x(t) x'(t)".
+    Eval {
+        /// The derivation file.
+        file: PathBuf,
+        /// Comma-separated times in seconds.
+        #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
+        at: Vec<String>,
+    },
+    /// Check the closed form against numerical integration.
+    Verify {
+        /// The derivation file.
+        file: PathBuf,
+        /// Print the result as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Parse, unit and model checks only.
+    Check {
+        /// The derivation file.
+        file: PathBuf,
+    },
+    /// Simplify an expression, and optionally differentiate, expand in series, or substitute.
+    Expr {
+        /// The expression, e.g. "sqrt(553/25)".
+        expression: String,
+        /// Print LaTeX.
+        #[arg(long, conflicts_with = "rust")]
+        latex: bool,
+        /// Print a Rust f64 expression.
+        #[arg(long)]
+        rust: bool,
+        /// Differentiate with respect to this symbol (primes allowed: x').
+        #[arg(long)]
+        diff: Option<String>,
+        /// Taylor-expand about 0: SYMBOL:ORDER (several symbols: a,b:ORDER).
+        #[arg(long)]
+        series: Option<String>,
+        /// Substitute: name=value (repeatable).
+        #[arg(long)]
+        subs: Vec<String>,
+    },
+}
+
+fn read(path: &Path) -> Result<(String, String), Failure> {
+    let name = path.display().to_string();
+    match std::fs::read(path) {
+        Ok(bytes) if bytes.len() > harmonic::parse::MAX_INPUT_BYTES => Err(Failure::plain(
+            &name,
+            format!(
+                "the file is {} bytes; the limit is {} bytes",
+                bytes.len(),
+                harmonic::parse::MAX_INPUT_BYTES
+            ),
+        )),
+        Ok(bytes) => match String::from_utf8(bytes) {
+            Ok(s) => Ok((name, s)),
+            Err(_) => Err(Failure::plain(&name, "the file is not valid UTF-8")),
+        },
+        Err(e) => Err(Failure::plain(&name, format!("cannot read the file: {e}"))),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprint!("{f}");
+            if !f.to_string().ends_with('\n') {
+                eprintln!();
+            }
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(command: Command) -> Result<(), Failure> {
+    match command {
+        Command::Check { file } => {
+            let (name, src) = read(&file)?;
+            let model = harmonic::report::check_source(&name, &src)?;
+            println!("{name}: ok ({}, coordinate {})", model.title, model.coordinate.symbol);
+            Ok(())
+        }
+        Command::Steps { file, format } => {
+            let (name, src) = read(&file)?;
+            let d = harmonic::report::derive_source(&name, &src)?;
+            let out = match format {
+                StepsFormat::Text => harmonic::emit::steps_text(&d),
+                StepsFormat::Markdown => harmonic::emit::steps_markdown(&d),
+                StepsFormat::Latex => harmonic::emit::steps_latex(&d),
+            };
+            print!("{out}");
+            Ok(())
+        }
+        Command::Eval { file, at } => {
+            let (name, src) = read(&file)?;
+            let d = harmonic::report::derive_source(&name, &src)?;
+            let mut times = Vec::with_capacity(at.len());
+            for s in &at {
+                match s.trim().parse::<f64>() {
+                    Ok(t) if t.is_finite() => times.push(t),
+                    _ => return Err(Failure::plain(&name, format!("`{s}` is not a time in seconds"))),
+                }
+            }
+            let rows = harmonic::evaluate(&d, &times).map_err(|e| Failure::plain(&name, e))?;
+            for (t, x, v) in rows {
+                println!("{t:?} {x:?} {v:?}");
+            }
+            Ok(())
+        }
+        Command::Verify { file, json } => {
+            let (name, src) = read(&file)?;
+            let d = harmonic::report::derive_source(&name, &src)?;
+            let report = harmonic::verify::verify(&d).map_err(|e| Failure::plain(&name, e))?;
+            if json {
+                println!("{}", report.to_json());
+            } else {
+                print!("{}", report.table());
+            }
+            if report.passed() {
+                Ok(())
+            } else {
+                Err(Failure::plain(
+                    &name,
+                    format!(
+                        "the closed form disagrees with the integration of the linear equation by {:e} (limit {:e})",
+                        report.linear_max_error,
+                        report.tolerance()
+                    ),
+                ))
+            }
+        }
+        Command::Derive {
+            inputs,
+            out,
+            json,
+            quiet,
+        } => {
+            let files = harmonic::emit::collect_inputs(&inputs).map_err(|e| Failure::plain("derive", e))?;
+            if json {
+                let [file] = files.as_slice() else {
+                    return Err(Failure::plain("derive", "--json takes exactly one file"));
+                };
+                let (name, src) = read(file)?;
+                let d = harmonic::report::derive_source(&name, &src)?;
+                println!("{}", harmonic::emit::json(&d));
+                return Ok(());
+            }
+            let mut failures = Vec::new();
+            let total = files.len();
+            for (i, file) in files.iter().enumerate() {
+                let result = read(file)
+                    .and_then(|(name, src)| harmonic::report::derive_source(&name, &src))
+                    .and_then(|d| {
+                        harmonic::emit::write_all(&d, &out)
+                            .map_err(|e| Failure::plain(&file.display().to_string(), e))
+                    });
+                match result {
+                    Ok(dir) => {
+                        if !quiet {
+                            eprintln!("[{}/{}] {} -> {}", i + 1, total, file.display(), dir.display());
+                        }
+                    }
+                    Err(f) => {
+                        eprint!("{f}");
+                        failures.push(file.display().to_string());
+                    }
+                }
+            }
+            if failures.is_empty() {
+                Ok(())
+            } else {
+                Err(Failure {
+                    messages: vec![format!(
+                        "error: {} of {} files failed: {}\n",
+                        failures.len(),
+                        total,
+                        failures.join(", ")
+                    )],
+                })
+            }
+        }
+        Command::Expr {
+            expression,
+            latex,
+            rust,
+            diff,
+            series,
+            subs,
+        } => harmonic::cli_expr::run(&expression, latex, rust, diff.as_deref(), series.as_deref(), &subs)
+            .map(|s| println!("{s}"))
+            .map_err(|e| Failure { messages: vec![e] }),
+    }
+}

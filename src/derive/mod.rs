@@ -1,0 +1,617 @@
+//! From a [`Model`] to a complete [`Derivation`]: the balance (Newton or Euler) or Lagrange's
+//! equation, the small-angle linearisation, the collected equation of motion, the standard
+//! form, and the solution (general symbolic form first, then the file's numbers), with every
+//! step recorded as it happens.
+//!
+//! **Invariant:** derive does no parsing and no IO; it reads the `Model` and writes `Expr`s.
+
+mod beats;
+
+pub use beats::{Beats, Growth};
+
+use crate::expr::{Expr, Symbol};
+use crate::model::{Approximation, Model, Motion, System, Term};
+use crate::parse::Span;
+use crate::solve::{self, Case, Problem, SolveError};
+use crate::steps::{Equation, Rule, Stage, StepLog};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Why a model has no derivation.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum DeriveError {
+    /// A nonlinear term without the small-angle approximation.
+    #[error("the term `{label}` ({term}) is nonlinear in {coordinate}")]
+    Nonlinear {
+        /// The term's label.
+        label: String,
+        /// The term as printed.
+        term: String,
+        /// The coordinate.
+        coordinate: String,
+        /// Where the term is in the file.
+        span: Option<Span>,
+    },
+    /// The coefficient of the second derivative vanishes.
+    #[error("the inertia (the coefficient of {0}'') is zero, so there is no equation of motion")]
+    ZeroInertia(String),
+    /// `c/a <= 0`.
+    #[error("there is no restoring stiffness: omega_n^2 = {0} is not positive")]
+    NoRestoringForce(String),
+    /// Coefficients that depend on time or on the coordinate.
+    #[error("the coefficient `{0}` depends on time or on the coordinate; only constant coefficients are supported")]
+    VariableCoefficient(String),
+    /// The second derivative enters nonlinearly.
+    #[error("the equation is not linear in the second derivative: `{0}`")]
+    NotSolvableForAcceleration(String),
+    /// The solver refused.
+    #[error("{0}")]
+    Solve(#[from] SolveError),
+    /// An operation of the symbolic core failed.
+    #[error("{0}")]
+    Op(#[from] crate::expr::OpError),
+    /// The self-check found a nonzero residual (a bug; never expected).
+    #[error("internal error: the solution does not satisfy {0}")]
+    CheckFailed(String),
+}
+
+impl DeriveError {
+    /// Where the fault is in the file, if known.
+    pub fn span(&self) -> Option<Span> {
+        match self {
+            DeriveError::Nonlinear { span, .. } => *span,
+            _ => None,
+        }
+    }
+
+    /// A suggestion for the user, if one is known.
+    pub fn help(&self) -> Option<String> {
+        match self {
+            DeriveError::Nonlinear { .. } => Some(
+                "add `approximation = \"small-angle\"` at the top of the file to linearise about 0"
+                    .into(),
+            ),
+            DeriveError::ZeroInertia(_) => Some("give the mass or moment of inertia a nonzero value".into()),
+            DeriveError::NoRestoringForce(_) => Some(
+                "check the signs of the restoring terms: a spring acting against the motion is `-k*x`".into(),
+            ),
+            _ => None,
+        }
+    }
+}
+
+/// A term changed by the small-angle approximation.
+#[derive(Clone, Debug, Serialize)]
+pub struct Approximated {
+    /// The term's label.
+    pub label: String,
+    /// Before.
+    pub before: Expr,
+    /// After.
+    pub after: Expr,
+}
+
+/// The equation of motion, before and after approximation, and collected.
+#[derive(Clone, Debug, Serialize)]
+pub struct EquationOfMotion {
+    /// As the balance or Lagrange's equation gives it, before any approximation.
+    pub original: Equation,
+    /// `original.lhs - original.rhs`, zero along a motion (used by the numerical check).
+    pub original_residual: Expr,
+    /// The terms that the approximation changed.
+    pub approximated: Vec<Approximated>,
+    /// `a q'' + b q' + c q = F(t)`.
+    pub linear: Equation,
+    /// `a`.
+    pub inertia: Expr,
+    /// `b`.
+    pub damping: Expr,
+    /// `c`.
+    pub stiffness: Expr,
+    /// `F(t)`.
+    pub forcing: Expr,
+}
+
+/// The standard form `q'' + omega_n^2 q = f(t)`, symbolic and, where the file gives all
+/// values, numeric.
+#[derive(Clone, Debug, Serialize)]
+pub struct StandardForm {
+    /// `omega_n^2 = c / a`.
+    pub omega_n_squared: Expr,
+    /// `omega_n`.
+    pub omega_n: Expr,
+    /// `f(t) = F(t) / a`.
+    pub forcing: Expr,
+    /// The abbreviations for the forcing amplitudes, e.g. `f0 = F0/m`.
+    pub amplitudes: Vec<Equation>,
+    /// `omega_n` with the file's numbers.
+    pub omega_n_value: Option<Expr>,
+    /// `f(t)` with the file's numbers.
+    pub forcing_value: Option<Expr>,
+}
+
+/// Everything derived from one file.
+#[derive(Clone, Debug, Serialize)]
+pub struct Derivation {
+    /// The model.
+    pub model: Model,
+    /// The equation of motion.
+    pub eom: EquationOfMotion,
+    /// The standard form.
+    pub standard: StandardForm,
+    /// The textbook's general solution, one case per resonance outcome.
+    pub general: Vec<Case>,
+    /// The solution with the file's numbers (absent when a parameter has no value).
+    pub numeric: Option<Case>,
+    /// `q(0)` and `q'(0)` with numbers.
+    pub initial: Option<(Expr, Expr)>,
+    /// The product form near resonance, where it applies.
+    pub beats: Option<Beats>,
+    /// The growing envelope at exact resonance, where it applies.
+    pub growth: Option<Growth>,
+    /// Every step, in order.
+    pub steps: StepLog,
+}
+
+impl Derivation {
+    /// The response with numbers, if every parameter has a value.
+    pub fn response(&self) -> Option<&Expr> {
+        self.numeric.as_ref().map(|c| &c.response)
+    }
+}
+
+/// Derives the equation of motion and its solution.
+pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
+    let mut log = StepLog::new();
+    log.set_stage(Stage::Model);
+    let q = &model.coordinate.symbol;
+    let qs = [
+        model.coordinate.symbol_with(0),
+        model.coordinate.symbol_with(1),
+        model.coordinate.symbol_with(2),
+    ];
+    let qe: Vec<Expr> = qs.iter().cloned().map(Expr::sym).collect();
+
+    // 1. The balance or Lagrange's equation, as labelled pieces of `lhs = rhs`.
+    let (lhs_terms, rhs_terms) = equation_pieces(model, &qs, &mut log)?;
+    let join = |ts: &[Term]| Expr::add(ts.iter().map(|t| t.expr.clone()).collect::<Vec<_>>());
+    let original = Equation::new(join(&lhs_terms), join(&rhs_terms));
+    let original_residual = Expr::sub(&original.lhs, &original.rhs);
+
+    // 2. Linearise, or insist on linearity.
+    let mut approximated = Vec::new();
+    let (lhs_lin, rhs_lin) = match model.approximation {
+        Approximation::SmallAngle => {
+            let mut lin = |ts: &[Term]| -> Result<Vec<Term>, DeriveError> {
+                ts.iter()
+                    .map(|t| {
+                        let after = t.expr.series(&qs, 1)?;
+                        if after != t.expr {
+                            approximated.push(Approximated {
+                                label: t.label.clone(),
+                                before: t.expr.clone(),
+                                after: after.clone(),
+                            });
+                        }
+                        Ok(Term {
+                            expr: after,
+                            ..t.clone()
+                        })
+                    })
+                    .collect()
+            };
+            let l = lin(&lhs_terms)?;
+            let r = lin(&rhs_terms)?;
+            let changes: Vec<Equation> = approximated
+                .iter()
+                .map(|a| Equation::new(a.before.clone(), a.after.clone()))
+                .collect();
+            let text = if approximated.is_empty() {
+                format!("The small-angle approximation changes nothing: the equation is already linear in {q}.")
+            } else {
+                format!(
+                    "For small angles, sin({q}) ≈ {q} and cos({q}) ≈ 1 (a first-order Taylor expansion about {q} = 0, jointly in {q} and its derivatives); this changes the {} term{}.",
+                    approximated.iter().map(|a| format!("`{}`", a.label)).collect::<Vec<_>>().join(" and "),
+                    if approximated.len() == 1 { "" } else { "s" }
+                )
+            };
+            log.push(Rule::SmallAngle, text, changes);
+            (l, r)
+        }
+        Approximation::None => {
+            for t in lhs_terms.iter().chain(&rhs_terms) {
+                if !is_linear(&t.expr, &qs) {
+                    return Err(DeriveError::Nonlinear {
+                        label: t.label.clone(),
+                        term: t.expr.to_string(),
+                        coordinate: q.clone(),
+                        span: Some(t.span),
+                    });
+                }
+            }
+            (lhs_terms.clone(), rhs_terms.clone())
+        }
+    };
+
+    // 3. Collect a q'' + b q' + c q = F(t).
+    let residual = Expr::sub(&join(&lhs_lin), &join(&rhs_lin)).expand();
+    let p2 = residual.polynomial_in(&qs[2])?;
+    if p2.degree() > 1 {
+        return Err(DeriveError::NotSolvableForAcceleration(residual.to_string()));
+    }
+    let a = p2.coeff(1);
+    let p1 = p2.coeff(0).polynomial_in(&qs[1])?;
+    let b = p1.coeff(1);
+    let p0 = p1.coeff(0).polynomial_in(&qs[0])?;
+    let c = p0.coeff(1);
+    let forcing = Expr::neg(&p0.coeff(0));
+    let depends = |e: &Expr| e.contains(&solve::time()) || qs.iter().any(|s| e.contains(s));
+    for coeff in [&a, &b, &c] {
+        if depends(coeff) {
+            return Err(DeriveError::VariableCoefficient(coeff.to_string()));
+        }
+    }
+    if p1.degree() > 1 || p0.degree() > 1 || qs.iter().any(|s| forcing.contains(s)) {
+        return Err(DeriveError::Nonlinear {
+            label: "equation of motion".into(),
+            term: residual.to_string(),
+            coordinate: q.clone(),
+            span: None,
+        });
+    }
+    let values = model.values();
+    let all_values = model.missing_values().is_empty();
+    if a.is_identically_zero() || (all_values && a.subs(&values).is_identically_zero()) {
+        return Err(DeriveError::ZeroInertia(q.clone()));
+    }
+    let linear = Equation::new(
+        Expr::add([
+            Expr::mul([a.clone(), qe[2].clone()]),
+            Expr::mul([b.clone(), qe[1].clone()]),
+            Expr::mul([c.clone(), qe[0].clone()]),
+        ]),
+        forcing.clone(),
+    );
+    log.push_cited(
+        Rule::EquationOfMotion,
+        format!("Collecting the terms in {q}'', {q}' and {q} gives the equation of motion."),
+        vec![linear.clone()],
+        Some("(2)"),
+    );
+
+    // 4. Standard form and natural frequency.
+    let omega_n_squared = Expr::div(&c, &a).together();
+    let f_t = Expr::div(&forcing, &a).expand();
+    let damping = Expr::div(&b, &a).together();
+    let omega_n_sym = Expr::var("omega_n");
+    log.push_cited(
+        Rule::StandardForm,
+        "Dividing by the inertia coefficient gives the standard form.",
+        vec![Equation::new(
+            Expr::add([
+                qe[2].clone(),
+                Expr::mul([damping.clone(), qe[1].clone()]),
+                Expr::mul([omega_n_squared.clone(), qe[0].clone()]),
+            ]),
+            f_t.clone(),
+        )],
+        Some("(3)"),
+    );
+    let omega_n_sq_value = all_values.then(|| omega_n_squared.subs(&values).together());
+    if let Some(w2) = &omega_n_sq_value {
+        if let Ok(v) = w2.eval_f64(&BTreeMap::new()) {
+            if v <= 0.0 {
+                return Err(DeriveError::NoRestoringForce(w2.to_string()));
+            }
+        }
+    } else if let Some(n) = omega_n_squared.as_num() {
+        if !num_traits::Signed::is_positive(n) {
+            return Err(DeriveError::NoRestoringForce(omega_n_squared.to_string()));
+        }
+    }
+    let omega_n = solve::natural_frequency(&omega_n_squared);
+    let omega_n_value = omega_n_sq_value.as_ref().map(solve::natural_frequency);
+    let mut nf = vec![Equation::new(omega_n_sym.clone(), omega_n.clone())];
+    if let Some(v) = &omega_n_value {
+        if v != &omega_n {
+            nf.push(Equation::new(omega_n_sym.clone(), v.clone()));
+        }
+    }
+    log.push_cited(
+        Rule::NaturalFrequency,
+        if all_values {
+            "The natural frequency is the square root of the coefficient of the coordinate, first in symbols and then with the numbers (rad/s)."
+        } else {
+            "The natural frequency is the square root of the coefficient of the coordinate (assumed positive, since some parameters have no value)."
+        },
+        nf,
+        Some("(3)"),
+    );
+
+    // 5. The forcing amplitudes per unit inertia: f(t) = sum of f_j g_j(t).
+    let (generic_forcing, amplitudes) = abbreviate_forcing(&f_t, model);
+    if !amplitudes.is_empty() {
+        log.push_cited(
+            Rule::ForcingAmplitude,
+            "Abbreviate the forcing per unit inertia.",
+            amplitudes.clone(),
+            Some("(3)"),
+        );
+    }
+
+    // 6. The general solution, in the textbook's symbols.
+    log.set_stage(Stage::General);
+    let x0_sym = Expr::var(&format!("{q}0"));
+    let v0_sym = Expr::var("v0");
+    let general_problem = Problem {
+        coordinate: q.clone(),
+        damping: damping.clone(),
+        omega_n: omega_n_sym.clone(),
+        forcing: generic_forcing.clone(),
+        x0: x0_sym.clone(),
+        v0: v0_sym.clone(),
+    };
+    let general = solve::solve(&general_problem, &mut log)?;
+    for case in &general {
+        check(&general_problem, case, &mut log, false)?;
+    }
+
+    // 7. The file's numbers.
+    let mut numeric = None;
+    let mut initial = None;
+    let mut beats = None;
+    let mut growth = None;
+    let forcing_value = all_values.then(|| f_t.subs(&values).expand());
+    if let (Some(wn), Some(fv)) = (&omega_n_value, &forcing_value) {
+        log.set_stage(Stage::Numeric);
+        let x0 = model.initial_position.expr.subs(&values);
+        let v0 = model.initial_velocity.expr.subs(&values);
+        log.push(
+            Rule::Numeric,
+            "With the numbers of the problem:",
+            vec![
+                Equation::new(omega_n_sym.clone(), wn.clone()),
+                Equation::new(x0_sym.clone(), x0.clone()),
+                Equation::new(v0_sym.clone(), v0.clone()),
+            ],
+        );
+        let problem = Problem {
+            coordinate: q.clone(),
+            damping: damping.subs(&values),
+            omega_n: wn.clone(),
+            forcing: fv.clone(),
+            x0: x0.clone(),
+            v0: v0.clone(),
+        };
+        let mut cases = solve::solve(&problem, &mut log)?;
+        for case in &cases {
+            check(&problem, case, &mut log, true)?;
+        }
+        if cases.len() == 1 {
+            let case = cases.remove(0);
+            beats = beats::beats(&problem, &case, &mut log);
+            growth = beats::growth(&problem, &case, &mut log);
+            numeric = Some(case);
+        }
+        initial = Some((x0, v0));
+    }
+    log.set_stage(Stage::Model);
+    Ok(Derivation {
+        model: model.clone(),
+        eom: EquationOfMotion {
+            original,
+            original_residual,
+            approximated,
+            linear,
+            inertia: a,
+            damping: b,
+            stiffness: c,
+            forcing,
+        },
+        standard: StandardForm {
+            omega_n_squared,
+            omega_n,
+            forcing: f_t,
+            amplitudes,
+            omega_n_value,
+            forcing_value,
+        },
+        general,
+        numeric,
+        initial,
+        beats,
+        growth,
+        steps: log,
+    })
+}
+
+/// The labelled pieces of `lhs = rhs` from the balance or from Lagrange's equation,
+/// recording the step.
+fn equation_pieces(
+    model: &Model,
+    qs: &[Symbol; 3],
+    log: &mut StepLog,
+) -> Result<(Vec<Term>, Vec<Term>), DeriveError> {
+    let q = &model.coordinate.symbol;
+    let qe: Vec<Expr> = qs.iter().cloned().map(Expr::sym).collect();
+    match &model.system {
+        System::Balance { inertia, terms } => {
+            let lhs = vec![Term {
+                label: "inertia".into(),
+                expr: Expr::mul([inertia.expr.clone(), qe[2].clone()]),
+                span: inertia.span,
+            }];
+            let labels = terms.iter().map(|t| t.label.as_str()).collect::<Vec<_>>().join(", ");
+            let (rule, text) = match model.coordinate.motion {
+                Motion::Translation => (
+                    Rule::NewtonSecondLaw,
+                    format!("Summing the forces on the mass in the {q} direction ({labels}) and applying Newton's second law: the sum of the forces equals the mass times the acceleration."),
+                ),
+                Motion::Rotation => (
+                    Rule::MomentBalance,
+                    format!("Summing the moments about the pivot ({labels}): the sum of the moments equals the moment of inertia about the pivot times the angular acceleration."),
+                ),
+            };
+            let rhs = Expr::add(terms.iter().map(|t| t.expr.clone()).collect::<Vec<_>>());
+            let eqs = vec![Equation::new(lhs[0].expr.clone(), rhs)];
+            log.push_cited(rule, text, eqs, Some("(2)"));
+            Ok((lhs, terms.clone()))
+        }
+        System::Energy {
+            kinetic,
+            potential,
+            dissipation,
+            forces,
+        } => {
+            let dt_dqp = kinetic.expr.diff(&qs[1])?;
+            let ddt = dt_dqp.diff_t(q)?.expand();
+            let dt_dq = kinetic.expr.diff(&qs[0])?;
+            let dv_dq = potential.expr.diff(&qs[0])?.expand();
+            let mut lhs = vec![
+                Term {
+                    label: "d/dt(dT/dq')".into(),
+                    expr: ddt.clone(),
+                    span: kinetic.span,
+                },
+                Term {
+                    label: "-dT/dq".into(),
+                    expr: Expr::neg(&dt_dq),
+                    span: kinetic.span,
+                },
+                Term {
+                    label: "potential".into(),
+                    expr: dv_dq.clone(),
+                    span: potential.span,
+                },
+            ];
+            let mut eqs = vec![
+                Equation::new(Expr::var("T"), kinetic.expr.clone()),
+                Equation::new(Expr::var("V"), potential.expr.clone()),
+                Equation::new(Expr::var(&format!("dT/d{q}'")), dt_dqp),
+                Equation::new(Expr::var(&format!("d/dt(dT/d{q}')")), ddt),
+                Equation::new(Expr::var(&format!("dT/d{q}")), dt_dq),
+                Equation::new(Expr::var(&format!("dV/d{q}")), dv_dq),
+            ];
+            if let Some(d) = dissipation {
+                let dd = d.expr.diff(&qs[1])?;
+                eqs.push(Equation::new(Expr::var(&format!("dD/d{q}'")), dd.clone()));
+                lhs.push(Term {
+                    label: "dissipation".into(),
+                    expr: dd,
+                    span: d.span,
+                });
+            }
+            let rhs_e = Expr::add(forces.iter().map(|t| t.expr.clone()).collect::<Vec<_>>());
+            eqs.push(Equation::new(Expr::var("Q"), rhs_e));
+            log.push(
+                Rule::Lagrange,
+                format!("Lagrange's equation d/dt(∂T/∂{q}') − ∂T/∂{q} + ∂V/∂{q} = Q, with the kinetic energy T, the potential energy V and the generalised force Q."),
+                eqs,
+            );
+            Ok((lhs, forces.clone()))
+        }
+    }
+}
+
+/// True if every term of the expanded expression has degree at most 1 in `qs` jointly and the
+/// coordinate appears nowhere else (not inside a function or a fractional power).
+fn is_linear(e: &Expr, qs: &[Symbol; 3]) -> bool {
+    let is_q = |s: &Symbol| qs.contains(s);
+    e.expand().terms().iter().all(|term| {
+        let mut degree = 0u32;
+        for f in term.factors() {
+            let (b, x) = f.split_pow();
+            match (b.as_sym(), x.as_num()) {
+                (Some(s), Some(k)) if is_q(s) => {
+                    if !k.is_integer() || num_traits::Signed::is_negative(k) {
+                        return false;
+                    }
+                    degree += num_traits::ToPrimitive::to_u32(&k.to_integer()).unwrap_or(u32::MAX);
+                }
+                _ if f.contains_where(&is_q) => return false,
+                _ => {}
+            }
+        }
+        degree <= 1
+    })
+}
+
+/// Writes `f(t)` as `sum f_j g_j(t)` with amplitude symbols `f0` (one term) or `f_1, f_2, …`.
+fn abbreviate_forcing(f_t: &Expr, model: &Model) -> (Expr, Vec<Equation>) {
+    let t = solve::time();
+    let mut by_shape: BTreeMap<Expr, Vec<Expr>> = BTreeMap::new();
+    for term in f_t.terms() {
+        if term.is_zero() {
+            continue;
+        }
+        let (mut shape, mut amp) = (Vec::new(), Vec::new());
+        for f in term.factors() {
+            if f.contains(&t) {
+                shape.push(f.clone());
+            } else {
+                amp.push(f.clone());
+            }
+        }
+        by_shape.entry(Expr::mul(shape)).or_default().push(Expr::mul(amp));
+    }
+    let taken = |n: &str| model.parameters.iter().any(|p| p.name == n) || n == model.coordinate.symbol;
+    let n = by_shape.len();
+    let mut generic = Vec::new();
+    let mut defs = Vec::new();
+    for (j, (shape, amps)) in by_shape.into_iter().enumerate() {
+        let amp = Expr::add(amps);
+        let mut name = if n == 1 { "f0".to_string() } else { format!("f_{}", j + 1) };
+        while taken(&name) {
+            name.push('_');
+        }
+        // A bare amplitude that already is one symbol needs no abbreviation.
+        if amp.as_sym().is_some() || amp.as_num().is_some() {
+            generic.push(Expr::mul([amp, shape]));
+            continue;
+        }
+        defs.push(Equation::new(Expr::var(&name), amp));
+        generic.push(Expr::mul([Expr::var(&name), shape]));
+    }
+    (Expr::add(generic), defs)
+}
+
+/// Substitutes the solution into the equation of motion and the initial conditions; the
+/// residuals must vanish identically. Records the `check` step.
+fn check(p: &Problem, case: &Case, log: &mut StepLog, numeric: bool) -> Result<(), DeriveError> {
+    let t = solve::time();
+    let x = &case.response;
+    let v = x.diff(&t)?;
+    let acc = v.diff(&t)?;
+    let omega2 = Expr::powi(&p.omega_n, 2);
+    let residual = Expr::add([
+        acc,
+        Expr::mul([p.damping.clone(), v.clone()]),
+        Expr::mul([omega2, x.clone()]),
+        Expr::neg(&case.forcing),
+    ]);
+    let at0: BTreeMap<Symbol, Expr> = [(t, Expr::zero())].into_iter().collect();
+    let r0 = Expr::sub(&x.subs(&at0), &p.x0);
+    let r1 = Expr::sub(&v.subs(&at0), &p.v0);
+    for (what, r) in [("the equation of motion", &residual), ("q(0)", &r0), ("q'(0)", &r1)] {
+        if !r.is_identically_zero() {
+            return Err(DeriveError::CheckFailed(format!("{what} (residual {r})")));
+        }
+    }
+    let q = &p.coordinate;
+    log.push(
+        Rule::Check,
+        format!(
+            "Check: substituting the {} response into the equation below and into the initial conditions leaves a residual that simplifies to exactly 0.",
+            if numeric { "numeric" } else { "general" }
+        ),
+        vec![Equation::new(
+            Expr::add([
+                Expr::sym(Symbol::with_primes(q, 2)),
+                Expr::mul([p.damping.clone(), Expr::sym(Symbol::with_primes(q, 1))]),
+                Expr::mul([Expr::powi(&p.omega_n, 2), Expr::var(q)]),
+            ]),
+            case.forcing.clone(),
+        )],
+    );
+    Ok(())
+}

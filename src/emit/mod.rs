@@ -1,0 +1,113 @@
+//! From a [`Derivation`] to the artifacts users take away: `solution.rs`, `worked_example.tex`,
+//! `steps.md`, `derivation.json` and `response.svg`, rendered from tera templates with small
+//! serialisable context structs, and written atomically.
+//!
+//! **Invariant:** emit does no algebra. Equations reach the templates already printed by the
+//! printers; numbers reach them already formatted; free text is already escaped for LaTeX.
+
+mod files;
+mod steps_text;
+
+pub use files::{collect_inputs, write_atomic};
+pub use steps_text::steps_text;
+
+use crate::derive::Derivation;
+use std::path::{Path, PathBuf};
+
+/// Why an artifact could not be produced.
+#[derive(Debug, thiserror::Error)]
+pub enum EmitError {
+    /// A template failed to compile or render.
+    #[error("template `{name}`: {message}")]
+    Template {
+        /// The template's name.
+        name: String,
+        /// What tera said, with its causes.
+        message: String,
+    },
+    /// Writing a file failed.
+    #[error("cannot write {path}: {message}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
+    /// The plot could not be drawn.
+    #[error("plot: {0}")]
+    Plot(String),
+    /// The numerical verification failed to run.
+    #[error("verification: {0}")]
+    Verify(String),
+}
+
+/// The templates, compiled once (they are embedded in the binary, so it runs from anywhere).
+pub struct Templates {
+    tera: tera::Tera,
+}
+
+/// The embedded template files: (name, text).
+const TEMPLATE_FILES: &[(&str, &str)] = &[];
+
+impl Templates {
+    /// Compiles the embedded templates.
+    pub fn new() -> Result<Templates, EmitError> {
+        let mut tera = tera::Tera::default();
+        tera.autoescape_on(vec![]);
+        tera.add_raw_templates(TEMPLATE_FILES.iter().copied())
+            .map_err(|e| template_error("(all)", &e))?;
+        Ok(Templates { tera })
+    }
+
+    /// Renders one template with a serialisable context.
+    pub fn render(&self, name: &str, context: &impl serde::Serialize) -> Result<String, EmitError> {
+        let ctx = tera::Context::from_serialize(context).map_err(|e| template_error(name, &e))?;
+        self.tera.render(name, &ctx).map_err(|e| template_error(name, &e))
+    }
+}
+
+fn template_error(name: &str, e: &tera::Error) -> EmitError {
+    let mut message = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        message.push_str(": ");
+        message.push_str(&s.to_string());
+        source = s.source();
+    }
+    EmitError::Template {
+        name: name.to_string(),
+        message,
+    }
+}
+
+/// The derivation as pretty JSON (deterministic: the structs serialise in field order).
+pub fn json(d: &Derivation) -> String {
+    let mut s = serde_json::to_string_pretty(d).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    s.push('\n');
+    s
+}
+
+/// The steps as Markdown (the same text as `steps.md`).
+pub fn steps_markdown(d: &Derivation) -> String {
+    steps_text(d)
+}
+
+/// The steps as LaTeX.
+pub fn steps_latex(d: &Derivation) -> String {
+    steps_text(d)
+}
+
+/// All artifacts of one derivation: (file name, contents), in a fixed order.
+pub fn render_all(d: &Derivation, _templates: &Templates) -> Result<Vec<(String, Vec<u8>)>, EmitError> {
+    Ok(vec![
+        ("derivation.json".to_string(), json(d).into_bytes()),
+        ("steps.md".to_string(), steps_markdown(d).into_bytes()),
+    ])
+}
+
+/// Renders every artifact and writes them to `out/NAME/`, each atomically. Returns the folder.
+pub fn write_all(d: &Derivation, out: &Path) -> Result<PathBuf, EmitError> {
+    let templates = Templates::new()?;
+    let artifacts = render_all(d, &templates)?;
+    files::write_folder(out, &d.model.name, &artifacts)
+}

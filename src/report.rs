@@ -1,0 +1,58 @@
+//! The edge between the pipeline and the user: run the stages on a file's text and turn every
+//! failure into a rendered message naming the file, line and column.
+
+use crate::derive::{derive, Derivation};
+use crate::model::{load, Model};
+use crate::parse::render_diagnostic;
+
+/// A rendered failure: one or more messages, each naming the file (and line and column where
+/// there is a position).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Failure {
+    /// The rendered messages.
+    pub messages: Vec<String>,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.messages.join("\n"))
+    }
+}
+
+impl Failure {
+    /// A failure with a single message that has no position.
+    pub fn plain(file: &str, message: impl std::fmt::Display) -> Failure {
+        Failure {
+            messages: vec![format!("error: {message}\n --> {file}\n")],
+        }
+    }
+}
+
+/// Parses and checks a derivation file.
+pub fn check_source(file: &str, source: &str) -> Result<Model, Failure> {
+    load(file, source).map_err(|errors| Failure {
+        messages: errors.iter().map(|e| e.render(file, source)).collect(),
+    })
+}
+
+/// Parses, checks and derives a derivation file.
+pub fn derive_source(file: &str, source: &str) -> Result<Derivation, Failure> {
+    let model = check_source(file, source)?;
+    derive(&model).map_err(|e| {
+        let message = e.to_string();
+        let help = e.help();
+        let rendered = match e.span() {
+            Some(span) => render_diagnostic(file, source, span, &message, help.as_deref()),
+            None => {
+                let mut s = format!("error: {message}\n --> {file}\n");
+                if let Some(h) = help {
+                    s.push_str(&format!("  = help: {h}\n"));
+                }
+                s
+            }
+        };
+        Failure {
+            messages: vec![rendered],
+        }
+    })
+}

@@ -1,0 +1,67 @@
+//! Exact solution of small linear systems over expressions (Gaussian elimination).
+
+use super::SolveError;
+use crate::expr::{Expr, Symbol};
+
+/// Solves `equations[i] = 0` for `unknowns`, where each equation is linear in the unknowns.
+/// Pivots are entries that are not identically zero; results are expanded.
+pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>, SolveError> {
+    let n = unknowns.len();
+    // Rows: coefficients of each unknown, then the negated constant (the right side).
+    let zero_all: std::collections::BTreeMap<Symbol, Expr> =
+        unknowns.iter().map(|u| (u.clone(), Expr::zero())).collect();
+    let mut rows: Vec<Vec<Expr>> = Vec::with_capacity(equations.len());
+    for e in equations {
+        let mut row = Vec::with_capacity(n + 1);
+        for u in unknowns {
+            row.push(e.diff(u)?);
+        }
+        row.push(Expr::neg(&e.subs(&zero_all)));
+        rows.push(row);
+    }
+    let mut pivot_row = 0;
+    let mut pivots = Vec::with_capacity(n);
+    for col in 0..n {
+        let Some(r) = (pivot_row..rows.len()).find(|&r| !rows[r][col].is_identically_zero()) else {
+            return Err(SolveError::Singular);
+        };
+        rows.swap(pivot_row, r);
+        let p = rows[pivot_row][col].clone();
+        for c in col..=n {
+            rows[pivot_row][c] = Expr::div(&rows[pivot_row][c], &p);
+        }
+        for r in 0..rows.len() {
+            if r == pivot_row || rows[r][col].is_identically_zero() {
+                continue;
+            }
+            let f = rows[r][col].clone();
+            for c in col..=n {
+                let v = Expr::sub(&rows[r][c], &Expr::mul([f.clone(), rows[pivot_row][c].clone()]));
+                rows[r][c] = v;
+            }
+        }
+        pivots.push(pivot_row);
+        pivot_row += 1;
+    }
+    // Any remaining row must read 0 = 0.
+    if rows[pivot_row..].iter().any(|r| !r[n].is_identically_zero()) {
+        return Err(SolveError::Singular);
+    }
+    Ok(pivots.into_iter().map(|r| simplest(&rows[r][n])).collect())
+}
+
+/// The shortest (in print) of the value as it stands, expanded, and over a common
+/// denominator; ties keep the earlier candidate, so the choice is deterministic.
+pub fn simplest(e: &Expr) -> Expr {
+    let candidates = [e.clone(), e.expand(), e.together()];
+    let mut best = candidates[0].clone();
+    let mut best_len = crate::print::text(&best).len();
+    for c in &candidates[1..] {
+        let len = crate::print::text(c).len();
+        if len < best_len {
+            best = c.clone();
+            best_len = len;
+        }
+    }
+    best
+}

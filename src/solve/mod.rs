@@ -1,0 +1,564 @@
+//! Solving `q'' + b q' + omega_n^2 q = f(t)` by undetermined coefficients, with initial
+//! conditions.
+//!
+//! The forcing is split into groups of one frequency each (`t^k cos(w t)`, `t^k sin(w t)`, and
+//! polynomials as frequency 0). For each group the guess is `t^s` times the general
+//! polynomial-times-trigonometric form, where `s` is the multiplicity of `i w` as a root of
+//! the characteristic polynomial: that is the modification rule, and exact resonance is
+//! nothing more than `s = 1`. The guess is substituted, coefficients of like functions are
+//! equated, and the linear system is solved exactly.
+//!
+//! **Invariant:** the solver decides every equality it relies on exactly, or says it cannot:
+//! with symbolic parameters it returns one [`Case`] per outcome, each with its condition.
+
+mod linear;
+mod resonance;
+
+pub use resonance::Decision;
+
+use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use crate::steps::{Equation, Rule, StepLog};
+use num_traits::{Signed, ToPrimitive};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Why the solver refused.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SolveError {
+    /// A forcing term outside the family constant × polynomial in t × cos/sin(w t).
+    #[error("the forcing term `{0}` is not of the form constant × polynomial in t × cos or sin of (w t); undetermined coefficients cannot handle it")]
+    UnsupportedForcing(String),
+    /// Damping is not yet supported.
+    #[error("the equation has a damping term `{0}`; only undamped systems are supported so far")]
+    Damped(String),
+    /// An equality could not be decided.
+    #[error("cannot decide whether {0}")]
+    Undecidable(String),
+    /// The linear system for the coefficients was singular.
+    #[error("the equations for the undetermined coefficients are singular")]
+    Singular,
+    /// An operation of the symbolic core failed.
+    #[error("{0}")]
+    Op(#[from] crate::expr::OpError),
+}
+
+/// The problem in standard form: `q'' + damping q' + omega_n^2 q = forcing`.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// The coordinate's name.
+    pub coordinate: String,
+    /// The coefficient of `q'` (zero for the undamped module).
+    pub damping: Expr,
+    /// The natural frequency (positive).
+    pub omega_n: Expr,
+    /// The forcing per unit inertia, `f(t)`.
+    pub forcing: Expr,
+    /// `q(0)`.
+    pub x0: Expr,
+    /// `q'(0)`.
+    pub v0: Expr,
+}
+
+/// One kind of function in a guess: `t^power * cos(freq t)` or `t^power * sin(freq t)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Trig {
+    /// cos (or 1 at frequency 0).
+    Cos,
+    /// sin.
+    Sin,
+}
+
+/// The forcing terms of one frequency.
+#[derive(Clone, Debug)]
+struct Group {
+    freq: Expr,
+    /// `(power of t, trig) -> coefficient`.
+    coeffs: BTreeMap<(u32, Trig), Expr>,
+}
+
+/// Whether a forcing frequency is at resonance, and why that is known.
+#[derive(Clone, Debug, Serialize)]
+pub struct FrequencyCase {
+    /// The forcing frequency.
+    pub frequency: Expr,
+    /// The multiplicity `s` used by the modification rule.
+    pub multiplicity: u32,
+    /// How the comparison with `omega_n` was decided.
+    pub reason: String,
+}
+
+/// The solution in one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct Case {
+    /// The condition of this case (`None` when decided from numbers).
+    pub condition: Option<String>,
+    /// Each forcing frequency and its resonance decision.
+    pub frequencies: Vec<FrequencyCase>,
+    /// The homogeneous solution with constants `A_1`, `A_2`.
+    pub homogeneous: Expr,
+    /// The particular solution.
+    pub particular: Expr,
+    /// The constants from the initial conditions.
+    pub constants: Vec<Equation>,
+    /// The response `q(t)`.
+    pub response: Expr,
+    /// Its time derivative.
+    pub velocity: Expr,
+    /// True when some forcing frequency is exactly at resonance.
+    pub resonant: bool,
+    /// The forcing as solved in this case (a symbolic frequency set to `omega_n` in its
+    /// resonance case).
+    pub forcing: Expr,
+}
+
+/// The symbol `t`.
+pub fn time() -> Symbol {
+    Symbol::new("t")
+}
+
+/// Solves the problem. With symbolic parameters the result holds one case per resonance
+/// outcome, each with its condition; with numbers, exactly one case.
+pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
+    if !p.damping.is_zero() {
+        return Err(SolveError::Damped(
+            Expr::mul([p.damping.clone(), Expr::sym(Symbol::with_primes(&p.coordinate, 1))])
+                .to_string(),
+        ));
+    }
+    let groups = classify(&p.forcing)?;
+    let t = Expr::time();
+    let (a1, a2) = (Expr::var("A_1"), Expr::var("A_2"));
+    let wt = Expr::mul([p.omega_n.clone(), t.clone()]);
+    let homogeneous = Expr::add([
+        Expr::mul([a1.clone(), Expr::sin(wt.clone())]),
+        Expr::mul([a2.clone(), Expr::cos(wt.clone())]),
+    ]);
+    let q = Symbol::new(&p.coordinate);
+    log.push_cited(
+        Rule::Homogeneous,
+        format!(
+            "The characteristic equation r^2 + omega_n^2 = 0 has the roots r = ±i omega_n, so the homogeneous solution is a sine and a cosine of the natural frequency (A sin(omega_n t + phi) written as A_1 sin + A_2 cos)."
+        ),
+        vec![Equation::new(Expr::sym(q.derivative(0)), homogeneous.clone())],
+        Some("(9)"),
+    );
+
+    // Decide resonance for each group; undecided ones split the cases.
+    let mut decided: Vec<(Option<bool>, String)> = Vec::new();
+    for g in &groups {
+        if g.freq.is_zero() {
+            decided.push((Some(false), "a constant or polynomial forcing has frequency 0, and 0 is not a root because omega_n > 0".into()));
+            continue;
+        }
+        match resonance::decide_equal(&g.freq, &p.omega_n) {
+            Decision::Equal(why) => decided.push((Some(true), why)),
+            Decision::Distinct(why) => decided.push((Some(false), why)),
+            Decision::Unknown => decided.push((None, String::new())),
+        }
+    }
+    let undecided: Vec<usize> = (0..groups.len()).filter(|&i| decided[i].0.is_none()).collect();
+    let mut scenarios: Vec<(Option<String>, Vec<bool>)> = Vec::new();
+    let base: Vec<bool> = decided.iter().map(|(d, _)| d.unwrap_or(false)).collect();
+    if undecided.is_empty() {
+        scenarios.push((None, base));
+    } else {
+        let general = undecided
+            .iter()
+            .map(|&i| format!("{} != {}", groups[i].freq, p.omega_n))
+            .collect::<Vec<_>>()
+            .join(" and ");
+        scenarios.push((Some(general), base.clone()));
+        for &i in &undecided {
+            let mut s = base.clone();
+            s[i] = true;
+            scenarios.push((Some(format!("{} = {}", groups[i].freq, p.omega_n)), s));
+        }
+    }
+    let mut cases = Vec::new();
+    for (condition, resonant) in scenarios {
+        log.set_condition(condition.clone());
+        let mut freq_cases = Vec::new();
+        let mut particular_terms = Vec::new();
+        let mut forcing_terms = Vec::new();
+        for (i, g) in groups.iter().enumerate() {
+            let mut g = g.clone();
+            let reason = if decided[i].0.is_some() {
+                decided[i].1.clone()
+            } else {
+                "assumed in this case".to_string()
+            };
+            let original_freq = g.freq.clone();
+            if resonant[i] && decided[i].0.is_none() {
+                // In the resonance case the forcing frequency is omega_n itself.
+                g = retune(&g, &p.omega_n);
+            }
+            let s = u32::from(resonant[i]);
+            log.push(
+                Rule::ResonanceTest,
+                if resonant[i] {
+                    format!("The forcing frequency {original_freq} equals the natural frequency {} ({reason}).", p.omega_n)
+                } else if g.freq.is_zero() {
+                    format!("The forcing has frequency 0 ({reason}).")
+                } else {
+                    format!("The forcing frequency {} differs from the natural frequency {} ({reason}).", g.freq, p.omega_n)
+                },
+                vec![],
+            );
+            freq_cases.push(FrequencyCase {
+                frequency: g.freq.clone(),
+                multiplicity: s,
+                reason,
+            });
+            forcing_terms.push(group_expr(&g));
+            let xp = particular_for_group(p, &g, s, groups.len(), i, log)?;
+            particular_terms.push(xp);
+        }
+        let particular = Expr::add(particular_terms);
+        if groups.len() > 1 {
+            log.push(
+                Rule::ParticularSolution,
+                "By linearity the particular solution is the sum of those for each forcing frequency.",
+                vec![Equation::new(Expr::var(&format!("{}_p", p.coordinate)), particular.clone())],
+            );
+        }
+        let total = Expr::add([homogeneous.clone(), particular.clone()]);
+        log.push_cited(
+            Rule::TotalSolution,
+            "The equation is linear, so the total solution is the homogeneous solution plus the particular solution.",
+            vec![Equation::new(Expr::var(&p.coordinate), total.clone())],
+            Some(if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" }),
+        );
+        // Initial conditions: q(0) = x0, q'(0) = v0, linear in A_1, A_2.
+        let at0: BTreeMap<Symbol, Expr> = [(time(), Expr::zero())].into_iter().collect();
+        let vel = total.diff(&time())?;
+        let eq_pos = Equation::new(total.subs(&at0), p.x0.clone());
+        let eq_vel = Equation::new(vel.subs(&at0), p.v0.clone());
+        let unknowns = [Symbol::new("A_1"), Symbol::new("A_2")];
+        let sol = linear::solve_linear(
+            &[
+                Expr::sub(&eq_pos.lhs, &eq_pos.rhs),
+                Expr::sub(&eq_vel.lhs, &eq_vel.rhs),
+            ],
+            &unknowns,
+        )?;
+        let constants: Vec<Equation> = unknowns
+            .iter()
+            .zip(&sol)
+            .map(|(u, v)| Equation::new(Expr::sym(u.clone()), v.clone()))
+            .collect();
+        let mut ic_eqs = vec![eq_pos, eq_vel];
+        ic_eqs.extend(constants.iter().cloned());
+        log.push_cited(
+            Rule::InitialConditions,
+            format!(
+                "Setting t = 0 in the total solution and in its derivative and equating them to {}(0) and {}'(0) gives two linear equations for A_1 and A_2.",
+                p.coordinate, p.coordinate
+            ),
+            ic_eqs,
+            Some("(10), (11)"),
+        );
+        let values: BTreeMap<Symbol, Expr> = unknowns.iter().cloned().zip(sol).collect();
+        let response = total.subs(&values).expand();
+        let velocity = response.diff(&time())?.expand();
+        log.push_cited(
+            Rule::Response,
+            "Substituting the constants gives the total response.",
+            vec![Equation::new(Expr::var(&p.coordinate), response.clone())],
+            Some(if resonant.iter().any(|&r| r) { "(21)" } else { "(12)" }),
+        );
+        cases.push(Case {
+            condition,
+            frequencies: freq_cases,
+            homogeneous: homogeneous.clone(),
+            particular,
+            constants,
+            resonant: resonant.iter().any(|&r| r),
+            forcing: Expr::add(forcing_terms),
+            response,
+            velocity,
+        });
+    }
+    log.set_condition(None);
+    Ok(cases)
+}
+
+/// The group with its frequency replaced by `omega_n` (the resonance case of a symbolic
+/// frequency).
+fn retune(g: &Group, omega_n: &Expr) -> Group {
+    Group {
+        freq: omega_n.clone(),
+        coeffs: g.coeffs.clone(),
+    }
+}
+
+fn trig_of(kind: Trig, freq: &Expr) -> Expr {
+    let arg = Expr::mul([freq.clone(), Expr::time()]);
+    match kind {
+        Trig::Cos => Expr::cos(arg),
+        Trig::Sin => Expr::sin(arg),
+    }
+}
+
+/// `t^k * cos/sin(freq t)` (a plain power of t at frequency 0).
+fn basis_function(k: u32, kind: Trig, freq: &Expr) -> Expr {
+    let tk = Expr::powi(&Expr::time(), i64::from(k));
+    if freq.is_zero() {
+        return tk;
+    }
+    Expr::mul([tk, trig_of(kind, freq)])
+}
+
+fn particular_for_group(
+    p: &Problem,
+    g: &Group,
+    s: u32,
+    ngroups: usize,
+    index: usize,
+    log: &mut StepLog,
+) -> Result<Expr, SolveError> {
+    let degree = g.coeffs.keys().map(|(k, _)| *k).max().unwrap_or(0);
+    let kinds: &[Trig] = if g.freq.is_zero() {
+        &[Trig::Cos]
+    } else {
+        &[Trig::Cos, Trig::Sin]
+    };
+    // Without damping, L = D^2 + omega_n^2 maps t^j cos and t^j sin into the class of the same
+    // parity (j + [sin]) mod 2; the guess needs only the classes that the forcing has.
+    let parity = |k: u32, kind: Trig| (k + u32::from(kind == Trig::Sin)) % 2;
+    let classes: Vec<u32> = g.coeffs.keys().map(|&(k, kind)| parity(k, kind)).collect();
+    let mut basis = Vec::new();
+    for j in 0..=degree {
+        for &kind in kinds {
+            let k = j + s;
+            if p.damping.is_zero() && !classes.contains(&parity(k, kind)) {
+                continue;
+            }
+            basis.push((k, kind));
+        }
+    }
+    let name = |i: usize| {
+        if ngroups == 1 && basis.len() == 1 {
+            "X".to_string()
+        } else if ngroups == 1 {
+            format!("X_{}", i + 1)
+        } else {
+            format!("X_{}{}", index + 1, i + 1)
+        }
+    };
+    let unknowns: Vec<Symbol> = (0..basis.len()).map(|i| Symbol::new(&name(i))).collect();
+    let guess = Expr::add(
+        basis
+            .iter()
+            .zip(&unknowns)
+            .map(|(&(k, kind), u)| Expr::mul([Expr::sym(u.clone()), basis_function(k, kind, &g.freq)]))
+            .collect::<Vec<_>>(),
+    );
+    let xp_name = format!("{}_p", p.coordinate);
+    let plain = basis
+        .iter()
+        .zip(&unknowns)
+        .map(|(&(k, kind), u)| Expr::mul([Expr::sym(u.clone()), basis_function(k - s, kind, &g.freq)]))
+        .collect::<Vec<_>>();
+    if s > 0 {
+        log.push_cited(
+            Rule::ModificationRule,
+            format!(
+                "The usual guess {} solves the homogeneous equation, because its frequency is a root of the characteristic equation; multiply it by t (modification rule).",
+                Expr::add(plain)
+            ),
+            vec![Equation::new(Expr::var(&xp_name), guess.clone())],
+            Some("(18)"),
+        );
+    } else {
+        log.push_cited(
+            Rule::GuessParticular,
+            "Undetermined coefficients: guess a particular solution of the same form as the forcing.",
+            vec![Equation::new(Expr::var(&xp_name), guess.clone())],
+            Some("(4)"),
+        );
+    }
+    // L[guess] = forcing of this group.
+    let tsym = time();
+    let d1 = guess.diff(&tsym)?;
+    let d2 = d1.diff(&tsym)?;
+    let omega2 = Expr::powi(&p.omega_n, 2);
+    let lhs = Expr::add([d2, Expr::mul([p.damping.clone(), d1]), Expr::mul([omega2, guess.clone()])]).expand();
+    let rhs = group_expr(g);
+    log.push_cited(
+        Rule::Substitute,
+        "Substitute the guess into the equation of motion.",
+        vec![Equation::new(lhs.clone(), rhs.clone())],
+        Some(if s > 0 { "(19)" } else { "(5)" }),
+    );
+    let lhs_c = decompose(&lhs, &g.freq)?;
+    let mut rows: std::collections::BTreeSet<(u32, Trig)> = lhs_c.keys().cloned().collect();
+    rows.extend(g.coeffs.keys().cloned());
+    let equations: Vec<Expr> = rows
+        .iter()
+        .map(|r| {
+            Expr::sub(
+                lhs_c.get(r).unwrap_or(&Expr::zero()),
+                g.coeffs.get(r).unwrap_or(&Expr::zero()),
+            )
+        })
+        .collect();
+    let values = linear::solve_linear(&equations, &unknowns)?;
+    let eqs: Vec<Equation> = unknowns
+        .iter()
+        .zip(&values)
+        .map(|(u, v)| Equation::new(Expr::sym(u.clone()), v.clone()))
+        .collect();
+    log.push_cited(
+        Rule::MatchCoefficients,
+        "Equate the coefficients of like functions on both sides and solve for the unknown coefficients.",
+        eqs,
+        Some(if s > 0 { "(19)" } else { "(6)" }),
+    );
+    let map: BTreeMap<Symbol, Expr> = unknowns.into_iter().zip(values).collect();
+    let xp = guess.subs(&map).expand();
+    log.push_cited(
+        Rule::ParticularSolution,
+        "The particular solution for this forcing.",
+        vec![Equation::new(Expr::var(&xp_name), xp.clone())],
+        Some(if s > 0 { "(18), (19)" } else { "(7)" }),
+    );
+    Ok(xp)
+}
+
+fn group_expr(g: &Group) -> Expr {
+    Expr::add(
+        g.coeffs
+            .iter()
+            .map(|(&(k, kind), c)| Expr::mul([c.clone(), basis_function(k, kind, &g.freq)]))
+            .collect::<Vec<_>>(),
+    )
+}
+
+/// Splits an expanded sum into `(power of t, trig) -> coefficient` for one frequency.
+fn decompose(e: &Expr, freq: &Expr) -> Result<BTreeMap<(u32, Trig), Expr>, SolveError> {
+    let mut out: BTreeMap<(u32, Trig), Vec<Expr>> = BTreeMap::new();
+    for term in e.expand().terms() {
+        let (k, kind, freq_found, rest) = split_term(term)?;
+        if freq_found != *freq && !(freq.is_zero() && freq_found.is_zero()) {
+            return Err(SolveError::UnsupportedForcing(term.to_string()));
+        }
+        out.entry((k, kind)).or_default().push(rest);
+    }
+    Ok(out
+        .into_iter()
+        .map(|(key, v)| (key, Expr::add(v)))
+        .filter(|(_, c)| !c.is_zero())
+        .collect())
+}
+
+/// `c * t^k * cos(w t)` -> `(k, Cos, w, c)`; a term free of trig functions has frequency 0.
+fn split_term(term: &Expr) -> Result<(u32, Trig, Expr, Expr), SolveError> {
+    let t = time();
+    let unsupported = || SolveError::UnsupportedForcing(term.to_string());
+    let mut k = 0u32;
+    let mut trig: Option<(Trig, Expr)> = None;
+    let mut rest = Vec::new();
+    for f in term.factors() {
+        if !f.contains(&t) {
+            rest.push(f.clone());
+            continue;
+        }
+        match f.node() {
+            Node::Sym(_) => k += 1,
+            Node::Pow(b, e) if b.as_sym() == Some(&t) => {
+                let n = e
+                    .as_num()
+                    .filter(|q| q.is_integer() && q.is_positive())
+                    .and_then(|q| q.to_integer().to_u32())
+                    .ok_or_else(unsupported)?;
+                k += n;
+            }
+            Node::Func(func @ (Func::Cos | Func::Sin), arg) if trig.is_none() => {
+                let poly = arg.polynomial_in(&t).map_err(|_| unsupported())?;
+                if poly.degree() != 1 || !poly.coeff(0).is_zero() {
+                    return Err(unsupported());
+                }
+                let kind = if *func == Func::Cos { Trig::Cos } else { Trig::Sin };
+                trig = Some((kind, poly.coeff(1)));
+            }
+            _ => return Err(unsupported()),
+        }
+    }
+    let (kind, freq) = trig.unwrap_or((Trig::Cos, Expr::zero()));
+    Ok((k, kind, freq, Expr::mul(rest)))
+}
+
+/// Groups the forcing by frequency. Phases `cos(w t + phi)` are expanded by angle addition.
+fn classify(forcing: &Expr) -> Result<Vec<Group>, SolveError> {
+    let expanded = expand_phases(&forcing.expand())?.expand();
+    let mut groups: BTreeMap<Expr, BTreeMap<(u32, Trig), Vec<Expr>>> = BTreeMap::new();
+    if expanded.is_zero() {
+        return Ok(Vec::new());
+    }
+    for term in expanded.terms() {
+        let (k, kind, freq, rest) = split_term(term)?;
+        groups.entry(freq).or_default().entry((k, kind)).or_default().push(rest);
+    }
+    Ok(groups
+        .into_iter()
+        .map(|(freq, cs)| Group {
+            freq,
+            coeffs: cs
+                .into_iter()
+                .map(|(key, v)| (key, Expr::add(v)))
+                .filter(|(_, c)| !c.is_zero())
+                .collect(),
+        })
+        .filter(|g| !g.coeffs.is_empty())
+        .collect())
+}
+
+/// Rewrites `cos(w t + phi)` and `sin(w t + phi)` with the angle-addition formulas.
+fn expand_phases(e: &Expr) -> Result<Expr, SolveError> {
+    let t = time();
+    Ok(match e.node() {
+        Node::Func(f @ (Func::Cos | Func::Sin), arg) if arg.contains(&t) => {
+            let poly = match arg.polynomial_in(&t) {
+                Ok(p) if p.degree() == 1 => p,
+                _ => return Ok(e.clone()),
+            };
+            let phase = poly.coeff(0);
+            if phase.is_zero() {
+                return Ok(e.clone());
+            }
+            let wt = Expr::mul([poly.coeff(1), Expr::time()]);
+            let (c, s) = (Expr::cos(wt.clone()), Expr::sin(wt));
+            let (cp, sp) = (Expr::cos(phase.clone()), Expr::sin(phase));
+            match f {
+                Func::Cos => Expr::sub(&Expr::mul([cp, c]), &Expr::mul([sp, s])),
+                _ => Expr::add([Expr::mul([sp, c]), Expr::mul([cp, s])]),
+            }
+        }
+        Node::Add(_) | Node::Mul(_) => {
+            let mut err = None;
+            let out = e.map_children(&mut |c| match expand_phases(c) {
+                Ok(v) => v,
+                Err(x) => {
+                    err = Some(x);
+                    c.clone()
+                }
+            });
+            if let Some(x) = err {
+                return Err(x);
+            }
+            out
+        }
+        _ => e.clone(),
+    })
+}
+
+/// `sqrt(x)` simplified: used for `omega_n = sqrt(c/a)`.
+pub fn natural_frequency(stiffness_over_inertia: &Expr) -> Expr {
+    Expr::sqrt(stiffness_over_inertia.together())
+}
+
+/// True when `q` is a positive exact rational.
+pub fn is_positive_number(e: &Expr) -> Option<bool> {
+    e.as_num().map(|q: &Rational| q.is_positive())
+}
