@@ -123,6 +123,10 @@ impl Expr {
     /// Splits the value into numerator and denominator over a common denominator, with
     /// common numeric, monomial and identical factors cancelled. The numerator is expanded.
     pub fn as_numer_denom(&self) -> (Expr, Expr) {
+        if self.is_undefined() {
+            // A division by zero stays visible rather than being cancelled away.
+            return (self.clone(), Expr::one());
+        }
         match self.node() {
             Node::Num(q) => (
                 Expr::num(Rational::from_integer(q.numer().clone())),

@@ -1,0 +1,197 @@
+//! Property tests for the symbolic core over random expressions.
+//!
+//! The reference for every property is independent of the simplifier: a raw tree evaluated
+//! directly in f64, a complex-step derivative, or the printed text re-parsed.
+
+use harmonic::expr::{Expr, Func, Symbol};
+use harmonic::parse::parse_expr;
+use num_complex::Complex64;
+use proptest::prelude::*;
+use std::collections::BTreeMap;
+
+/// An unsimplified expression tree, evaluated without the core.
+#[derive(Clone, Debug)]
+enum Raw {
+    Num(i64, i64),
+    Var(usize),
+    Add(Box<Raw>, Box<Raw>),
+    Sub(Box<Raw>, Box<Raw>),
+    Mul(Box<Raw>, Box<Raw>),
+    Div(Box<Raw>, Box<Raw>),
+    Pow(Box<Raw>, i32),
+    Neg(Box<Raw>),
+    Sin(Box<Raw>),
+    Cos(Box<Raw>),
+    Exp(Box<Raw>),
+}
+
+const VARS: [&str; 3] = ["x", "y", "theta"];
+
+fn raw() -> impl Strategy<Value = Raw> {
+    let leaf = prop_oneof![
+        (-9i64..10, 1i64..5).prop_map(|(n, d)| Raw::Num(n, d)),
+        (0usize..3).prop_map(Raw::Var),
+    ];
+    leaf.prop_recursive(4, 24, 2, |inner| {
+        prop_oneof![
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Raw::Add(Box::new(a), Box::new(b))),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Raw::Sub(Box::new(a), Box::new(b))),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Raw::Mul(Box::new(a), Box::new(b))),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Raw::Div(Box::new(a), Box::new(b))),
+            (inner.clone(), -3i32..4).prop_map(|(a, k)| Raw::Pow(Box::new(a), k)),
+            inner.clone().prop_map(|a| Raw::Neg(Box::new(a))),
+            inner.clone().prop_map(|a| Raw::Sin(Box::new(a))),
+            inner.clone().prop_map(|a| Raw::Cos(Box::new(a))),
+            inner.prop_map(|a| Raw::Exp(Box::new(a))),
+        ]
+    })
+}
+
+impl Raw {
+    fn eval(&self, v: &[f64; 3]) -> f64 {
+        match self {
+            Raw::Num(n, d) => *n as f64 / *d as f64,
+            Raw::Var(i) => v[*i],
+            Raw::Add(a, b) => a.eval(v) + b.eval(v),
+            Raw::Sub(a, b) => a.eval(v) - b.eval(v),
+            Raw::Mul(a, b) => a.eval(v) * b.eval(v),
+            Raw::Div(a, b) => a.eval(v) / b.eval(v),
+            Raw::Pow(a, k) => a.eval(v).powi(*k),
+            Raw::Neg(a) => -a.eval(v),
+            Raw::Sin(a) => a.eval(v).sin(),
+            Raw::Cos(a) => a.eval(v).cos(),
+            Raw::Exp(a) => a.eval(v).exp(),
+        }
+    }
+
+    fn build(&self) -> Expr {
+        match self {
+            Raw::Num(n, d) => Expr::ratio(*n, *d),
+            Raw::Var(i) => Expr::var(VARS[*i]),
+            Raw::Add(a, b) => a.build() + b.build(),
+            Raw::Sub(a, b) => a.build() - b.build(),
+            Raw::Mul(a, b) => a.build() * b.build(),
+            Raw::Div(a, b) => a.build() / b.build(),
+            Raw::Pow(a, k) => Expr::powi(&a.build(), i64::from(*k)),
+            Raw::Neg(a) => -a.build(),
+            Raw::Sin(a) => Expr::sin(a.build()),
+            Raw::Cos(a) => Expr::cos(a.build()),
+            Raw::Exp(a) => Expr::func(Func::Exp, a.build()),
+        }
+    }
+}
+
+fn env(v: &[f64; 3]) -> BTreeMap<Symbol, f64> {
+    VARS.iter().zip(v).map(|(n, x)| (Symbol::new(n), *x)).collect()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-7 * (1.0 + a.abs().max(b.abs()))
+}
+
+fn point() -> impl Strategy<Value = [f64; 3]> {
+    [-2.0f64..2.0, -2.0f64..2.0, -2.0f64..2.0]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    /// Building through the smart constructors preserves the value.
+    #[test]
+    fn simplification_preserves_value(r in raw(), p in point()) {
+        let reference = r.eval(&p);
+        prop_assume!(reference.is_finite() && reference.abs() < 1e6);
+        let e = r.build();
+        if let Ok(v) = e.eval_f64(&env(&p)) {
+            prop_assert!(close(v, reference), "{e}: {v} vs {reference}");
+        }
+    }
+
+    /// `expand` and `together` preserve the value.
+    #[test]
+    fn expand_and_together_preserve_value(r in raw(), p in point()) {
+        let reference = r.eval(&p);
+        prop_assume!(reference.is_finite() && reference.abs() < 1e4);
+        let e = r.build();
+        for f in [e.expand(), e.together()] {
+            if let Ok(v) = f.eval_f64(&env(&p)) {
+                prop_assert!(close(v, reference), "{e} -> {f}: {v} vs {reference}");
+            }
+        }
+    }
+
+    /// The text printer re-parses to the same expression.
+    #[test]
+    fn text_round_trips(r in raw()) {
+        let e = r.build();
+        // A literal division by zero is refused by the parser, by design.
+        prop_assume!(!e.is_undefined());
+        let text = e.to_string();
+        let back = parse_expr(&text);
+        prop_assert!(back.is_ok(), "{text}: {:?}", back.err());
+        prop_assert_eq!(back.ok(), Some(e), "{}", text);
+    }
+
+    /// `diff` agrees with the complex-step derivative Im f(x + ih) / h.
+    #[test]
+    fn diff_agrees_with_complex_step(r in raw(), p in point()) {
+        let e = r.build();
+        let x = Symbol::new("x");
+        let d = e.diff(&x).expect("no variable exponents here");
+        let h = 1e-20;
+        let mut cenv: BTreeMap<Symbol, Complex64> =
+            env(&p).into_iter().map(|(s, v)| (s, Complex64::new(v, 0.0))).collect();
+        cenv.insert(x.clone(), Complex64::new(p[0], h));
+        let (Ok(fd), Ok(dv)) = (e.eval_complex(&cenv), d.eval_f64(&env(&p))) else {
+            return Ok(());
+        };
+        prop_assume!(dv.abs() < 1e6 && fd.re.abs() < 1e6);
+        let step = fd.im / h;
+        prop_assert!(close(dv, step), "d/dx {e} = {d}: {dv} vs {step}");
+    }
+}
+
+fn analytic() -> impl Strategy<Value = Raw> {
+    // Functions of theta alone, without division: analytic at 0.
+    let leaf = prop_oneof![
+        (-5i64..6, 1i64..4).prop_map(|(n, d)| Raw::Num(n, d)),
+        Just(Raw::Var(2)),
+    ];
+    leaf.prop_recursive(3, 12, 2, |inner| {
+        prop_oneof![
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Raw::Add(Box::new(a), Box::new(b))),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Raw::Mul(Box::new(a), Box::new(b))),
+            (inner.clone(), 0i32..3).prop_map(|(a, k)| Raw::Pow(Box::new(a), k)),
+            inner.clone().prop_map(|a| Raw::Sin(Box::new(a))),
+            inner.clone().prop_map(|a| Raw::Cos(Box::new(a))),
+            inner.prop_map(|a| Raw::Exp(Box::new(a))),
+        ]
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+
+    /// The Taylor polynomial of order n leaves an error of order n + 1: halving the distance
+    /// from 0 divides the error by about 2^(n+1) (or the error is at rounding level).
+    #[test]
+    fn taylor_error_has_the_expected_order(r in analytic(), n in 1u32..3) {
+        let th = Symbol::new("theta");
+        let e = r.build();
+        let s = e.series(std::slice::from_ref(&th), n).expect("analytic");
+        let err = |h: f64| {
+            let m: BTreeMap<Symbol, f64> = [(th.clone(), h)].into_iter().collect();
+            match (e.eval_f64(&m), s.eval_f64(&m)) {
+                (Ok(a), Ok(b)) => Some((a - b).abs()),
+                _ => None,
+            }
+        };
+        let (Some(e1), Some(e2)) = (err(2e-2), err(1e-2)) else { return Ok(()) };
+        prop_assume!(e1.is_finite() && e1 < 1e3);
+        if e1 > 1e-11 {
+            let ratio = e1 / e2.max(1e-300);
+            let expected = f64::from(1u32 << (n + 1));
+            prop_assert!(ratio > 0.6 * expected, "{e} ~ {s}: errors {e1:e}, {e2:e}, ratio {ratio}");
+        }
+    }
+}
