@@ -54,7 +54,7 @@ pub fn beats(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Beats> {
     };
     let w = arg.polynomial_in(&time()).ok()?.coeff(1);
     let (wv, wnv) = (value(&w)?, value(&p.omega_n)?);
-    if (wv - wnv).abs() >= BEATS_RELATIVE_DETUNING * wnv {
+    if (wv - wnv).abs() > BEATS_RELATIVE_DETUNING * wnv {
         return None;
     }
     let t = Expr::time();
@@ -92,7 +92,7 @@ pub fn beats(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Beats> {
 }
 
 /// The growth rate at exact resonance: the size of the coefficients of `t cos` and `t sin`.
-pub fn growth(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Growth> {
+pub fn growth(case: &Case, log: &mut StepLog) -> Option<Growth> {
     if !case.resonant {
         return None;
     }
@@ -123,6 +123,5 @@ pub fn growth(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Growth> {
         vec![Equation::define("envelope", envelope.clone())],
         Some("(21)"),
     );
-    let _ = p;
     Some(Growth { rate, envelope })
 }

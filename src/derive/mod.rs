@@ -237,7 +237,9 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     let residual = Expr::sub(&join(&lhs_lin), &join(&rhs_lin)).expand();
     let p2 = residual.polynomial_in(&qs[2])?;
     if p2.degree() > 1 {
-        return Err(DeriveError::NotSolvableForAcceleration(residual.to_string()));
+        return Err(DeriveError::NotSolvableForAcceleration(
+            residual.to_string(),
+        ));
     }
     let a = p2.coeff(1);
     let p1 = p2.coeff(0).polynomial_in(&qs[1])?;
@@ -384,14 +386,15 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
             v0: v0.clone(),
         };
         let mut cases = solve::solve(&problem, &mut log)?;
+        if let [case] = cases.as_slice() {
+            beats = beats::beats(&problem, case, &mut log);
+            growth = beats::growth(case, &mut log);
+        }
         for case in &cases {
             check(&problem, case, &mut log, true)?;
         }
         if cases.len() == 1 {
-            let case = cases.remove(0);
-            beats = beats::beats(&problem, &case, &mut log);
-            growth = beats::growth(&problem, &case, &mut log);
-            numeric = Some(case);
+            numeric = Some(cases.remove(0));
         }
         initial = Some((x0, v0));
     }
@@ -441,7 +444,11 @@ fn equation_pieces(
                 expr: Expr::mul([inertia.expr.clone(), qe[2].clone()]),
                 span: inertia.span,
             }];
-            let labels = terms.iter().map(|t| t.label.as_str()).collect::<Vec<_>>().join(", ");
+            let labels = terms
+                .iter()
+                .map(|t| t.label.as_str())
+                .collect::<Vec<_>>()
+                .join(", ");
             let (rule, text) = match model.coordinate.motion {
                 Motion::Translation => (
                     Rule::NewtonSecondLaw,
@@ -552,15 +559,23 @@ fn abbreviate_forcing(f_t: &Expr, model: &Model) -> (Expr, Vec<Equation>) {
                 amp.push(f.clone());
             }
         }
-        by_shape.entry(Expr::mul(shape)).or_default().push(Expr::mul(amp));
+        by_shape
+            .entry(Expr::mul(shape))
+            .or_default()
+            .push(Expr::mul(amp));
     }
-    let taken = |n: &str| model.parameters.iter().any(|p| p.name == n) || n == model.coordinate.symbol;
+    let taken =
+        |n: &str| model.parameters.iter().any(|p| p.name == n) || n == model.coordinate.symbol;
     let n = by_shape.len();
     let mut generic = Vec::new();
     let mut defs = Vec::new();
     for (j, (shape, amps)) in by_shape.into_iter().enumerate() {
         let amp = Expr::add(amps);
-        let mut name = if n == 1 { "f0".to_string() } else { format!("f_{}", j + 1) };
+        let mut name = if n == 1 {
+            "f0".to_string()
+        } else {
+            format!("f_{}", j + 1)
+        };
         while taken(&name) {
             name.push('_');
         }
@@ -592,7 +607,11 @@ fn check(p: &Problem, case: &Case, log: &mut StepLog, numeric: bool) -> Result<(
     let at0: BTreeMap<Symbol, Expr> = [(t, Expr::zero())].into_iter().collect();
     let r0 = Expr::sub(&x.subs(&at0), &p.x0);
     let r1 = Expr::sub(&v.subs(&at0), &p.v0);
-    for (what, r) in [("the equation of motion", &residual), ("q(0)", &r0), ("q'(0)", &r1)] {
+    for (what, r) in [
+        ("the equation of motion", &residual),
+        ("q(0)", &r0),
+        ("q'(0)", &r1),
+    ] {
         if !r.is_identically_zero() {
             return Err(DeriveError::CheckFailed(format!("{what} (residual {r})")));
         }

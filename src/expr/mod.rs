@@ -20,6 +20,7 @@
 
 mod calculus;
 mod eval;
+mod fraction;
 mod number;
 mod ops;
 

@@ -1,9 +1,7 @@
 //! Structural operations: substitution, expansion, collecting polynomials, common denominators.
 
-use super::{Expr, Node, Rational, Symbol};
-use num_bigint::BigInt;
-use num_integer::Integer;
-use num_traits::{One, Signed, ToPrimitive, Zero};
+use super::{Expr, Node, Symbol};
+use num_traits::{Signed, ToPrimitive};
 use std::collections::BTreeMap;
 
 /// Why an operation on an expression could not be carried out.
@@ -121,48 +119,11 @@ impl Expr {
     }
 
     /// Splits the value into numerator and denominator over a common denominator, with
-    /// common numeric, monomial and identical factors cancelled. The numerator is expanded.
+    /// common numeric, monomial and identical factors cancelled. The numerator is expanded;
+    /// sums in the denominator are kept as factors with coprime integer coefficients.
     pub fn as_numer_denom(&self) -> (Expr, Expr) {
-        if self.is_undefined() {
-            // A division by zero stays visible rather than being cancelled away.
-            return (self.clone(), Expr::one());
-        }
-        match self.node() {
-            Node::Num(q) => (
-                Expr::num(Rational::from_integer(q.numer().clone())),
-                Expr::num(Rational::from_integer(q.denom().clone())),
-            ),
-            Node::Pi | Node::Sym(_) => (self.clone(), Expr::one()),
-            Node::Func(f, u) => (Expr::func(*f, u.together()), Expr::one()),
-            Node::Pow(b, e) => match e.as_num() {
-                Some(q) if q.is_integer() => {
-                    let (n, d) = b.as_numer_denom();
-                    if q.is_negative() {
-                        (Expr::pow(d, -e), Expr::pow(n, -e))
-                    } else {
-                        (Expr::pow(n, e.clone()), Expr::pow(d, e.clone()))
-                    }
-                }
-                Some(q) if q.is_negative() => (Expr::one(), Expr::pow(b.clone(), -e)),
-                _ => (self.clone(), Expr::one()),
-            },
-            Node::Mul(fs) => {
-                let (ns, ds): (Vec<Expr>, Vec<Expr>) = fs.iter().map(Expr::as_numer_denom).unzip();
-                cancel(Expr::mul(ns).expand(), Expr::mul(ds))
-            }
-            Node::Add(ts) => {
-                let parts: Vec<(Expr, Expr)> = ts.iter().map(Expr::as_numer_denom).collect();
-                let common = lcm_all(parts.iter().map(|(_, d)| d));
-                let numer = Expr::add(
-                    parts
-                        .iter()
-                        .map(|(n, d)| Expr::mul([n.clone(), Expr::div(&common, d)]))
-                        .collect::<Vec<_>>(),
-                )
-                .expand();
-                cancel(numer, common)
-            }
-        }
+        let (n, d) = super::fraction::numer_denom(self);
+        (n, d.to_expr())
     }
 
     /// The value as one fraction over a common denominator, cancelled (see `as_numer_denom`).
@@ -171,9 +132,10 @@ impl Expr {
         Expr::div(&n, &d)
     }
 
-    /// True if the value is identically zero as a rational function of its atoms.
+    /// True if the value is identically zero as a rational function of its atoms (powers
+    /// with non-integer exponents and function applications count as atoms).
     pub fn is_identically_zero(&self) -> bool {
-        self.as_numer_denom().0.is_zero()
+        super::fraction::numer_denom(self).0.is_zero()
     }
 }
 
@@ -192,151 +154,3 @@ fn distribute(factors: Vec<Expr>) -> Expr {
     Expr::add(acc)
 }
 
-/// A denominator as positive integer coefficient times powers of bases.
-fn denom_parts(d: &Expr) -> (BigInt, BTreeMap<Expr, Expr>) {
-    let (c, rest) = d.split_coeff();
-    let mut map = BTreeMap::new();
-    if !rest.is_one() {
-        for f in rest.factors() {
-            let (b, e) = f.split_pow();
-            map.insert(b, e);
-        }
-    }
-    (c.numer().clone(), map)
-}
-
-fn lcm_all<'a>(ds: impl Iterator<Item = &'a Expr>) -> Expr {
-    let mut coeff = BigInt::one();
-    let mut bases: BTreeMap<Expr, Expr> = BTreeMap::new();
-    for d in ds {
-        let (c, map) = denom_parts(d);
-        coeff = coeff.lcm(&c);
-        for (b, e) in map {
-            match bases.get(&b) {
-                Some(old) if !exceeds(&e, old) => {}
-                _ => {
-                    bases.insert(b, e);
-                }
-            }
-        }
-    }
-    let mut factors = vec![Expr::num(Rational::from_integer(coeff))];
-    factors.extend(bases.into_iter().map(|(b, e)| Expr::pow(b, e)));
-    Expr::mul(factors)
-}
-
-fn exceeds(a: &Expr, b: &Expr) -> bool {
-    match (a.as_num(), b.as_num()) {
-        (Some(x), Some(y)) => x > y,
-        _ => a != b,
-    }
-}
-
-/// If `n == r * b` for a rational `r`, returns `r`.
-fn rational_multiple(n: &Expr, b: &Expr) -> Option<Rational> {
-    let (nt, bt) = (n.terms(), b.terms());
-    if nt.len() != bt.len() || n.is_zero() {
-        return None;
-    }
-    let (cn, mn) = nt[0].split_coeff();
-    let (cb, mb) = bt[0].split_coeff();
-    if mn != mb || cb.is_zero() {
-        return None;
-    }
-    let r = cn / cb;
-    let scaled = Expr::mul([Expr::num(r.clone()), b.clone()]);
-    (scaled == *n).then_some(r)
-}
-
-fn cancel(numer: Expr, denom: Expr) -> (Expr, Expr) {
-    if numer.is_zero() {
-        return (Expr::zero(), Expr::one());
-    }
-    let (mut dcoeff, _) = denom.split_coeff();
-    let (_, mut dmap) = denom_parts(&denom);
-    let mut numer = numer;
-    // Identical factors: the numerator is a rational multiple of a sum in the denominator.
-    let sums: Vec<Expr> = dmap
-        .keys()
-        .filter(|b| matches!(b.node(), Node::Add(_)))
-        .cloned()
-        .collect();
-    for b in sums {
-        let bx = b.expand();
-        while let Some(r) = rational_multiple(&numer, &bx) {
-            let e = dmap.get(&b).cloned().unwrap_or_else(Expr::zero);
-            if !e.as_num().is_some_and(|q| q >= &Rational::one()) {
-                break;
-            }
-            numer = Expr::num(r);
-            let left = Expr::sub(&e, &Expr::one());
-            if left.is_zero() {
-                dmap.remove(&b);
-            } else {
-                dmap.insert(b.clone(), left);
-            }
-        }
-    }
-    // Monomial factors: the smallest power of each denominator base across numerator terms.
-    let bases: Vec<Expr> = dmap
-        .keys()
-        .filter(|b| !matches!(b.node(), Node::Add(_)))
-        .cloned()
-        .collect();
-    for b in bases {
-        let de = match dmap.get(&b).and_then(|e| e.as_num().cloned()) {
-            Some(q) => q,
-            None => continue,
-        };
-        let mut least = de.clone();
-        for t in numer.terms() {
-            let found = t
-                .factors()
-                .iter()
-                .map(Expr::split_pow)
-                .find(|(fb, _)| *fb == b)
-                .and_then(|(_, e)| e.as_num().cloned());
-            match found {
-                Some(q) if q.is_positive() => least = least.min(q),
-                _ => least = Rational::zero(),
-            }
-        }
-        if least.is_positive() {
-            let k = Expr::num(least.clone());
-            numer = Expr::mul([numer, Expr::pow(b.clone(), -&k)]).expand();
-            let left = de - least;
-            if left.is_zero() {
-                dmap.remove(&b);
-            } else {
-                dmap.insert(b, Expr::num(left));
-            }
-        }
-    }
-    // Numeric content: make the numerator's coefficients coprime integers.
-    let mut g = BigInt::zero();
-    let mut l = BigInt::one();
-    for t in numer.terms() {
-        let c = t.split_coeff().0;
-        g = g.gcd(c.numer());
-        l = l.lcm(c.denom());
-    }
-    let content = Rational::new(g, l);
-    if !content.is_zero() && !content.is_one() {
-        numer = Expr::mul([numer, Expr::num(content.recip())]);
-        dcoeff /= content;
-    }
-    // Move the coefficient's denominator back into the numerator.
-    if dcoeff.is_negative() {
-        numer = Expr::neg(&numer);
-        dcoeff = -dcoeff;
-    }
-    let mut factors = vec![Expr::num(Rational::from_integer(dcoeff.numer().clone()))];
-    if !dcoeff.denom().is_one() {
-        numer = Expr::mul([
-            numer,
-            Expr::num(Rational::from_integer(dcoeff.denom().clone())),
-        ]);
-    }
-    factors.extend(dmap.into_iter().map(|(b, e)| Expr::pow(b, e)));
-    (numer, Expr::mul(factors))
-}

@@ -167,6 +167,14 @@ fn common_denominators_cancel() {
     let r = (&k - &m * Expr::powi(&v, 2)) / &m / inner - n(1);
     assert!(r.is_identically_zero());
     assert!(!(x() - y()).is_identically_zero());
+    // A sum that reappears times a number (40*(553 - 400 pi^2) is distributed when built)
+    // still shares its factor: ((7/40 - 500/s) c - 7/40 c + 500 c/s) = 0.
+    let s = n(553) - n(400) * Expr::powi(&Expr::pi(), 2);
+    let c = Expr::cos(x());
+    let r = (q(7, 40) - n(500) / &s) * &c - q(7, 40) * &c + n(500) * &c / &s;
+    assert!(r.is_identically_zero());
+    let (_, den) = ((n(1) / &s) + q(1, 40)).as_numer_denom();
+    same(den, n(40) * (n(400) * Expr::powi(&Expr::pi(), 2) - n(553)));
 }
 
 #[test]

@@ -1,0 +1,289 @@
+//! Rational functions: an expanded numerator over a factored denominator.
+//!
+//! A denominator is kept as a positive integer times powers of bases, never as a built `Expr`
+//! product: `Expr::mul` distributes a number over a sum, which would hide a common factor.
+//! Sums among the bases are primitive (coprime integer coefficients, first non-constant term
+//! positive), so `40*(553 - 400 pi^2)` and `553 - 400 pi^2` share one base.
+
+use super::{Expr, Node, Rational};
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::collections::BTreeMap;
+
+/// `coeff * prod(base ^ exponent)` with `coeff > 0` and positive integer exponents.
+#[derive(Clone, Debug)]
+pub(super) struct Denom {
+    coeff: BigInt,
+    bases: BTreeMap<Expr, BigInt>,
+}
+
+impl Denom {
+    fn one() -> Denom {
+        Denom {
+            coeff: BigInt::one(),
+            bases: BTreeMap::new(),
+        }
+    }
+
+    fn mul(mut self, other: &Denom) -> Denom {
+        self.coeff *= &other.coeff;
+        for (b, e) in &other.bases {
+            *self.bases.entry(b.clone()).or_insert_with(BigInt::zero) += e;
+        }
+        self
+    }
+
+    fn lcm(mut self, other: &Denom) -> Denom {
+        self.coeff = self.coeff.lcm(&other.coeff);
+        for (b, e) in &other.bases {
+            let slot = self.bases.entry(b.clone()).or_insert_with(BigInt::zero);
+            if e > slot {
+                *slot = e.clone();
+            }
+        }
+        self
+    }
+
+    /// `self / other`, where `other` divides `self` (it is a factor of an lcm).
+    fn quotient(&self, other: &Denom) -> Expr {
+        let mut factors = vec![Expr::num(Rational::new(self.coeff.clone(), other.coeff.clone()))];
+        for (b, e) in &self.bases {
+            let left = e - other.bases.get(b).cloned().unwrap_or_else(BigInt::zero);
+            if !left.is_zero() {
+                factors.push(Expr::pow(b.clone(), Expr::num(Rational::from_integer(left))));
+            }
+        }
+        Expr::mul(factors)
+    }
+
+    fn pow(&self, k: &BigInt) -> Denom {
+        let Some(k32) = k.to_u32() else {
+            return self.clone();
+        };
+        Denom {
+            coeff: num_traits::Pow::pow(&self.coeff, k32),
+            bases: self.bases.iter().map(|(b, e)| (b.clone(), e * k)).collect(),
+        }
+    }
+
+    /// The denominator as an expression (for output only: a number times a single sum is
+    /// distributed by `Expr::mul`).
+    pub(super) fn to_expr(&self) -> Expr {
+        let mut factors = vec![Expr::num(Rational::from_integer(self.coeff.clone()))];
+        factors.extend(
+            self.bases
+                .iter()
+                .map(|(b, e)| Expr::pow(b.clone(), Expr::num(Rational::from_integer(e.clone())))),
+        );
+        Expr::mul(factors)
+    }
+}
+
+/// The content of a sum (the rational `c` with `e = c * p`, `p` having coprime integer
+/// coefficients and its first non-constant term positive) and `p`.
+fn primitive(e: &Expr) -> (Rational, Expr) {
+    let mut g = BigInt::zero();
+    let mut l = BigInt::one();
+    for t in e.terms() {
+        let c = t.split_coeff().0;
+        g = g.gcd(c.numer());
+        l = l.lcm(c.denom());
+    }
+    if g.is_zero() {
+        return (Rational::one(), e.clone());
+    }
+    let mut content = Rational::new(g, l);
+    if e.is_negative_form() {
+        content = -content;
+    }
+    let inv = Expr::num(content.recip());
+    (content, Expr::mul([inv, e.clone()]))
+}
+
+/// Writes `e` (a numerator about to become a denominator) as `r * D`.
+fn as_denom(e: &Expr) -> (Rational, Denom) {
+    let (mut c, rest) = e.split_coeff();
+    let mut d = Denom::one();
+    if rest.is_one() {
+        return (c, d);
+    }
+    for f in rest.factors() {
+        let (b, x) = f.split_pow();
+        let k = x.as_num().filter(|q| q.is_integer() && q.is_positive()).map(|q| q.to_integer());
+        match (b.node(), k) {
+            (Node::Add(_), Some(k)) => {
+                let (pc, p) = primitive(&b);
+                if let Some(k32) = k.to_u32() {
+                    c *= num_traits::Pow::pow(&pc, k32);
+                    *d.bases.entry(p).or_insert_with(BigInt::zero) += k;
+                } else {
+                    *d.bases.entry(f.clone()).or_insert_with(BigInt::zero) += BigInt::one();
+                }
+            }
+            (_, Some(k)) => *d.bases.entry(b).or_insert_with(BigInt::zero) += k,
+            _ => *d.bases.entry(f.clone()).or_insert_with(BigInt::zero) += BigInt::one(),
+        }
+    }
+    (c, d)
+}
+
+/// The numerator (expanded) and the factored denominator of `e`, cancelled.
+pub(super) fn numer_denom(e: &Expr) -> (Expr, Denom) {
+    if e.is_undefined() {
+        // A division by zero stays visible rather than being cancelled away.
+        return (e.clone(), Denom::one());
+    }
+    match e.node() {
+        Node::Num(q) => (
+            Expr::num(Rational::from_integer(q.numer().clone())),
+            Denom {
+                coeff: q.denom().clone(),
+                bases: BTreeMap::new(),
+            },
+        ),
+        Node::Pi | Node::Sym(_) => (e.clone(), Denom::one()),
+        Node::Func(f, u) => (Expr::func(*f, u.together()), Denom::one()),
+        Node::Pow(b, x) => match x.as_num() {
+            Some(q) if q.is_integer() && q.is_positive() => {
+                let (n, d) = numer_denom(b);
+                (Expr::pow(n, x.clone()).expand(), d.pow(q.numer()))
+            }
+            Some(q) if q.is_integer() => {
+                let k = -q.to_integer();
+                let (n, d) = numer_denom(b);
+                if n.is_zero() {
+                    return (e.clone(), Denom::one());
+                }
+                let (r, nd) = as_denom(&n);
+                let kq = Expr::num(Rational::from_integer(k.clone()));
+                let numer = Expr::mul([
+                    Expr::pow(d.to_expr(), kq.clone()),
+                    Expr::pow(Expr::num(r), -kq),
+                ]);
+                cancel(numer.expand(), nd.pow(&k))
+            }
+            Some(q) if q.is_negative() => {
+                let (r, d) = as_denom(&Expr::pow(b.clone(), -x));
+                (Expr::num(r.recip()), d)
+            }
+            _ => (e.clone(), Denom::one()),
+        },
+        Node::Mul(fs) => {
+            let mut numer = Vec::with_capacity(fs.len());
+            let mut denom = Denom::one();
+            for f in fs {
+                let (n, d) = numer_denom(f);
+                numer.push(n);
+                denom = denom.mul(&d);
+            }
+            cancel(Expr::mul(numer).expand(), denom)
+        }
+        Node::Add(ts) => {
+            let parts: Vec<(Expr, Denom)> = ts.iter().map(numer_denom).collect();
+            let common = parts.iter().fold(Denom::one(), |acc, (_, d)| acc.lcm(d));
+            let numer = Expr::add(
+                parts
+                    .iter()
+                    .map(|(n, d)| Expr::mul([n.clone(), common.quotient(d)]))
+                    .collect::<Vec<_>>(),
+            )
+            .expand();
+            cancel(numer, common)
+        }
+    }
+}
+
+/// If `n == r * b` for a rational `r`, returns `r`.
+fn rational_multiple(n: &Expr, b: &Expr) -> Option<Rational> {
+    let (nt, bt) = (n.terms(), b.terms());
+    if nt.len() != bt.len() || n.is_zero() {
+        return None;
+    }
+    let (cn, mn) = nt[0].split_coeff();
+    let (cb, mb) = bt[0].split_coeff();
+    if mn != mb || cb.is_zero() {
+        return None;
+    }
+    let r = cn / cb;
+    let scaled = Expr::mul([Expr::num(r.clone()), b.clone()]);
+    (scaled == *n).then_some(r)
+}
+
+/// Cancels common identical, monomial and numeric factors of `numer / denom`.
+fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
+    if numer.is_zero() {
+        return (Expr::zero(), Denom::one());
+    }
+    // Identical factors: the numerator is a rational multiple of a sum in the denominator.
+    let sums: Vec<Expr> = denom
+        .bases
+        .keys()
+        .filter(|b| matches!(b.node(), Node::Add(_)))
+        .cloned()
+        .collect();
+    for b in sums {
+        let bx = b.expand();
+        while let Some(r) = rational_multiple(&numer, &bx) {
+            let Some(k) = denom.bases.get_mut(&b) else {
+                break;
+            };
+            numer = Expr::num(r);
+            *k -= 1;
+            if k.is_zero() {
+                denom.bases.remove(&b);
+                break;
+            }
+        }
+    }
+    // Monomial factors: the smallest power of each denominator base across numerator terms.
+    let atoms: Vec<Expr> = denom
+        .bases
+        .keys()
+        .filter(|b| !matches!(b.node(), Node::Add(_)))
+        .cloned()
+        .collect();
+    for b in atoms {
+        let Some(k) = denom.bases.get(&b).cloned() else {
+            continue;
+        };
+        let mut least = k.clone();
+        for t in numer.terms() {
+            let found = t
+                .factors()
+                .iter()
+                .map(Expr::split_pow)
+                .find(|(fb, _)| *fb == b)
+                .and_then(|(_, x)| x.as_num().filter(|q| q.is_integer()).map(|q| q.to_integer()));
+            match found {
+                Some(j) if j.is_positive() => least = least.min(j),
+                _ => least = BigInt::zero(),
+            }
+        }
+        if least.is_positive() {
+            let shift = Expr::num(Rational::from_integer(-least.clone()));
+            numer = Expr::mul([numer, Expr::pow(b.clone(), shift)]).expand();
+            let left = k - least;
+            if left.is_zero() {
+                denom.bases.remove(&b);
+            } else {
+                denom.bases.insert(b, left);
+            }
+        }
+    }
+    // Numeric content: the numerator gets coprime integer coefficients.
+    let mut g = BigInt::zero();
+    let mut l = BigInt::one();
+    for t in numer.terms() {
+        let c = t.split_coeff().0;
+        g = g.gcd(c.numer());
+        l = l.lcm(c.denom());
+    }
+    if !g.is_zero() {
+        let content = Rational::new(g, l);
+        let r = &content / Rational::from_integer(denom.coeff.clone());
+        numer = Expr::mul([numer, Expr::num(content.recip()), Expr::num(Rational::from_integer(r.numer().clone()))]);
+        denom.coeff = r.denom().clone();
+    }
+    (numer, denom)
+}
