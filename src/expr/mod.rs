@@ -575,10 +575,8 @@ impl Expr {
                             (c, rest)
                         };
                         if !mag.is_one() {
-                            return Expr::mul([
-                                number::numeric_pow(&mag, q),
-                                Expr::from_node(Node::Pow(inner, exp)),
-                            ]);
+                            // `inner` has coefficient ±1, so this recursion takes another path.
+                            return Expr::mul([number::numeric_pow(&mag, q), Expr::pow(inner, exp)]);
                         }
                     }
                 }

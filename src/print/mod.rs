@@ -1,6 +1,49 @@
-//! Printers for `Expr`: plain text, LaTeX and Rust (stub, being written).
+//! Printers for [`Expr`]: plain text, LaTeX and Rust.
+//!
+//! Storage order is not display order. Each printer is a struct with a small settings table
+//! and one method per [`Node`](crate::expr::Node) kind, dispatched by an exhaustive `match`,
+//! and each decides how terms and factors appear. They share one precedence table
+//! (`Prec`) and one `parenthesize` helper, and read quotients (`a * b^-1`), negative terms
+//! (`-1 * b`) and roots (`u^(1/2)`) back into `a/b`, `a - b` and `sqrt(u)` through one shared
+//! layout of a product.
+//!
+//! **Invariants:** [`text`] re-parses to the same canonical expression; [`rust`] is an `f64`
+//! expression whose brackets come from the tree. Printing does no algebra and never panics.
+
+mod latex;
+mod names;
+mod prec;
+mod rust;
+mod shape;
+mod text;
+
 use crate::expr::Expr;
-/// Plain text that re-parses to the same expression.
+
+pub use rust::rust_ident;
+
+/// Plain text in the input language that re-parses to the same expression:
+/// `x'' + x*omega_n^2`, `204*t/25`, `sqrt(553)/5`, `-x*(r - 1)`.
+///
+/// A sum keeps its canonical order with the constant moved to the end.
 pub fn text(e: &Expr) -> String {
-    format!("{:?}", e.node())
+    text::TextPrinter::new().print(e).text
+}
+
+/// LaTeX math (without `$` delimiters), ordered for reading: `m \ddot{x} + k x`,
+/// `\frac{F_{0}}{k} \cos\left(\omega t\right)`, `\omega_{n}^{2} x`.
+pub fn latex(e: &Expr) -> String {
+    latex::LatexPrinter::for_exprs(&[e]).print(e).text
+}
+
+/// The LaTeX equation `lhs = rhs`. Both sides are ordered with the same coordinates (the
+/// names that appear with primes on either side).
+pub fn latex_equation(lhs: &Expr, rhs: &Expr) -> String {
+    let printer = latex::LatexPrinter::for_exprs(&[lhs, rhs]);
+    format!("{} = {}", printer.print(lhs).text, printer.print(rhs).text)
+}
+
+/// A Rust `f64` expression, with symbols named by [`rust_ident`]:
+/// `(204.0 / 25.0) * t`, `x.powi(2)`, `(omega * t).cos()`, `std::f64::consts::PI`.
+pub fn rust(e: &Expr) -> String {
+    rust::RustPrinter::new().print(e).text
 }

@@ -122,8 +122,11 @@ pub fn time() -> Symbol {
 pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     if !p.damping.is_zero() {
         return Err(SolveError::Damped(
-            Expr::mul([p.damping.clone(), Expr::sym(Symbol::with_primes(&p.coordinate, 1))])
-                .to_string(),
+            Expr::mul([
+                p.damping.clone(),
+                Expr::sym(Symbol::with_primes(&p.coordinate, 1)),
+            ])
+            .to_string(),
         ));
     }
     let groups = classify(&p.forcing)?;
@@ -157,7 +160,9 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             Decision::Unknown => decided.push((None, String::new())),
         }
     }
-    let undecided: Vec<usize> = (0..groups.len()).filter(|&i| decided[i].0.is_none()).collect();
+    let undecided: Vec<usize> = (0..groups.len())
+        .filter(|&i| decided[i].0.is_none())
+        .collect();
     let mut scenarios: Vec<(Option<String>, Vec<bool>)> = Vec::new();
     let base: Vec<bool> = decided.iter().map(|(d, _)| d.unwrap_or(false)).collect();
     if undecided.is_empty() {
@@ -265,7 +270,11 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             Rule::Response,
             "Substituting the constants gives the total response.",
             vec![Equation::new(Expr::var(&p.coordinate), response.clone())],
-            Some(if resonant.iter().any(|&r| r) { "(21)" } else { "(12)" }),
+            Some(if resonant.iter().any(|&r| r) {
+                "(21)"
+            } else {
+                "(12)"
+            }),
         );
         cases.push(Case {
             condition,
@@ -351,14 +360,18 @@ fn particular_for_group(
         basis
             .iter()
             .zip(&unknowns)
-            .map(|(&(k, kind), u)| Expr::mul([Expr::sym(u.clone()), basis_function(k, kind, &g.freq)]))
+            .map(|(&(k, kind), u)| {
+                Expr::mul([Expr::sym(u.clone()), basis_function(k, kind, &g.freq)])
+            })
             .collect::<Vec<_>>(),
     );
     let xp_name = format!("{}_p", p.coordinate);
     let plain = basis
         .iter()
         .zip(&unknowns)
-        .map(|(&(k, kind), u)| Expr::mul([Expr::sym(u.clone()), basis_function(k - s, kind, &g.freq)]))
+        .map(|(&(k, kind), u)| {
+            Expr::mul([Expr::sym(u.clone()), basis_function(k - s, kind, &g.freq)])
+        })
         .collect::<Vec<_>>();
     if s > 0 {
         log.push_cited(
@@ -383,7 +396,12 @@ fn particular_for_group(
     let d1 = guess.diff(&tsym)?;
     let d2 = d1.diff(&tsym)?;
     let omega2 = Expr::powi(&p.omega_n, 2);
-    let lhs = Expr::add([d2, Expr::mul([p.damping.clone(), d1]), Expr::mul([omega2, guess.clone()])]).expand();
+    let lhs = Expr::add([
+        d2,
+        Expr::mul([p.damping.clone(), d1]),
+        Expr::mul([omega2, guess.clone()]),
+    ])
+    .expand();
     let rhs = group_expr(g);
     log.push_cited(
         Rule::Substitute,
@@ -479,7 +497,11 @@ fn split_term(term: &Expr) -> Result<(u32, Trig, Expr, Expr), SolveError> {
                 if poly.degree() != 1 || !poly.coeff(0).is_zero() {
                     return Err(unsupported());
                 }
-                let kind = if *func == Func::Cos { Trig::Cos } else { Trig::Sin };
+                let kind = if *func == Func::Cos {
+                    Trig::Cos
+                } else {
+                    Trig::Sin
+                };
                 trig = Some((kind, poly.coeff(1)));
             }
             _ => return Err(unsupported()),
@@ -498,7 +520,12 @@ fn classify(forcing: &Expr) -> Result<Vec<Group>, SolveError> {
     }
     for term in expanded.terms() {
         let (k, kind, freq, rest) = split_term(term)?;
-        groups.entry(freq).or_default().entry((k, kind)).or_default().push(rest);
+        groups
+            .entry(freq)
+            .or_default()
+            .entry((k, kind))
+            .or_default()
+            .push(rest);
     }
     Ok(groups
         .into_iter()

@@ -1,0 +1,148 @@
+//! Symbol names: the Greek-letter table and the split of a name into base and subscripts.
+//!
+//! One table serves two printers: LaTeX turns `omega` (or `ω`) into `\omega`, and the Rust
+//! printer turns `ω` into the identifier `omega`.
+
+/// Greek letters: the spelled-out name, the Unicode letter and the LaTeX command.
+/// `omicron` has no command of its own in LaTeX and prints as a Latin `o`.
+const GREEK: &[(&str, char, &str)] = &[
+    ("alpha", 'α', "\\alpha"),
+    ("beta", 'β', "\\beta"),
+    ("gamma", 'γ', "\\gamma"),
+    ("delta", 'δ', "\\delta"),
+    ("epsilon", 'ε', "\\epsilon"),
+    ("varepsilon", 'ϵ', "\\varepsilon"),
+    ("zeta", 'ζ', "\\zeta"),
+    ("eta", 'η', "\\eta"),
+    ("theta", 'θ', "\\theta"),
+    ("vartheta", 'ϑ', "\\vartheta"),
+    ("iota", 'ι', "\\iota"),
+    ("kappa", 'κ', "\\kappa"),
+    ("lambda", 'λ', "\\lambda"),
+    ("mu", 'μ', "\\mu"),
+    ("nu", 'ν', "\\nu"),
+    ("xi", 'ξ', "\\xi"),
+    ("omicron", 'ο', "o"),
+    ("pi", 'π', "\\pi"),
+    ("rho", 'ρ', "\\rho"),
+    ("sigma", 'σ', "\\sigma"),
+    ("varsigma", 'ς', "\\varsigma"),
+    ("tau", 'τ', "\\tau"),
+    ("upsilon", 'υ', "\\upsilon"),
+    ("phi", 'φ', "\\phi"),
+    ("varphi", 'ϕ', "\\varphi"),
+    ("chi", 'χ', "\\chi"),
+    ("psi", 'ψ', "\\psi"),
+    ("omega", 'ω', "\\omega"),
+    ("Gamma", 'Γ', "\\Gamma"),
+    ("Delta", 'Δ', "\\Delta"),
+    ("Theta", 'Θ', "\\Theta"),
+    ("Lambda", 'Λ', "\\Lambda"),
+    ("Xi", 'Ξ', "\\Xi"),
+    ("Pi", 'Π', "\\Pi"),
+    ("Sigma", 'Σ', "\\Sigma"),
+    ("Upsilon", 'Υ', "\\Upsilon"),
+    ("Phi", 'Φ', "\\Phi"),
+    ("Psi", 'Ψ', "\\Psi"),
+    ("Omega", 'Ω', "\\Omega"),
+];
+
+/// The LaTeX command for a Greek letter spelled out (`omega`) or written as one Unicode
+/// letter (`ω`).
+pub(crate) fn greek_latex(piece: &str) -> Option<&'static str> {
+    let mut chars = piece.chars();
+    let single = match (chars.next(), chars.next()) {
+        (Some(c), None) => Some(c),
+        _ => None,
+    };
+    GREEK
+        .iter()
+        .find(|(name, letter, _)| *name == piece || Some(*letter) == single)
+        .map(|(_, _, tex)| *tex)
+}
+
+/// The spelled-out name of a Unicode Greek letter: `ω` gives `omega`.
+pub(crate) fn greek_ascii(c: char) -> Option<&'static str> {
+    GREEK
+        .iter()
+        .find(|(_, letter, _)| *letter == c)
+        .map(|(name, _, _)| *name)
+}
+
+/// A name split for display: `omega_n` is `omega` with subscript `n`, `F0` is `F` with
+/// subscript `0`, `x_a_b` is `x` with subscripts `a` and `b`.
+#[derive(Debug, PartialEq, Eq)]
+pub(crate) struct NameParts<'a> {
+    /// The part before the first underscore (or before the trailing digits).
+    pub(crate) base: &'a str,
+    /// The subscripts, in order; empty for a plain name.
+    pub(crate) subs: Vec<&'a str>,
+}
+
+/// Splits a name at its first underscore, or else before its trailing digits.
+///
+/// A name that starts with an underscore or a digit, or that is all digits, is not split.
+pub(crate) fn split_name(name: &str) -> NameParts<'_> {
+    let starts_plain = name
+        .chars()
+        .next()
+        .is_some_and(|c| c != '_' && !c.is_ascii_digit());
+    if !starts_plain {
+        return NameParts {
+            base: name,
+            subs: Vec::new(),
+        };
+    }
+    if let Some(i) = name.find('_') {
+        let subs: Vec<&str> = name[i + 1..].split('_').filter(|s| !s.is_empty()).collect();
+        return NameParts {
+            base: &name[..i],
+            subs,
+        };
+    }
+    let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    if digits > 0 {
+        let cut = name.len() - digits;
+        return NameParts {
+            base: &name[..cut],
+            subs: vec![&name[cut..]],
+        };
+    }
+    NameParts {
+        base: name,
+        subs: Vec::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splits_names() {
+        let cases: &[(&str, &str, &[&str])] = &[
+            ("x", "x", &[]),
+            ("omega_n", "omega", &["n"]),
+            ("F0", "F", &["0"]),
+            ("x12", "x", &["12"]),
+            ("T_envelope", "T", &["envelope"]),
+            ("x_a_b", "x", &["a", "b"]),
+            ("_x", "_x", &[]),
+            ("12", "12", &[]),
+            ("x_", "x", &[]),
+        ];
+        for (name, base, subs) in cases {
+            let p = split_name(name);
+            assert_eq!((p.base, p.subs.as_slice()), (*base, *subs), "{name}");
+        }
+    }
+
+    #[test]
+    fn greek() {
+        assert_eq!(greek_latex("omega"), Some("\\omega"));
+        assert_eq!(greek_latex("ω"), Some("\\omega"));
+        assert_eq!(greek_latex("Omega"), Some("\\Omega"));
+        assert_eq!(greek_latex("omegas"), None);
+        assert_eq!(greek_ascii('θ'), Some("theta"));
+    }
+}
