@@ -69,6 +69,7 @@ enum Command {
     /// Simplify an expression, and optionally differentiate, expand in series, or substitute.
     Expr {
         /// The expression, e.g. "sqrt(553/25)".
+        #[arg(allow_hyphen_values = true)]
         expression: String,
         /// Print LaTeX.
         #[arg(long, conflicts_with = "rust")]
