@@ -24,7 +24,8 @@ pub fn run(
     series: Option<&str>,
     subs: &[String],
 ) -> Result<String, String> {
-    let mut e: Expr = parse_expr(expression).map_err(|err| render("<expression>", expression, &err))?;
+    let mut e: Expr =
+        parse_expr(expression).map_err(|err| render("<expression>", expression, &err))?;
     if !subs.is_empty() {
         let mut map = BTreeMap::new();
         for s in subs {
@@ -47,13 +48,19 @@ pub fn run(
         };
         let order: u32 = match order.trim().parse() {
             Ok(n) if n <= 12 => n,
-            _ => return Err(format!("error: the series order `{order}` must be an integer from 0 to 12\n")),
+            _ => {
+                return Err(format!(
+                    "error: the series order `{order}` must be an integer from 0 to 12\n"
+                ))
+            }
         };
         let vars = vars
             .split(',')
             .map(|v| parse_symbol(v.trim()))
             .collect::<Result<Vec<_>, _>>()?;
-        e = e.series(&vars, order).map_err(|err| format!("error: {err}\n"))?;
+        e = e
+            .series(&vars, order)
+            .map_err(|err| format!("error: {err}\n"))?;
     }
     if e.is_undefined() {
         return Err("error: the expression divides by zero\n".to_string());

@@ -7,7 +7,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "harmonic", version, about = "A derivation engine for forced mechanical vibration")]
+#[command(
+    name = "harmonic",
+    version,
+    about = "A derivation engine for forced mechanical vibration"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -50,7 +54,12 @@ enum Command {
         /// The derivation file.
         file: PathBuf,
         /// Comma-separated times in seconds.
-        #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
+        #[arg(
+            long,
+            value_delimiter = ',',
+            required = true,
+            allow_hyphen_values = true
+        )]
         at: Vec<String>,
     },
     /// Check the closed form against numerical integration.
@@ -127,7 +136,10 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Check { file } => {
             let (name, src) = read(&file)?;
             let model = harmonic::report::check_source(&name, &src)?;
-            println!("{name}: ok ({}, coordinate {})", model.title, model.coordinate.symbol);
+            println!(
+                "{name}: ok ({}, coordinate {})",
+                model.title, model.coordinate.symbol
+            );
             Ok(())
         }
         Command::Steps { file, format } => {
@@ -148,7 +160,12 @@ fn run(command: Command) -> Result<(), Failure> {
             for s in &at {
                 match s.trim().parse::<f64>() {
                     Ok(t) if t.is_finite() => times.push(t),
-                    _ => return Err(Failure::plain(&name, format!("`{s}` is not a time in seconds"))),
+                    _ => {
+                        return Err(Failure::plain(
+                            &name,
+                            format!("`{s}` is not a time in seconds"),
+                        ))
+                    }
                 }
             }
             let rows = harmonic::evaluate(&d, &times).map_err(|e| Failure::plain(&name, e))?;
@@ -185,7 +202,8 @@ fn run(command: Command) -> Result<(), Failure> {
             json,
             quiet,
         } => {
-            let files = harmonic::emit::collect_inputs(&inputs).map_err(|e| Failure::plain("derive", e))?;
+            let files =
+                harmonic::emit::collect_inputs(&inputs).map_err(|e| Failure::plain("derive", e))?;
             if json {
                 let [file] = files.as_slice() else {
                     return Err(Failure::plain("derive", "--json takes exactly one file"));
@@ -207,7 +225,13 @@ fn run(command: Command) -> Result<(), Failure> {
                 match result {
                     Ok(dir) => {
                         if !quiet {
-                            eprintln!("[{}/{}] {} -> {}", i + 1, total, file.display(), dir.display());
+                            eprintln!(
+                                "[{}/{}] {} -> {}",
+                                i + 1,
+                                total,
+                                file.display(),
+                                dir.display()
+                            );
                         }
                     }
                     Err(f) => {
@@ -236,8 +260,15 @@ fn run(command: Command) -> Result<(), Failure> {
             diff,
             series,
             subs,
-        } => harmonic::cli_expr::run(&expression, latex, rust, diff.as_deref(), series.as_deref(), &subs)
-            .map(|s| println!("{s}"))
-            .map_err(|e| Failure { messages: vec![e] }),
+        } => harmonic::cli_expr::run(
+            &expression,
+            latex,
+            rust,
+            diff.as_deref(),
+            series.as_deref(),
+            &subs,
+        )
+        .map(|s| println!("{s}"))
+        .map_err(|e| Failure { messages: vec![e] }),
     }
 }

@@ -59,11 +59,18 @@ pub fn beats(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Beats> {
     }
     let t = Expr::time();
     let wn = &p.omega_n;
-    let x = Expr::div(&Expr::num(f0), &Expr::sub(&Expr::powi(wn, 2), &Expr::powi(&w, 2)));
+    let x = Expr::div(
+        &Expr::num(f0),
+        &Expr::sub(&Expr::powi(wn, 2), &Expr::powi(&w, 2)),
+    );
     let amplitude = Expr::mul([Expr::int(2), x.clone()]);
     let half = |e: Expr| Expr::mul([e, Expr::ratio(1, 2), t.clone()]);
     let detuning = Expr::sub(wn, &w);
-    let abs_detuning = if wnv >= wv { detuning.clone() } else { Expr::neg(&detuning) };
+    let abs_detuning = if wnv >= wv {
+        detuning.clone()
+    } else {
+        Expr::neg(&detuning)
+    };
     let envelope = Expr::mul([amplitude.clone(), Expr::sin(half(detuning))]);
     let carrier = Expr::sin(half(Expr::add([wn.clone(), w.clone()])));
     let four_pi = Expr::mul([Expr::int(4), Expr::pi()]);

@@ -47,11 +47,17 @@ impl Denom {
 
     /// `self / other`, where `other` divides `self` (it is a factor of an lcm).
     fn quotient(&self, other: &Denom) -> Expr {
-        let mut factors = vec![Expr::num(Rational::new(self.coeff.clone(), other.coeff.clone()))];
+        let mut factors = vec![Expr::num(Rational::new(
+            self.coeff.clone(),
+            other.coeff.clone(),
+        ))];
         for (b, e) in &self.bases {
             let left = e - other.bases.get(b).cloned().unwrap_or_else(BigInt::zero);
             if !left.is_zero() {
-                factors.push(Expr::pow(b.clone(), Expr::num(Rational::from_integer(left))));
+                factors.push(Expr::pow(
+                    b.clone(),
+                    Expr::num(Rational::from_integer(left)),
+                ));
             }
         }
         Expr::mul(factors)
@@ -110,7 +116,10 @@ fn as_denom(e: &Expr) -> (Rational, Denom) {
     }
     for f in rest.factors() {
         let (b, x) = f.split_pow();
-        let k = x.as_num().filter(|q| q.is_integer() && q.is_positive()).map(|q| q.to_integer());
+        let k = x
+            .as_num()
+            .filter(|q| q.is_integer() && q.is_positive())
+            .map(|q| q.to_integer());
         match (b.node(), k) {
             (Node::Add(_), Some(k)) => {
                 let (pc, p) = primitive(&b);
@@ -254,7 +263,11 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
                 .iter()
                 .map(Expr::split_pow)
                 .find(|(fb, _)| *fb == b)
-                .and_then(|(_, x)| x.as_num().filter(|q| q.is_integer()).map(|q| q.to_integer()));
+                .and_then(|(_, x)| {
+                    x.as_num()
+                        .filter(|q| q.is_integer())
+                        .map(|q| q.to_integer())
+                });
             match found {
                 Some(j) if j.is_positive() => least = least.min(j),
                 _ => least = BigInt::zero(),
@@ -282,7 +295,11 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
     if !g.is_zero() {
         let content = Rational::new(g, l);
         let r = &content / Rational::from_integer(denom.coeff.clone());
-        numer = Expr::mul([numer, Expr::num(content.recip()), Expr::num(Rational::from_integer(r.numer().clone()))]);
+        numer = Expr::mul([
+            numer,
+            Expr::num(content.recip()),
+            Expr::num(Rational::from_integer(r.numer().clone())),
+        ]);
         denom.coeff = r.denom().clone();
     }
     (numer, denom)

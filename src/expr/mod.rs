@@ -576,7 +576,10 @@ impl Expr {
                         };
                         if !mag.is_one() {
                             // `inner` has coefficient ±1, so this recursion takes another path.
-                            return Expr::mul([number::numeric_pow(&mag, q), Expr::pow(inner, exp)]);
+                            return Expr::mul([
+                                number::numeric_pow(&mag, q),
+                                Expr::pow(inner, exp),
+                            ]);
                         }
                     }
                 }

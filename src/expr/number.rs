@@ -200,33 +200,16 @@ pub(super) fn numeric_pow(base: &Rational, exp: &Rational) -> Expr {
         radical(denom, q - r, &mut coeff);
         coeff /= Rational::from_integer(denom.clone());
     }
-    factors.insert(0, Expr::num(coeff));
     // Build directly: the pieces are canonical powers of distinct positive integers.
-    let mut fs: Vec<Expr> = factors.into_iter().filter(|f| !f.is_one()).collect();
-    if fs.len() >= 2 {
-        let radicals: Vec<Expr> = fs.drain(1..).collect();
-        let merged = merge_same_exponent(radicals);
-        fs.extend(merged);
-    }
-    match fs.len() {
+    let mut all: Vec<Expr> = vec![Expr::num(coeff)];
+    all.retain(|f| !f.is_one());
+    let mut radicals = merge_same_exponent(factors);
+    radicals.sort();
+    all.extend(radicals);
+    match all.len() {
         0 => Expr::one(),
-        1 => fs.pop().expect("one"),
-        _ => {
-            let coeff_is_num = fs[0].as_num().is_some();
-            let mut rest: Vec<Expr> = if coeff_is_num {
-                fs.drain(1..).collect()
-            } else {
-                fs.drain(..).collect()
-            };
-            rest.sort();
-            let mut all = fs;
-            all.extend(rest);
-            if all.len() == 1 {
-                all.pop().expect("one")
-            } else {
-                Expr(Arc::new(Node::Mul(all)))
-            }
-        }
+        1 => all.pop().expect("one"),
+        _ => Expr(Arc::new(Node::Mul(all))),
     }
 }
 
@@ -235,7 +218,7 @@ fn reduced_root(inside: BigInt, q: u32) -> Expr {
     let mut base = inside;
     let mut index = q;
     for d in (2..=q).rev() {
-        if index % d != 0 {
+        if !index.is_multiple_of(d) {
             continue;
         }
         let r = base.nth_root(d);

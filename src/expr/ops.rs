@@ -153,4 +153,3 @@ fn distribute(factors: Vec<Expr>) -> Expr {
     }
     Expr::add(acc)
 }
-

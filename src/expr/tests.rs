@@ -210,25 +210,25 @@ fn series_linearises() {
     let t = Expr::sym(th.clone());
     same(
         Expr::sin(t.clone())
-            .series(&[th.clone()], 1)
+            .series(std::slice::from_ref(&th), 1)
             .expect("series"),
         t.clone(),
     );
     same(
         Expr::cos(t.clone())
-            .series(&[th.clone()], 1)
+            .series(std::slice::from_ref(&th), 1)
             .expect("series"),
         n(1),
     );
     same(
         (Expr::sin(t.clone()) * Expr::cos(t.clone()))
-            .series(&[th.clone()], 1)
+            .series(std::slice::from_ref(&th), 1)
             .expect("series"),
         t.clone(),
     );
     same(
         Expr::cos(t.clone())
-            .series(&[th.clone()], 2)
+            .series(std::slice::from_ref(&th), 2)
             .expect("series"),
         n(1) - Expr::powi(&t, 2) / n(2),
     );

@@ -27,24 +27,27 @@ pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>
         };
         rows.swap(pivot_row, r);
         let p = rows[pivot_row][col].clone();
-        for c in col..=n {
-            rows[pivot_row][c] = Expr::div(&rows[pivot_row][c], &p);
+        for entry in &mut rows[pivot_row][col..] {
+            *entry = Expr::div(entry, &p);
         }
-        for r in 0..rows.len() {
-            if r == pivot_row || rows[r][col].is_identically_zero() {
+        let pivot = rows[pivot_row].clone();
+        for (r, row) in rows.iter_mut().enumerate() {
+            if r == pivot_row || row[col].is_identically_zero() {
                 continue;
             }
-            let f = rows[r][col].clone();
-            for c in col..=n {
-                let v = Expr::sub(&rows[r][c], &Expr::mul([f.clone(), rows[pivot_row][c].clone()]));
-                rows[r][c] = v;
+            let f = row[col].clone();
+            for (entry, pv) in row[col..].iter_mut().zip(&pivot[col..]) {
+                *entry = Expr::sub(entry, &Expr::mul([f.clone(), pv.clone()]));
             }
         }
         pivots.push(pivot_row);
         pivot_row += 1;
     }
     // Any remaining row must read 0 = 0.
-    if rows[pivot_row..].iter().any(|r| !r[n].is_identically_zero()) {
+    if rows[pivot_row..]
+        .iter()
+        .any(|r| !r[n].is_identically_zero())
+    {
         return Err(SolveError::Singular);
     }
     Ok(pivots.into_iter().map(|r| simplest(&rows[r][n])).collect())

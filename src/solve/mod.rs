@@ -140,9 +140,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     let q = Symbol::new(&p.coordinate);
     log.push_cited(
         Rule::Homogeneous,
-        format!(
-            "The characteristic equation r^2 + omega_n^2 = 0 has the roots r = ±i omega_n, so the homogeneous solution is a sine and a cosine of the natural frequency (A sin(omega_n t + phi) written as A_1 sin + A_2 cos)."
-        ),
+        "The characteristic equation r^2 + omega_n^2 = 0 has the roots r = ±i omega_n, so the homogeneous solution is a sine and a cosine of the natural frequency (A sin(omega_n t + phi) written as A_1 sin + A_2 cos).",
         vec![Equation::new(Expr::sym(q.derivative(0)), homogeneous.clone())],
         Some("(9)"),
     );

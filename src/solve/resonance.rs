@@ -19,7 +19,9 @@ fn is_pi_polynomial(e: &Expr) -> bool {
     e.terms().iter().all(|t| {
         t.factors().iter().all(|f| match f.node() {
             Node::Num(_) | Node::Pi => true,
-            Node::Pow(b, x) => matches!(b.node(), Node::Pi) && x.as_num().is_some_and(|q| q.is_integer()),
+            Node::Pow(b, x) => {
+                matches!(b.node(), Node::Pi) && x.as_num().is_some_and(|q| q.is_integer())
+            }
             _ => false,
         })
     })
