@@ -52,7 +52,9 @@ terms = [
 "#;
 
 fn spring_mass_with(params: &str, header: &str) -> Result<Derivation, String> {
-    let src = format!("name = \"case\"\ntitle = \"case\"\n{header}\n[parameters]\n{params}\n{SPRING_MASS_SYSTEM}");
+    let src = format!(
+        "name = \"case\"\ntitle = \"case\"\n{header}\n[parameters]\n{params}\n{SPRING_MASS_SYSTEM}"
+    );
     derive_source("case.toml", &src).map_err(|f| f.to_string())
 }
 
@@ -84,7 +86,10 @@ fn example_2_pendulum_exact_response() {
     let x = e("500/(553 - 400*pi^2)");
     let expected = (e("7/40") - &x) * e("cos(sqrt(553)*t/5)") + &x * e("cos(4*pi*t)");
     same_value(d.response().expect("numeric"), &expected);
-    assert_eq!(d.standard.forcing_value.as_ref(), Some(&e("20*cos(4*pi*t)")));
+    assert_eq!(
+        d.standard.forcing_value.as_ref(),
+        Some(&e("20*cos(4*pi*t)"))
+    );
     for (t, v) in [(0.5, -0.3741197), (1.0, -0.1502468), (2.0, -0.4695100)] {
         assert!((at(&d, t) - v).abs() < 1e-7, "theta({t}) = {}", at(&d, t));
     }
@@ -93,7 +98,12 @@ fn example_2_pendulum_exact_response() {
 #[test]
 fn pendulum_small_angle_changes_gravity_and_spring() {
     let d = derive_file("spring_pendulum");
-    let labels: Vec<&str> = d.eom.approximated.iter().map(|a| a.label.as_str()).collect();
+    let labels: Vec<&str> = d
+        .eom
+        .approximated
+        .iter()
+        .map(|a| a.label.as_str())
+        .collect();
     assert_eq!(labels, ["gravity", "spring"]);
     assert_eq!(d.eom.approximated[0].after, e("-m*g*l*theta"));
     assert_eq!(d.eom.approximated[1].after, e("-k*a^2*theta"));
@@ -118,7 +128,11 @@ fn balance_and_energy_forms_agree() {
 #[test]
 fn general_form_reproduces_eq_12_and_21() {
     let d = derive_file("spring_mass");
-    assert_eq!(d.general.len(), 2, "the general case and the resonance case");
+    assert_eq!(
+        d.general.len(),
+        2,
+        "the general case and the resonance case"
+    );
     let general = &d.general[0];
     assert_eq!(general.condition.as_deref(), Some("omega != omega_n"));
     let eq12 = e("v0/omega_n*sin(omega_n*t) + (x0 - f0/(omega_n^2 - omega^2))*cos(omega_n*t) + f0/(omega_n^2 - omega^2)*cos(omega*t)");
@@ -149,7 +163,8 @@ fn sine_forcing_reproduces_eq_22() {
     same_value(&res.constants[0].rhs, &e("v0/omega_n + f0/(2*omega_n^2)"));
     same_value(&res.constants[1].rhs, &e("x0"));
     // And with the numbers (omega_n = 10, f0 = 10, omega = 6, x0 = 0.01, v0 = 0.05):
-    let expected = e("(5/100/10 - 6*10/(10*(100 - 36)))*sin(10*t) + 1/100*cos(10*t) + 10/64*sin(6*t)");
+    let expected =
+        e("(5/100/10 - 6*10/(10*(100 - 36)))*sin(10*t) + 1/100*cos(10*t) + 10/64*sin(6*t)");
     same_value(d.response().expect("numeric"), &expected);
 }
 
@@ -160,7 +175,10 @@ fn exact_resonance_uses_the_modification_rule() {
     assert!(case.resonant);
     assert_eq!(case.frequencies[0].multiplicity, 1);
     // x = v0/wn sin + x0 cos + f0/(2 wn) t sin with wn = 10, f0 = 10.
-    same_value(&case.response, &e("1/1000*sin(10*t) + 1/100*cos(10*t) + 1/2*t*sin(10*t)"));
+    same_value(
+        &case.response,
+        &e("1/1000*sin(10*t) + 1/100*cos(10*t) + 1/2*t*sin(10*t)"),
+    );
     let growth = d.growth.as_ref().expect("growth");
     assert_eq!(growth.rate, Expr::ratio(1, 2));
 }
@@ -194,9 +212,15 @@ fn constant_and_harmonic_forcing_superpose() {
 
 #[test]
 fn every_derivation_ends_with_a_check() {
-    for entry in std::fs::read_dir(format!("{}/derivations", env!("CARGO_MANIFEST_DIR"))).expect("dir") {
+    for entry in
+        std::fs::read_dir(format!("{}/derivations", env!("CARGO_MANIFEST_DIR"))).expect("dir")
+    {
         let path = entry.expect("entry").path();
-        let name = path.file_stem().expect("stem").to_string_lossy().into_owned();
+        let name = path
+            .file_stem()
+            .expect("stem")
+            .to_string_lossy()
+            .into_owned();
         let d = derive_file(&name);
         let last = d.steps.last().expect("steps");
         assert_eq!(last.rule, Rule::Check, "{name}");
@@ -239,15 +263,21 @@ inertia = "m"
 terms = [ { label = "spring", expr = "-k*x" }, { label = "ramp", expr = "c2*t^2" } ]
 "#;
     let d = derive_source("ramp.toml", src).unwrap_or_else(|f| panic!("{f}"));
-    same_value(&d.numeric.as_ref().expect("numeric").particular, &e("t^2/4 - 1/8"));
+    same_value(
+        &d.numeric.as_ref().expect("numeric").particular,
+        &e("t^2/4 - 1/8"),
+    );
 }
 
 #[test]
 fn resonance_with_radicals_is_decided_exactly() {
     // omega = sqrt(553)/5 is exactly the pendulum's natural frequency.
-    let src = std::fs::read_to_string(format!("{}/derivations/spring_pendulum.toml", env!("CARGO_MANIFEST_DIR")))
-        .expect("file")
-        .replace("value = \"4*pi\"", "value = \"sqrt(553)/5\"");
+    let src = std::fs::read_to_string(format!(
+        "{}/derivations/spring_pendulum.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("file")
+    .replace("value = \"4*pi\"", "value = \"sqrt(553)/5\"");
     let d = derive_source("res.toml", &src).unwrap_or_else(|f| panic!("{f}"));
     assert!(d.numeric.as_ref().expect("numeric").resonant);
 }
@@ -256,7 +286,10 @@ fn resonance_with_radicals_is_decided_exactly() {
 fn refused(params: &str, header: &str, needle: &str) {
     match spring_mass_with(params, header) {
         Ok(_) => panic!("expected a refusal containing {needle:?}"),
-        Err(msg) => assert!(msg.contains(needle), "{msg}\n--- does not contain {needle:?}"),
+        Err(msg) => assert!(
+            msg.contains(needle),
+            "{msg}\n--- does not contain {needle:?}"
+        ),
     }
 }
 
@@ -270,15 +303,32 @@ fn refusals_name_their_cause() {
 
 #[test]
 fn nonlinear_term_without_approximation_is_refused_with_position() {
-    let src = std::fs::read_to_string(format!("{}/derivations/spring_pendulum.toml", env!("CARGO_MANIFEST_DIR")))
-        .expect("file")
-        .replace("approximation = \"small-angle\"", "approximation = \"none\"");
-    let msg = derive_source("p.toml", &src).expect_err("nonlinear").to_string();
+    let src = std::fs::read_to_string(format!(
+        "{}/derivations/spring_pendulum.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("file")
+    .replace(
+        "approximation = \"small-angle\"",
+        "approximation = \"none\"",
+    );
+    let msg = derive_source("p.toml", &src)
+        .expect_err("nonlinear")
+        .to_string();
     assert!(msg.contains("gravity"), "{msg}");
     assert!(msg.contains("nonlinear"), "{msg}");
     assert!(msg.contains("approximation = \"small-angle\""), "{msg}");
-    let line = src.lines().position(|l| l.contains("-m*g*l*sin(theta)")).expect("line") + 1;
-    let col = src.lines().nth(line - 1).and_then(|l| l.find("-m*g*l")).expect("col") + 1;
+    let line = src
+        .lines()
+        .position(|l| l.contains("-m*g*l*sin(theta)"))
+        .expect("line")
+        + 1;
+    let col = src
+        .lines()
+        .nth(line - 1)
+        .and_then(|l| l.find("-m*g*l"))
+        .expect("col")
+        + 1;
     assert!(msg.contains(&format!("p.toml:{line}:{col}")), "{msg}");
 }
 
@@ -288,6 +338,8 @@ fn unsupported_forcing_is_refused() {
         "name = \"case\"\ntitle = \"case\"\n[parameters]\n{PARAMS}\n{}",
         SPRING_MASS_SYSTEM.replace("F0*cos(omega*t)", "F0*exp(omega*t)")
     );
-    let msg = derive_source("case.toml", &src).expect_err("unsupported").to_string();
+    let msg = derive_source("case.toml", &src)
+        .expect_err("unsupported")
+        .to_string();
     assert!(msg.contains("undetermined coefficients"), "{msg}");
 }

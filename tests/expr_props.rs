@@ -82,7 +82,10 @@ impl Raw {
 }
 
 fn env(v: &[f64; 3]) -> BTreeMap<Symbol, f64> {
-    VARS.iter().zip(v).map(|(n, x)| (Symbol::new(n), *x)).collect()
+    VARS.iter()
+        .zip(v)
+        .map(|(n, x)| (Symbol::new(n), *x))
+        .collect()
 }
 
 fn close(a: f64, b: f64) -> bool {
