@@ -197,7 +197,7 @@ fn nonlinear_term_suggests_small_angle() {
 #[test]
 fn zero_mass() {
     let t = GOOD.replace("value = \"10\"", "value = \"0\"");
-    bad(&t, &["inertia", &position(&t, "m\"\n")]);
+    bad(&t, &["inertia", &position(&t, "m\"\nterms")]);
 }
 
 #[test]
