@@ -1,0 +1,1346 @@
+//! Reading and validating a derivation file: `toml` + serde into the spanned raw structs of
+//! [`raw`](super::raw), then one independent check per key, each adding its errors to one list,
+//! so that a file with several mistakes gets all of them reported at once.
+//!
+//! Expressions inside TOML strings are parsed with [`crate::parse`]; the spans the parser reports
+//! (offsets inside the string) are moved into the file when the string's raw text is exactly its
+//! value (no escapes, single-line quotes), and otherwise point at the whole value.
+
+use super::error::{closest, from_toml, ModelError};
+use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawTerm, Text};
+use super::{Approximation, Coordinate, Model, Motion, Parameter, System, Term};
+use crate::expr::{EvalError, Expr, Symbol};
+use crate::parse::{self, AstKind, AstNode, ParseError, Span, FUNCTIONS};
+use crate::units::{self, DimError, Dimension};
+use std::collections::{BTreeMap, BTreeSet};
+use toml::Spanned;
+
+/// The duration used when the file gives none, in seconds.
+pub const DEFAULT_DURATION: f64 = 10.0;
+
+/// Loads and validates a derivation file. `file` is the path shown in messages, `source` the
+/// whole text of the file.
+///
+/// On failure, every independent error found is returned (sorted by position in the file; the
+/// ones without a position, such as a missing table, last). A file that is not TOML, or whose
+/// values have the wrong TOML types, gives one error: the one `toml` reports.
+pub fn load(file: &str, source: &str) -> Result<Model, Vec<ModelError>> {
+    let raw: RawFile = toml::from_str(source).map_err(|e| vec![from_toml(&e)])?;
+    let mut checker = Checker {
+        source,
+        errors: Vec::new(),
+    };
+    let model = checker.file(file, raw);
+    let mut errors = checker.errors;
+    match model {
+        Some(model) if errors.is_empty() => Ok(model),
+        _ => {
+            if errors.is_empty() {
+                errors.push(ModelError::nowhere("the derivation file is incomplete"));
+            }
+            errors.sort_by_key(|e| e.span.map_or((1, 0), |s| (0, s.start)));
+            Err(errors)
+        }
+    }
+}
+
+// ----- small helpers ----------------------------------------------------------------------------
+
+fn span_of<T>(s: &Spanned<T>) -> Span {
+    let r = s.span();
+    Span::new(r.start, r.end)
+}
+
+/// Seconds, the dimension of `t`.
+fn seconds() -> Dimension {
+    Dimension::new(0, 0, 1)
+}
+
+/// Energy, kg·m²/s².
+fn energy() -> Dimension {
+    Dimension::new(1, 2, -2)
+}
+
+/// A dimension for messages: `dimensionless` rather than `1`.
+fn show(d: &Dimension) -> String {
+    if d.is_dimensionless() {
+        "dimensionless".to_string()
+    } else {
+        d.to_string()
+    }
+}
+
+/// `[A-Za-z_][A-Za-z0-9_]*`, the identifiers of the expression language.
+fn is_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// `[a-z][a-z0-9_]*`, the names of derivations (they become folder names).
+fn is_valid_name(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars.next().is_some_and(|c| c.is_ascii_lowercase())
+        && chars.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+}
+
+/// A valid name close to an invalid one (`../Evil` gives `evil`), if one can be made.
+fn suggest_name(s: &str) -> Option<String> {
+    let mut out = String::new();
+    for c in s.chars().flat_map(char::to_lowercase) {
+        if c.is_ascii_lowercase() || c.is_ascii_digit() {
+            out.push(c);
+        } else if !out.is_empty() && !out.ends_with('_') {
+            out.push('_');
+        }
+    }
+    let out = out
+        .trim_start_matches(|c: char| c.is_ascii_digit() || c == '_')
+        .trim_end_matches('_')
+        .to_string();
+    is_valid_name(&out).then_some(out)
+}
+
+/// Why `name` cannot name a parameter or the coordinate, if it cannot.
+fn reserved(name: &str) -> Option<String> {
+    if !is_identifier(name) {
+        Some(format!(
+            "`{name}` is not a valid symbol: use letters, digits and `_`, starting with a letter"
+        ))
+    } else if name == "t" {
+        Some("`t` is time and cannot be redefined".to_string())
+    } else if name == "pi" {
+        Some("`pi` is the constant π and cannot be redefined".to_string())
+    } else if FUNCTIONS.contains(&name) {
+        Some(format!("`{name}` is a function and cannot be a symbol"))
+    } else {
+        None
+    }
+}
+
+/// True for the names translation refuses itself (`pi'`, a function name used as a value), so
+/// that they are not reported a second time as unknown symbols.
+fn translation_reports(s: &Symbol) -> bool {
+    s.name() == "pi" || (s.primes() == 0 && FUNCTIONS.contains(&s.name()))
+}
+
+/// `x (x', x'')` for a coordinate allowing up to `primes` primes.
+fn with_primes(coord: &str, primes: u8) -> String {
+    let derived: Vec<String> = (1..=primes)
+        .map(|p| format!("{coord}{}", "'".repeat(usize::from(p))))
+        .collect();
+    if derived.is_empty() {
+        coord.to_string()
+    } else {
+        format!("{coord} ({})", derived.join(", "))
+    }
+}
+
+/// Where an expression's text is: the whole TOML value, and the text between its quotes when
+/// that raw text is exactly the string's value (so offsets inside the string map one to one).
+#[derive(Clone, Copy, Debug)]
+struct Loc {
+    value: Span,
+    inner: Option<Span>,
+}
+
+impl Loc {
+    /// A TOML string value with span `value` and contents `text`.
+    fn string(source: &str, value: Span, text: &str) -> Loc {
+        let bytes = source.as_bytes();
+        let inner = match (bytes.get(value.start), value.end.checked_sub(1)) {
+            (Some(&open), Some(last))
+                if (open == b'"' || open == b'\'')
+                    && last > value.start
+                    && bytes.get(last) == Some(&open) =>
+            {
+                source
+                    .get(value.start + 1..last)
+                    .filter(|raw| *raw == text)
+                    .map(|_| Span::new(value.start + 1, last))
+            }
+            _ => None,
+        };
+        Loc { value, inner }
+    }
+
+    /// A value that is not a string (a TOML number): errors point at all of it.
+    fn number(value: Span) -> Loc {
+        Loc { value, inner: None }
+    }
+
+    /// A span inside the string, moved into the file.
+    fn map(&self, s: Span) -> Span {
+        match self.inner {
+            Some(inner) if s.start <= s.end && s.end <= inner.end - inner.start => {
+                s.shifted(inner.start)
+            }
+            _ => self.value,
+        }
+    }
+
+    /// The expression's text in the file (without the quotes when possible).
+    fn whole(&self) -> Span {
+        self.inner.unwrap_or(self.value)
+    }
+}
+
+/// A parsed expression: its syntax tree, its canonical form (if translation succeeded), and its
+/// symbols with their spans in the file.
+struct Parsed {
+    ast: AstNode,
+    text: String,
+    expr: Option<Expr>,
+    symbols: Vec<(Symbol, Span)>,
+    loc: Loc,
+}
+
+impl Parsed {
+    /// The symbols, each once, at its first occurrence.
+    fn distinct_symbols(&self) -> Vec<(Symbol, Span)> {
+        let mut seen = BTreeSet::new();
+        self.symbols
+            .iter()
+            .filter(|(s, _)| seen.insert(s.clone()))
+            .cloned()
+            .collect()
+    }
+
+    /// The text, parenthesised if it is a sum, for suggestions like `(a + b)*x`.
+    fn factor_text(&self) -> String {
+        let text = self.text.trim();
+        match &self.ast.kind {
+            AstKind::Chain { rest, .. } if rest.first().is_some_and(|(op, _)| op.is_additive()) => {
+                format!("({text})")
+            }
+            _ => text.to_string(),
+        }
+    }
+}
+
+/// A parameter as far as it has been checked.
+struct ParamInfo {
+    name: String,
+    dim: Option<Dimension>,
+    unit: String,
+    about: String,
+    value_text: Option<String>,
+    value: Option<Expr>,
+    /// The value is given but wrong (already reported).
+    value_failed: bool,
+    /// The name or unit is wrong (already reported).
+    failed: bool,
+}
+
+/// What an expression may use, besides numbers, `pi` and parameters.
+#[derive(Clone, Copy)]
+struct Allow {
+    /// Time, `t`.
+    time: bool,
+    /// The coordinate, with at most this many primes.
+    coord: Option<u8>,
+}
+
+impl Allow {
+    const CONSTANT: Allow = Allow {
+        time: false,
+        coord: None,
+    };
+    const SYSTEM: Allow = Allow {
+        time: true,
+        coord: Some(2),
+    };
+    const ENERGY: Allow = Allow {
+        time: true,
+        coord: Some(1),
+    };
+}
+
+/// The names an expression of the system can use, and their dimensions.
+struct Scope<'a> {
+    params: &'a [ParamInfo],
+    coord: Option<&'a str>,
+    coord_dim: Option<Dimension>,
+}
+
+impl Scope<'_> {
+    fn param(&self, name: &str) -> Option<&ParamInfo> {
+        self.params.iter().find(|p| p.name == name)
+    }
+
+    /// The dimension of a symbol: parameters their unit's, `t` seconds, the coordinate with `p`
+    /// primes its unit's over seconds^p. `None` when unknown (reported elsewhere).
+    fn dim(&self, s: &Symbol) -> Option<Dimension> {
+        if s.is_time() {
+            return Some(seconds());
+        }
+        if Some(s.name()) == self.coord {
+            let p = i64::from(s.primes());
+            return self.coord_dim.as_ref().map(|d| d / &seconds().powi(p));
+        }
+        if s.primes() == 0 {
+            return self.param(s.name()).and_then(|p| p.dim.clone());
+        }
+        None
+    }
+
+    /// The help for an unknown symbol: what the expression may use.
+    fn known(&self, allow: Allow) -> String {
+        let names: Vec<&str> = self.params.iter().map(|p| p.name.as_str()).collect();
+        let mut help = if names.is_empty() {
+            "there are no parameters".to_string()
+        } else {
+            format!("parameters are {}", names.join(", "))
+        };
+        if let (Some(coord), Some(primes)) = (self.coord, allow.coord) {
+            help.push_str(&format!(
+                "; the coordinate is {}",
+                with_primes(coord, primes)
+            ));
+        }
+        help
+    }
+}
+
+// ----- the checker ------------------------------------------------------------------------------
+
+struct Checker<'a> {
+    source: &'a str,
+    errors: Vec<ModelError>,
+}
+
+impl Checker<'_> {
+    fn push(&mut self, e: ModelError) {
+        self.errors.push(e);
+    }
+
+    fn parse_error(&mut self, e: ParseError, loc: Loc) {
+        self.push(ModelError {
+            message: e.message,
+            span: Some(loc.map(e.span)),
+            help: e.help,
+        });
+    }
+
+    /// Parses an expression at `loc`, reporting syntax and translation errors. `None` only for
+    /// a syntax error; a translation error leaves `expr` empty but keeps the symbols.
+    fn parse(&mut self, text: &str, loc: Loc) -> Option<Parsed> {
+        let ast = match parse::parse_ast(text) {
+            Ok(ast) => ast,
+            Err(e) => {
+                self.parse_error(e, loc);
+                return None;
+            }
+        };
+        let expr = match parse::translate(&ast) {
+            Ok(e) => Some(e),
+            Err(e) => {
+                self.parse_error(e, loc);
+                None
+            }
+        };
+        let symbols = parse::symbols(&ast)
+            .into_iter()
+            .map(|(s, span)| (s, loc.map(span)))
+            .collect();
+        Some(Parsed {
+            ast,
+            text: text.to_string(),
+            expr,
+            symbols,
+            loc,
+        })
+    }
+
+    /// Parses a string value as an expression.
+    fn parse_string(&mut self, value: &Spanned<String>) -> Option<Parsed> {
+        let loc = Loc::string(self.source, span_of(value), value.get_ref());
+        self.parse(value.get_ref(), loc)
+    }
+
+    /// Parses a value written as a string expression or a TOML number.
+    fn parse_text(&mut self, value: &Spanned<Text>, what: &str) -> Option<Parsed> {
+        let span = span_of(value);
+        match value.get_ref() {
+            Text::Expr(s) => {
+                let loc = Loc::string(self.source, span, s);
+                self.parse(s, loc)
+            }
+            Text::Number(s) => self.parse(s, Loc::number(span)),
+            Text::NotFinite(v) => {
+                self.push(ModelError::at(
+                    span,
+                    format!("{what} must be a finite number, found {v}"),
+                ));
+                None
+            }
+        }
+    }
+
+    /// Checks every symbol of `parsed` against `allow`; true if all are allowed.
+    fn symbols(&mut self, parsed: &Parsed, scope: &Scope, allow: Allow, what: &str) -> bool {
+        let mut ok = true;
+        for (sym, span) in parsed.distinct_symbols() {
+            let name = sym.name();
+            if translation_reports(&sym) {
+                ok = false;
+                continue;
+            }
+            let is_coord = Some(name) == scope.coord;
+            let is_param = !is_coord && scope.param(name).is_some();
+            let problem: Option<(String, String)> = if is_coord {
+                match allow.coord {
+                    None => Some((
+                        format!("{what} may not depend on the coordinate `{sym}`"),
+                        "it is a constant: use numbers, pi and parameters".to_string(),
+                    )),
+                    Some(max) if sym.primes() > max && max < 2 => Some((
+                        format!("{what} may not use `{sym}`"),
+                        format!("energies depend on {} only", with_primes(name, max)),
+                    )),
+                    Some(max) if sym.primes() > max => Some((
+                        format!("`{sym}`: derivatives of `{name}` beyond the second cannot appear"),
+                        format!("the coordinate is {}", with_primes(name, max)),
+                    )),
+                    Some(_) => None,
+                }
+            } else if is_param || name == "t" {
+                if sym.primes() > 0 {
+                    let help = match scope.coord {
+                        Some(c) => {
+                            format!("only the coordinate has derivatives: {}", with_primes(c, 2))
+                        }
+                        None => "only the coordinate has derivatives".to_string(),
+                    };
+                    Some((format!("`{sym}`: `{name}` has no derivatives"), help))
+                } else if sym.is_time() && !allow.time {
+                    Some((
+                        format!("{what} may not depend on time `t`"),
+                        "it is a constant: use numbers, pi and parameters".to_string(),
+                    ))
+                } else {
+                    None
+                }
+            } else if scope.coord.is_none() {
+                // Without a coordinate (already reported) any unknown name might be it.
+                ok = false;
+                None
+            } else {
+                let mut help = scope.known(allow);
+                let candidates = scope.params.iter().map(|p| p.name.as_str());
+                if let Some(best) = closest(name, candidates.chain(scope.coord)) {
+                    help = format!("did you mean `{best}`? {help}");
+                }
+                Some((format!("unknown symbol `{sym}`"), help))
+            };
+            if let Some((message, help)) = problem {
+                self.push(ModelError::at(span, message).with_help(help));
+                ok = false;
+            }
+        }
+        ok
+    }
+
+    /// The dimension of `expr`, or `None` after reporting a dimension error at `span` (or when a
+    /// symbol's dimension is unknown because of an error reported elsewhere).
+    fn infer(&mut self, expr: &Expr, scope: &Scope, span: Span, what: &str) -> Option<Dimension> {
+        match units::infer(expr, &|s: &Symbol| scope.dim(s)) {
+            Ok(d) => Some(d),
+            Err(DimError::UnknownSymbol(_)) => None,
+            Err(e) => {
+                self.push(ModelError::at(span, format!("in {what}: {e}")));
+                None
+            }
+        }
+    }
+
+    /// Parses and checks a system expression: its symbols, then its dimension against
+    /// `expected` (a zero expression fits every dimension). Returns the expression if it parsed
+    /// and names only allowed symbols, with the dimension check reported separately.
+    fn system_expr(
+        &mut self,
+        value: &Spanned<String>,
+        scope: &Scope,
+        allow: Allow,
+        what: &str,
+        expected: Option<&Dimension>,
+    ) -> Option<(Expr, Span)> {
+        let parsed = self.parse_string(value)?;
+        let symbols_ok = self.symbols(&parsed, scope, allow, what);
+        let expr = parsed.expr.clone()?;
+        if !symbols_ok {
+            return None;
+        }
+        let span = parsed.loc.whole();
+        if let Some(expected) = expected {
+            if let Some(found) = self.infer(&expr, scope, span, what) {
+                if found != *expected && !expr.is_zero() {
+                    let mut error = ModelError::at(
+                        span,
+                        format!("{what} is {}, expected {}", show(&found), show(expected)),
+                    );
+                    if let (Some(coord), Some(cd)) = (scope.coord, &scope.coord_dim) {
+                        if !cd.is_dimensionless() && &found * cd == *expected {
+                            error = error.with_help(format!(
+                                "did you mean `{}*{coord}`?",
+                                parsed.factor_text()
+                            ));
+                        }
+                    }
+                    self.push(error);
+                }
+            }
+        }
+        Some((expr, span))
+    }
+
+    // ----- the file ---------------------------------------------------------------------------
+
+    fn file(&mut self, file: &str, raw: RawFile) -> Option<Model> {
+        let name = self.name(raw.name.as_ref());
+        let title = self.title(raw.title.as_ref());
+        let duration = self.duration(raw.duration.as_ref());
+        let approximation = self.approximation(raw.approximation.as_ref());
+
+        let mut entries: Vec<(Spanned<String>, Spanned<RawParameter>)> =
+            raw.parameters.unwrap_or_default().into_iter().collect();
+        entries.sort_by_key(|(k, _)| k.span().start);
+        let mut params: Vec<ParamInfo> = entries
+            .iter()
+            .map(|(key, value)| self.parameter_head(key, value))
+            .collect();
+
+        // The coordinate, checked against the parameter names.
+        let (coord_symbol, coord_unit, coord_dim, motion) = match &raw.coordinate {
+            Some(c) => self.coordinate(c, &params),
+            None => {
+                self.push(ModelError::nowhere("missing table [coordinate]").with_help(
+                    "add [coordinate] with symbol = \"x\", unit = \"m\" \
+                         and motion = \"translation\"",
+                ));
+                (None, None, None, None)
+            }
+        };
+
+        for (i, (_, value)) in entries.iter().enumerate() {
+            self.parameter_value(i, value, &mut params, coord_symbol.as_deref());
+        }
+
+        let scope = Scope {
+            params: &params,
+            coord: coord_symbol.as_deref(),
+            coord_dim: coord_dim.clone(),
+        };
+
+        let (position, velocity) = match &raw.initial {
+            Some(initial) => {
+                let v = initial.get_ref();
+                let position_dim = scope.coord_dim.clone();
+                let velocity_dim = position_dim.as_ref().map(|d| d / &seconds());
+                let table = span_of(initial);
+                (
+                    self.initial(v.position.as_ref(), "position", table, &scope, position_dim),
+                    self.initial(v.velocity.as_ref(), "velocity", table, &scope, velocity_dim),
+                )
+            }
+            None => {
+                self.push(
+                    ModelError::nowhere("missing table [initial]")
+                        .with_help("add [initial] with position = \"0.01\" and velocity = \"0\""),
+                );
+                (None, None)
+            }
+        };
+
+        let system = match (&raw.balance, &raw.energy) {
+            (Some(b), None) => self.balance(b, &scope, motion),
+            (None, Some(e)) => self.energy(e, &scope),
+            (None, None) => {
+                self.push(
+                    ModelError::nowhere("missing table [balance] or [energy]").with_help(
+                        "give the sum of forces or moments in [balance], \
+                         or the energies in [energy]",
+                    ),
+                );
+                None
+            }
+            (Some(b), Some(e)) => {
+                let later = span_of(b).start.max(span_of(e).start);
+                let at = if later == span_of(b).start {
+                    span_of(b)
+                } else {
+                    span_of(e)
+                };
+                self.push(
+                    ModelError::at(at, "both [balance] and [energy] are given")
+                        .with_help("keep one: [balance] (Newton or Euler) or [energy] (Lagrange)"),
+                );
+                // Check both anyway, so that their own errors are reported too.
+                let _ = self.balance(b, &scope, motion);
+                let _ = self.energy(e, &scope);
+                None
+            }
+        };
+
+        let parameters = params
+            .into_iter()
+            .map(|p| {
+                let dimension = p.dim?;
+                (!p.failed && !p.value_failed).then_some(Parameter {
+                    name: p.name,
+                    value_text: p.value_text,
+                    value: p.value,
+                    unit: p.unit,
+                    dimension,
+                    about: p.about,
+                })
+            })
+            .collect::<Option<Vec<_>>>()?;
+        let coordinate = Coordinate {
+            symbol: coord_symbol?,
+            unit: coord_unit?,
+            dimension: coord_dim?,
+            motion: motion?,
+        };
+        Some(Model {
+            file: file.to_string(),
+            name: name?,
+            title: title?,
+            duration: duration?,
+            approximation: approximation?,
+            coordinate,
+            parameters,
+            initial_position: position?,
+            initial_velocity: velocity?,
+            system: system?,
+        })
+    }
+
+    fn name(&mut self, name: Option<&Spanned<String>>) -> Option<String> {
+        let Some(name) = name else {
+            self.push(
+                ModelError::nowhere("missing key `name`")
+                    .with_help("add name = \"spring_mass\" at the top, before the first [table]"),
+            );
+            return None;
+        };
+        let text = name.get_ref();
+        if is_valid_name(text) {
+            return Some(text.clone());
+        }
+        let help = match suggest_name(text) {
+            Some(s) => format!("use lower-case letters, digits and `_`, e.g. name = \"{s}\""),
+            None => {
+                "use lower-case letters, digits and `_`, e.g. name = \"spring_mass\"".to_string()
+            }
+        };
+        self.push(
+            ModelError::at(
+                span_of(name),
+                format!(
+                    "invalid name `{text}`: it names the output folder, \
+                     so it must match [a-z][a-z0-9_]*"
+                ),
+            )
+            .with_help(help),
+        );
+        None
+    }
+
+    fn title(&mut self, title: Option<&Spanned<String>>) -> Option<String> {
+        let Some(title) = title else {
+            self.push(ModelError::nowhere("missing key `title`").with_help(
+                "add title = \"Spring-mass oscillator\" at the top, before the first [table]",
+            ));
+            return None;
+        };
+        if title.get_ref().trim().is_empty() {
+            self.push(ModelError::at(span_of(title), "the title is empty"));
+            return None;
+        }
+        Some(title.get_ref().clone())
+    }
+
+    fn duration(&mut self, duration: Option<&Spanned<f64>>) -> Option<f64> {
+        let Some(d) = duration else {
+            return Some(DEFAULT_DURATION);
+        };
+        let v = *d.get_ref();
+        if v.is_finite() && v > 0.0 {
+            return Some(v);
+        }
+        self.push(
+            ModelError::at(
+                span_of(d),
+                format!("the duration must be a positive number of seconds, found {v}"),
+            )
+            .with_help("e.g. duration = 10.0"),
+        );
+        None
+    }
+
+    fn approximation(&mut self, a: Option<&Spanned<String>>) -> Option<Approximation> {
+        let Some(a) = a else {
+            return Some(Approximation::None);
+        };
+        match a.get_ref().as_str() {
+            "none" => Some(Approximation::None),
+            "small-angle" => Some(Approximation::SmallAngle),
+            other => {
+                self.push(
+                    ModelError::at(span_of(a), format!("unknown approximation `{other}`"))
+                        .with_help("approximation is \"none\" or \"small-angle\""),
+                );
+                None
+            }
+        }
+    }
+
+    /// A parameter's name and unit (its value comes later, once all names are known).
+    fn parameter_head(&mut self, key: &Spanned<String>, raw: &Spanned<RawParameter>) -> ParamInfo {
+        let name = key.get_ref().clone();
+        let mut failed = false;
+        if let Some(why) = reserved(&name) {
+            self.push(
+                ModelError::at(span_of(key), format!("invalid parameter name: {why}"))
+                    .with_help("parameter names are identifiers such as k, m, F0, omega_1"),
+            );
+            failed = true;
+        }
+        let p = raw.get_ref();
+        let (unit, dim) = match &p.unit {
+            Some(unit) => (unit.get_ref().clone(), self.unit(unit)),
+            None => {
+                self.push(
+                    ModelError::at(span_of(raw), format!("parameter `{name}` has no unit"))
+                        .with_help(
+                            "add unit = \"...\", e.g. unit = \"N/m\"; \
+                             write unit = \"1\" for a pure number",
+                        ),
+                );
+                (String::new(), None)
+            }
+        };
+        ParamInfo {
+            name,
+            dim,
+            unit,
+            about: p.about.clone().unwrap_or_default(),
+            value_text: None,
+            value: None,
+            value_failed: false,
+            failed,
+        }
+    }
+
+    /// Parses a unit string, reporting an error inside it.
+    fn unit(&mut self, unit: &Spanned<String>) -> Option<Dimension> {
+        let loc = Loc::string(self.source, span_of(unit), unit.get_ref());
+        match units::parse_unit(unit.get_ref()) {
+            Ok(d) => Some(d),
+            Err(e) => {
+                let span = loc.map(Span::new(e.span.0, e.span.1));
+                self.push(
+                    ModelError::at(span, format!("invalid unit: {}", e.message)).with_help(
+                        "write units such as N/m, kg*m^2 or m/s^2, and 1 for a pure number",
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    /// The value of parameter `i`: numbers, pi and earlier parameters that have values.
+    fn parameter_value(
+        &mut self,
+        i: usize,
+        raw: &Spanned<RawParameter>,
+        params: &mut [ParamInfo],
+        coord: Option<&str>,
+    ) {
+        let Some(value) = &raw.get_ref().value else {
+            return;
+        };
+        let (earlier, rest) = params.split_at_mut(i);
+        let Some((me, later)) = rest.split_first_mut() else {
+            return;
+        };
+        let name = me.name.clone();
+        let Some(parsed) = self.parse_text(value, &format!("the value of `{name}`")) else {
+            me.value_failed = true;
+            return;
+        };
+        me.value_text = Some(parsed.text.clone());
+        let constant = "a value may use numbers, pi and the parameters above it".to_string();
+        let mut ok = parsed.expr.is_some();
+        for (sym, span) in parsed.distinct_symbols() {
+            let other = sym.name();
+            if translation_reports(&sym) {
+                ok = false;
+                continue;
+            }
+            let problem = if let Some(p) = earlier.iter().find(|p| p.name == other) {
+                if sym.primes() > 0 {
+                    Some((
+                        format!("`{sym}`: parameters have no derivatives"),
+                        constant.clone(),
+                    ))
+                } else if p.value_failed || p.failed {
+                    ok = false;
+                    None
+                } else if p.value.is_none() {
+                    Some((
+                        format!("parameter `{name}` uses `{other}`, which has no value"),
+                        format!("give `{other}` a value, or leave `{name}` without one"),
+                    ))
+                } else {
+                    None
+                }
+            } else if other == name && sym.primes() == 0 {
+                Some((format!("parameter `{name}` uses itself"), constant.clone()))
+            } else if later.iter().any(|p| p.name == other) && sym.primes() == 0 {
+                Some((
+                    format!("parameter `{name}` uses `{other}`, which is defined after it"),
+                    format!("{constant}; move `{other}` above `{name}`"),
+                ))
+            } else if sym.is_time() {
+                Some((
+                    format!("parameter `{name}` uses time `t`"),
+                    constant.clone(),
+                ))
+            } else if Some(other) == coord {
+                Some((
+                    format!("parameter `{name}` uses the coordinate `{sym}`"),
+                    constant.clone(),
+                ))
+            } else {
+                let names: Vec<&str> = earlier.iter().map(|p| p.name.as_str()).collect();
+                let mut help = if names.is_empty() {
+                    format!("{constant}, and there are none above `{name}`")
+                } else {
+                    format!("{constant}: {}", names.join(", "))
+                };
+                if let Some(best) = closest(other, names.iter().copied()) {
+                    help = format!("did you mean `{best}`? {help}");
+                }
+                Some((
+                    format!("unknown symbol `{sym}` in the value of `{name}`"),
+                    help,
+                ))
+            };
+            if let Some((message, help)) = problem {
+                self.push(ModelError::at(span, message).with_help(help));
+                ok = false;
+            }
+        }
+        let Some(expr) = parsed.expr.as_ref().filter(|_| ok) else {
+            me.value_failed = true;
+            return;
+        };
+        let whole = parsed.loc.whole();
+        let values: BTreeMap<Symbol, Expr> = earlier
+            .iter()
+            .filter_map(|p| p.value.clone().map(|v| (Symbol::new(&p.name), v)))
+            .collect();
+        let exact = expr.subs(&values);
+        let numeric = if exact.is_undefined() {
+            Err(EvalError::DivisionByZero)
+        } else {
+            exact.eval_f64(&BTreeMap::new()).map(|_| ())
+        };
+        match numeric {
+            Ok(()) => {}
+            Err(EvalError::DivisionByZero) => {
+                let mut error =
+                    ModelError::at(whole, format!("division by zero in the value of `{name}`"));
+                if !expr.symbols().is_empty() {
+                    error =
+                        error.with_help("the values of the parameters it uses make a divisor zero");
+                }
+                self.push(error);
+                me.value_failed = true;
+                return;
+            }
+            Err(_) => {
+                self.push(ModelError::at(
+                    whole,
+                    format!("the value of `{name}` is not a finite real number"),
+                ));
+                me.value_failed = true;
+                return;
+            }
+        }
+        // A value of pure numbers fits any unit; one using parameters must match the unit.
+        if !expr.symbols().is_empty() {
+            if let Some(declared) = me.dim.clone() {
+                let scope = Scope {
+                    params: earlier,
+                    coord: None,
+                    coord_dim: None,
+                };
+                let what = format!("the value of `{name}`");
+                match units::infer(expr, &|s: &Symbol| scope.dim(s)) {
+                    Ok(found) if found != declared => {
+                        let unit = if me.unit == declared.to_string() {
+                            format!("`{}`", me.unit)
+                        } else {
+                            format!("`{}` ({})", me.unit, show(&declared))
+                        };
+                        self.push(
+                            ModelError::at(
+                                whole,
+                                format!("{what} is {}, but its unit is {unit}", show(&found)),
+                            )
+                            .with_help("check the unit, or the parameters the value uses"),
+                        );
+                        me.value_failed = true;
+                        return;
+                    }
+                    Ok(_) | Err(DimError::UnknownSymbol(_)) => {}
+                    Err(e) => {
+                        self.push(ModelError::at(whole, format!("in {what}: {e}")));
+                        me.value_failed = true;
+                        return;
+                    }
+                }
+            }
+        }
+        me.value = Some(exact);
+    }
+
+    /// `[coordinate]`: symbol, unit (and its dimension) and motion.
+    fn coordinate(
+        &mut self,
+        c: &Spanned<super::raw::RawCoordinate>,
+        params: &[ParamInfo],
+    ) -> (
+        Option<String>,
+        Option<String>,
+        Option<Dimension>,
+        Option<Motion>,
+    ) {
+        let table = span_of(c);
+        let raw = c.get_ref();
+        let missing = |key: &str, example: &str| {
+            ModelError::at(table, format!("[coordinate] has no `{key}`"))
+                .with_help(format!("add {key} = {example}"))
+        };
+
+        let symbol = match &raw.symbol {
+            None => {
+                self.push(missing("symbol", "\"x\""));
+                None
+            }
+            Some(s) => {
+                let text = s.get_ref();
+                if let Some(why) = reserved(text) {
+                    self.push(
+                        ModelError::at(span_of(s), format!("invalid coordinate: {why}"))
+                            .with_help("the coordinate is a symbol such as x or theta"),
+                    );
+                } else if params.iter().any(|p| &p.name == text) {
+                    self.push(
+                        ModelError::at(
+                            span_of(s),
+                            format!("the coordinate `{text}` has the name of a parameter"),
+                        )
+                        .with_help("rename the coordinate or the parameter"),
+                    );
+                }
+                // Kept even when invalid, so that its uses are not reported as unknown.
+                Some(text.clone())
+            }
+        };
+
+        let motion = match &raw.motion {
+            None => {
+                self.push(missing("motion", "\"translation\" or \"rotation\""));
+                None
+            }
+            Some(m) => match m.get_ref().as_str() {
+                "translation" => Some(Motion::Translation),
+                "rotation" => Some(Motion::Rotation),
+                other => {
+                    self.push(
+                        ModelError::at(span_of(m), format!("unknown motion `{other}`")).with_help(
+                            "motion is \"translation\" (a displacement) or \"rotation\" (an angle)",
+                        ),
+                    );
+                    None
+                }
+            },
+        };
+
+        let (unit, dim) = match &raw.unit {
+            None => {
+                self.push(missing("unit", "\"m\" (or \"rad\" for an angle)"));
+                (None, None)
+            }
+            Some(u) => (Some(u.get_ref().clone()), self.unit(u)),
+        };
+        // A displacement is a length and an angle is dimensionless, so that the balance is a
+        // force balance or a moment balance.
+        let dim = match (&raw.unit, dim, motion) {
+            (Some(u), Some(d), Some(Motion::Translation)) if d != Dimension::new(0, 1, 0) => {
+                self.push(
+                    ModelError::at(
+                        span_of(u),
+                        format!(
+                            "a translation coordinate is a length, but its unit is {}",
+                            show(&d)
+                        ),
+                    )
+                    .with_help("use unit = \"m\", or motion = \"rotation\" for an angle"),
+                );
+                None
+            }
+            (Some(u), Some(d), Some(Motion::Rotation)) if !d.is_dimensionless() => {
+                self.push(
+                    ModelError::at(
+                        span_of(u),
+                        format!(
+                            "a rotation coordinate is an angle, but its unit is {}",
+                            show(&d)
+                        ),
+                    )
+                    .with_help("use unit = \"rad\", or motion = \"translation\" for a length"),
+                );
+                None
+            }
+            (_, d, _) => d,
+        };
+        (symbol, unit, dim, motion)
+    }
+
+    /// `initial.position` or `initial.velocity`.
+    fn initial(
+        &mut self,
+        value: Option<&Spanned<Text>>,
+        key: &str,
+        table: Span,
+        scope: &Scope,
+        expected: Option<Dimension>,
+    ) -> Option<Term> {
+        let what = format!("the initial {key}");
+        let Some(value) = value else {
+            self.push(
+                ModelError::at(table, format!("[initial] has no `{key}`"))
+                    .with_help(format!("add {key} = \"0\" (a number or an expression)")),
+            );
+            return None;
+        };
+        let parsed = self.parse_text(value, &what)?;
+        let ok = self.symbols(&parsed, scope, Allow::CONSTANT, &what);
+        let expr = parsed.expr.clone()?;
+        if !ok {
+            return None;
+        }
+        let span = parsed.loc.whole();
+        // Pure numbers are in the coordinate's unit; with parameters the dimension must fit.
+        if let (false, Some(expected)) = (expr.symbols().is_empty(), expected) {
+            if let Some(found) = self.infer(&expr, scope, span, &what) {
+                if found != expected {
+                    let coord = scope.coord.unwrap_or("the coordinate");
+                    self.push(ModelError::at(
+                        span,
+                        format!(
+                            "{what} is {}, expected {} (the unit of `{coord}`{})",
+                            show(&found),
+                            show(&expected),
+                            if key == "velocity" { " per second" } else { "" }
+                        ),
+                    ));
+                    return None;
+                }
+            }
+        }
+        Some(Term {
+            label: format!("initial {key}"),
+            expr,
+            span,
+        })
+    }
+
+    /// A labelled term or generalised force.
+    fn term(
+        &mut self,
+        raw: &Spanned<RawTerm>,
+        kind: &str,
+        scope: &Scope,
+        expected: Option<&Dimension>,
+        labels: &mut BTreeSet<String>,
+    ) -> Option<Term> {
+        let t = raw.get_ref();
+        let label = match &t.label {
+            None => {
+                self.push(
+                    ModelError::at(span_of(raw), format!("a {kind} has no `label`"))
+                        .with_help("add label = \"...\", e.g. label = \"spring\""),
+                );
+                None
+            }
+            Some(l) if l.get_ref().trim().is_empty() => {
+                self.push(ModelError::at(
+                    span_of(l),
+                    format!("the label of a {kind} is empty"),
+                ));
+                None
+            }
+            Some(l) if !labels.insert(l.get_ref().clone()) => {
+                self.push(
+                    ModelError::at(
+                        span_of(l),
+                        format!("two {kind}s are labelled `{}`", l.get_ref()),
+                    )
+                    .with_help("give each one its own label"),
+                );
+                None
+            }
+            Some(l) => Some(l.get_ref().clone()),
+        };
+        let shown = label.clone().unwrap_or_default();
+        let Some(value) = &t.expr else {
+            self.push(
+                ModelError::at(span_of(raw), format!("the {kind} `{shown}` has no `expr`"))
+                    .with_help("add expr = \"...\", e.g. expr = \"-k*x\""),
+            );
+            return None;
+        };
+        let what = format!("the {kind} `{shown}`");
+        let (expr, span) = self.system_expr(value, scope, Allow::SYSTEM, &what, expected)?;
+        Some(Term {
+            label: label?,
+            expr,
+            span,
+        })
+    }
+
+    /// `[balance]`: inertia × q'' = sum of terms.
+    fn balance(
+        &mut self,
+        b: &Spanned<RawBalance>,
+        scope: &Scope,
+        motion: Option<Motion>,
+    ) -> Option<System> {
+        let raw = b.get_ref();
+        let table = span_of(b);
+        let (inertia_dim, inertia_name) = match motion {
+            Some(Motion::Translation) => (Some(Dimension::new(1, 0, 0)), "a mass"),
+            Some(Motion::Rotation) => (Some(Dimension::new(1, 2, 0)), "a moment of inertia"),
+            None => (None, "an inertia"),
+        };
+        let inertia = match &raw.inertia {
+            None => {
+                self.push(
+                    ModelError::at(table, "[balance] has no `inertia`").with_help(
+                        "add inertia = \"m\" (the mass, or the moment of inertia about the pivot)",
+                    ),
+                );
+                None
+            }
+            Some(value) => self.inertia(value, scope, inertia_dim.as_ref(), inertia_name),
+        };
+        let expected = match (&inertia_dim, &scope.coord_dim) {
+            (Some(i), Some(c)) => Some(&(i * c) / &seconds().powi(2)),
+            _ => None,
+        };
+        let terms = match &raw.terms {
+            None => {
+                self.push(
+                    ModelError::at(table, "[balance] has no `terms`")
+                        .with_help("add terms = [ { label = \"spring\", expr = \"-k*x\" }, ... ]"),
+                );
+                None
+            }
+            Some(list) => {
+                let mut labels = BTreeSet::new();
+                list.iter()
+                    .map(|t| self.term(t, "term", scope, expected.as_ref(), &mut labels))
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .collect::<Option<Vec<_>>>()
+            }
+        };
+        Some(System::Balance {
+            inertia: inertia?,
+            terms: terms?,
+        })
+    }
+
+    fn inertia(
+        &mut self,
+        value: &Spanned<String>,
+        scope: &Scope,
+        expected: Option<&Dimension>,
+        expected_name: &str,
+    ) -> Option<Term> {
+        let what = "the inertia";
+        let parsed = self.parse_string(value)?;
+        let ok = self.symbols(&parsed, scope, Allow::CONSTANT, what);
+        let expr = parsed.expr.clone()?;
+        if !ok {
+            return None;
+        }
+        let span = parsed.loc.whole();
+        if let Some(expected) = expected {
+            if let Some(found) = self.infer(&expr, scope, span, what) {
+                if found != *expected {
+                    self.push(
+                        ModelError::at(
+                            span,
+                            format!(
+                                "the inertia is {}, expected {expected_name}, {}",
+                                show(&found),
+                                show(expected)
+                            ),
+                        )
+                        .with_help(format!(
+                            "use a parameter with unit {}, e.g. inertia = \"m\"",
+                            show(expected)
+                        )),
+                    );
+                    return None;
+                }
+            }
+        }
+        let values: BTreeMap<Symbol, Expr> = scope
+            .params
+            .iter()
+            .filter_map(|p| p.value.clone().map(|v| (Symbol::new(&p.name), v)))
+            .collect();
+        if expr.subs(&values).is_zero() {
+            self.push(ModelError::at(span, "the inertia is zero"));
+            return None;
+        }
+        Some(Term {
+            label: "inertia".to_string(),
+            expr,
+            span,
+        })
+    }
+
+    /// `[energy]`: Lagrange's equation from T, V, an optional D and generalised forces.
+    fn energy(&mut self, e: &Spanned<RawEnergy>, scope: &Scope) -> Option<System> {
+        let raw = e.get_ref();
+        let table = span_of(e);
+        let per_coord = scope.coord_dim.as_ref().map(|c| &energy() / c);
+        let energy_term = |c: &mut Self,
+                           value: Option<&Spanned<String>>,
+                           key: &str,
+                           what: &str,
+                           dim: Dimension| {
+            let Some(value) = value else {
+                c.push(
+                    ModelError::at(table, format!("[energy] has no `{key}`"))
+                        .with_help(format!("add {key} = \"...\"")),
+                );
+                return None;
+            };
+            let (expr, span) = c.system_expr(value, scope, Allow::ENERGY, what, Some(&dim))?;
+            Some(Term {
+                label: key.to_string(),
+                expr,
+                span,
+            })
+        };
+        let kinetic = energy_term(
+            self,
+            raw.kinetic.as_ref(),
+            "kinetic",
+            "the kinetic energy",
+            energy(),
+        );
+        let potential = energy_term(
+            self,
+            raw.potential.as_ref(),
+            "potential",
+            "the potential energy",
+            energy(),
+        );
+        let dissipation = match &raw.dissipation {
+            None => Some(None),
+            Some(d) => energy_term(
+                self,
+                Some(d),
+                "dissipation",
+                "the dissipation function",
+                &energy() / &seconds(),
+            )
+            .map(Some),
+        };
+        let mut labels = BTreeSet::new();
+        let forces = raw
+            .forces
+            .iter()
+            .flatten()
+            .map(|t| {
+                self.term(
+                    t,
+                    "generalised force",
+                    scope,
+                    per_coord.as_ref(),
+                    &mut labels,
+                )
+            })
+            .collect::<Vec<_>>()
+            .into_iter()
+            .collect::<Option<Vec<_>>>();
+        Some(System::Energy {
+            kinetic: kinetic?,
+            potential: potential?,
+            dissipation: dissipation?,
+            forces: forces?,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names() {
+        for (name, ok) in [
+            ("spring_mass", true),
+            ("a1", true),
+            ("../evil", false),
+            ("Spring", false),
+            ("1a", false),
+            ("", false),
+            ("a-b", false),
+        ] {
+            assert_eq!(is_valid_name(name), ok, "{name}");
+        }
+        assert_eq!(suggest_name("../Evil").as_deref(), Some("evil"));
+        assert_eq!(
+            suggest_name("Spring-Mass 2").as_deref(),
+            Some("spring_mass_2")
+        );
+        assert_eq!(suggest_name("../"), None);
+    }
+
+    #[test]
+    fn string_locations() {
+        let src = r#"a = "k*x"
+b = 'k*x'
+c = "k\"x"
+d = """k"""
+"#;
+        let at = |needle: &str| src.find(needle).unwrap_or(0);
+        let a = Loc::string(src, Span::new(at("\"k*x\""), at("\"k*x\"") + 5), "k*x");
+        assert_eq!(a.whole(), Span::new(5, 8));
+        let b = Loc::string(src, Span::new(at("'k*x'"), at("'k*x'") + 5), "k*x");
+        assert_eq!(
+            b.map(Span::new(2, 3)),
+            Span::new(at("'k*x'") + 3, at("'k*x'") + 4)
+        );
+        let c = Loc::string(src, Span::new(at("\"k\\"), at("\"k\\") + 6), "k\"x");
+        assert!(c.inner.is_none());
+        let d = Loc::string(src, Span::new(at("\"\"\"k"), at("\"\"\"k") + 7), "k");
+        assert!(d.inner.is_none());
+        let e = Loc::string(src, Span::new(src.len(), src.len() + 3), "k");
+        assert!(e.inner.is_none());
+    }
+}
