@@ -1,0 +1,165 @@
+//! From the syntax tree to the canonical [`Expr`], through the smart constructors.
+
+use super::ast::{AstKind, AstNode, BinOp};
+use super::{ParseError, Span, FUNCTIONS, MAX_POWER_EXPONENT};
+use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
+use num_traits::Signed;
+
+/// Builds the canonical expression of a syntax tree. Errors point at the offending node:
+/// malformed numbers, unknown functions, wrong argument counts, division by (an expression that
+/// simplifies to) zero, numeric exponents beyond [`MAX_POWER_EXPONENT`], `pi'`, a function
+/// name used as a value, `tan` at an odd multiple of `pi/2`, and real roots of negative numbers.
+///
+/// The tree is walked with an explicit stack, so a deep tree built by hand cannot overflow the
+/// call stack here (later stages recurse over the result, though: keep to
+/// [`MAX_DEPTH`](super::MAX_DEPTH)).
+pub fn translate(ast: &AstNode) -> Result<Expr, ParseError> {
+    // Post-order: a node is built once the values of its children are on `done`.
+    let mut todo: Vec<(&AstNode, Option<usize>)> = vec![(ast, None)];
+    let mut done: Vec<Expr> = Vec::new();
+    while let Some((node, arity)) = todo.pop() {
+        let Some(arity) = arity else {
+            check_call(node)?;
+            let children = node.children();
+            todo.push((node, Some(children.len())));
+            todo.extend(children.into_iter().rev().map(|c| (c, None)));
+            continue;
+        };
+        let values = done.split_off(done.len().saturating_sub(arity));
+        done.push(build(node, &values)?);
+    }
+    done.pop()
+        .ok_or_else(|| ParseError::new("internal error: nothing translated", ast.span))
+}
+
+/// Checks a call's name and argument count before its arguments are translated.
+fn check_call(node: &AstNode) -> Result<(), ParseError> {
+    let AstKind::Call {
+        name,
+        name_span,
+        args,
+    } = &node.kind
+    else {
+        return Ok(());
+    };
+    if !FUNCTIONS.contains(&name.as_str()) {
+        let message = format!("unknown function `{name}`");
+        let help = format!("the functions are {}", FUNCTIONS.join(", "));
+        return Err(ParseError::new(message, *name_span).with_help(help));
+    }
+    if args.len() != 1 {
+        let message = format!("`{name}` takes one argument, found {}", args.len());
+        return Err(ParseError::new(message, node.span));
+    }
+    Ok(())
+}
+
+/// One node from the values of its children.
+fn build(node: &AstNode, values: &[Expr]) -> Result<Expr, ParseError> {
+    let span = node.span;
+    match (&node.kind, values) {
+        (AstKind::Number(text), []) => parse_decimal(text)
+            .map(Expr::num)
+            .map_err(|e| ParseError::new(e.to_string(), span)),
+        (AstKind::Ident { name, primes }, []) => ident(name, *primes, span),
+        (AstKind::Neg(_), [u]) => Ok(Expr::neg(u)),
+        (AstKind::Paren(_), [u]) => Ok(u.clone()),
+        (AstKind::Chain { rest, .. }, [first, others @ ..]) => chain(first, rest, others),
+        (AstKind::Pow { exp, .. }, [b, e]) => power(b, e, exp.span, span),
+        (AstKind::Call { name, .. }, [u]) => call(name, u, span),
+        _ => Err(ParseError::new(
+            "internal error: malformed syntax tree",
+            span,
+        )),
+    }
+}
+
+fn ident(name: &str, primes: u8, span: Span) -> Result<Expr, ParseError> {
+    if name == "pi" {
+        return match primes {
+            0 => Ok(Expr::pi()),
+            _ => Err(ParseError::new(
+                "`pi` is a constant and has no derivatives",
+                span,
+            )),
+        };
+    }
+    if primes == 0 && FUNCTIONS.contains(&name) {
+        return Err(ParseError::new(format!("`{name}` is a function"), span)
+            .with_help(format!("call it: `{name}(...)`")));
+    }
+    Ok(Expr::sym(Symbol::with_primes(name, primes)))
+}
+
+/// A sum or product built in one call, which is fast for long runs. The parser puts only
+/// `+ -` or only `* /` in one chain; should a hand-built chain mix them, what came before a
+/// change of kind is folded first, as left-associativity requires.
+fn chain(first: &Expr, rest: &[(BinOp, AstNode)], values: &[Expr]) -> Result<Expr, ParseError> {
+    let build = |additive: bool, items: Vec<Expr>| {
+        if additive {
+            Expr::add(items)
+        } else {
+            Expr::mul(items)
+        }
+    };
+    let mut items = vec![first.clone()];
+    let mut additive = true;
+    for (i, ((op, node), v)) in rest.iter().zip(values).enumerate() {
+        if i > 0 && op.is_additive() != additive {
+            items = vec![build(additive, items)];
+        }
+        additive = op.is_additive();
+        items.push(match op {
+            BinOp::Add | BinOp::Mul => v.clone(),
+            BinOp::Sub => Expr::neg(v),
+            BinOp::Div if v.is_zero() => {
+                return Err(ParseError::new("division by zero", node.span))
+            }
+            BinOp::Div => Expr::pow(v.clone(), Expr::int(-1)),
+        });
+    }
+    Ok(build(additive, items))
+}
+
+fn power(b: &Expr, e: &Expr, exp_span: Span, span: Span) -> Result<Expr, ParseError> {
+    let e_num = e.as_num();
+    if e_num.is_some_and(|q| q.abs() > Rational::from_integer(MAX_POWER_EXPONENT.into())) {
+        let message =
+            format!("exponent too large (at most {MAX_POWER_EXPONENT} in absolute value)");
+        return Err(ParseError::new(message, exp_span));
+    }
+    if b.is_zero() && !e.is_zero() && !e_num.is_some_and(Signed::is_positive) {
+        return Err(match e_num {
+            Some(_) => ParseError::new("division by zero", span),
+            None => ParseError::new("zero raised to a symbolic power is undefined", span),
+        });
+    }
+    if b.as_num().is_some_and(Signed::is_negative) && e_num.is_some_and(|q| !q.is_integer()) {
+        let message = "a negative number raised to a fractional power is not real";
+        return Err(ParseError::new(message, span));
+    }
+    Ok(Expr::pow(b.clone(), e.clone()))
+}
+
+/// A call whose name and argument count [`check_call`] has accepted.
+fn call(name: &str, u: &Expr, span: Span) -> Result<Expr, ParseError> {
+    match Func::from_name(name) {
+        None if u.as_num().is_some_and(Signed::is_negative) => Err(ParseError::new(
+            "the square root of a negative number is not real",
+            span,
+        )),
+        None => Ok(Expr::sqrt(u.clone())),
+        Some(Func::Tan) if odd_half_pi(u) => Err(ParseError::new(
+            "`tan` is undefined at odd multiples of `pi/2`",
+            span,
+        )),
+        Some(f) => Ok(Expr::func(f, u.clone())),
+    }
+}
+
+/// True if `e` is `k*pi/2` for an odd integer `k`.
+fn odd_half_pi(e: &Expr) -> bool {
+    let (c, m) = e.split_coeff();
+    let twice = c * Rational::from_integer(2.into());
+    *m.node() == Node::Pi && twice.is_integer() && twice.to_integer().bit(0)
+}
