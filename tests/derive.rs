@@ -94,7 +94,8 @@ fn example_2_pendulum_exact_response() {
     let big_x = 500.0 / (553.0 - 400.0 * std::f64::consts::PI.powi(2));
     let wn = 553f64.sqrt() / 5.0;
     for t in [0.0f64, 0.25, 0.5, 1.0, 1.5, 2.0] {
-        let exact = (0.175 - big_x) * (wn * t).cos() + big_x * (4.0 * std::f64::consts::PI * t).cos();
+        let exact =
+            (0.175 - big_x) * (wn * t).cos() + big_x * (4.0 * std::f64::consts::PI * t).cos();
         assert!((at(&d, t) - exact).abs() < 1e-12, "t = {t}");
     }
     for (t, v) in [(0.5, -0.3741197), (1.0, -0.1502468), (2.0, -0.4695100)] {

@@ -59,9 +59,15 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), EmitError> {
 
 /// Writes every artifact into `out/name/`. The name was validated as `[a-z][a-z0-9_]*` by the
 /// model; it is checked again here, and a symbolic link in place of the folder is refused.
-pub fn write_folder(out: &Path, name: &str, artifacts: &[(String, Vec<u8>)]) -> Result<PathBuf, EmitError> {
+pub fn write_folder(
+    out: &Path,
+    name: &str,
+    artifacts: &[(String, Vec<u8>)],
+) -> Result<PathBuf, EmitError> {
     let valid = name.starts_with(|c: char| c.is_ascii_lowercase())
-        && name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
     let dir = out.join(name);
     if !valid {
         return Err(EmitError::Io {

@@ -5,10 +5,20 @@
 //! **Invariant:** emit does no algebra. Equations reach the templates already printed by the
 //! printers; numbers reach them already formatted; free text is already escaped for LaTeX.
 
+mod escape;
 mod files;
+mod latex_doc;
+mod markdown;
+mod plot;
+mod rust_code;
 mod steps_text;
 
+pub use escape::{escape_latex, escape_markdown, prose_latex};
 pub use files::{collect_inputs, write_atomic};
+pub use latex_doc::{steps_fragment, worked_example, worked_example_checked, PLOT_SAMPLES};
+pub use markdown::steps_document;
+pub use plot::response_svg;
+pub use rust_code::solution_rs;
 pub use steps_text::steps_text;
 
 use crate::derive::Derivation;
@@ -47,7 +57,24 @@ pub struct Templates {
 }
 
 /// The embedded template files: (name, text).
-const TEMPLATE_FILES: &[(&str, &str)] = &[];
+const TEMPLATE_FILES: &[(&str, &str)] = &[
+    (
+        latex_doc::WORKED_TEMPLATE,
+        include_str!("../../templates/latex/worked_example.tex.tera"),
+    ),
+    (
+        latex_doc::STEPS_TEMPLATE,
+        include_str!("../../templates/latex/steps.tex.tera"),
+    ),
+    (
+        markdown::STEPS_TEMPLATE,
+        include_str!("../../templates/markdown/steps.md.tera"),
+    ),
+    (
+        rust_code::TEMPLATE,
+        include_str!("../../templates/rust/solution.rs.tera"),
+    ),
+];
 
 impl Templates {
     /// Compiles the embedded templates.
@@ -62,7 +89,9 @@ impl Templates {
     /// Renders one template with a serialisable context.
     pub fn render(&self, name: &str, context: &impl serde::Serialize) -> Result<String, EmitError> {
         let ctx = tera::Context::from_serialize(context).map_err(|e| template_error(name, &e))?;
-        self.tera.render(name, &ctx).map_err(|e| template_error(name, &e))
+        self.tera
+            .render(name, &ctx)
+            .map_err(|e| template_error(name, &e))
     }
 }
 
@@ -82,26 +111,42 @@ fn template_error(name: &str, e: &tera::Error) -> EmitError {
 
 /// The derivation as pretty JSON (deterministic: the structs serialise in field order).
 pub fn json(d: &Derivation) -> String {
-    let mut s = serde_json::to_string_pretty(d).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    let mut s =
+        serde_json::to_string_pretty(d).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
     s
 }
 
 /// The steps as Markdown (the same text as `steps.md`).
 pub fn steps_markdown(d: &Derivation) -> String {
-    steps_text(d)
+    markdown::steps_markdown(d)
 }
 
-/// The steps as LaTeX.
+/// The steps as a LaTeX fragment.
 pub fn steps_latex(d: &Derivation) -> String {
-    steps_text(d)
+    latex_doc::steps_latex(d)
 }
 
 /// All artifacts of one derivation: (file name, contents), in a fixed order.
-pub fn render_all(d: &Derivation, _templates: &Templates) -> Result<Vec<(String, Vec<u8>)>, EmitError> {
+pub fn render_all(
+    d: &Derivation,
+    templates: &Templates,
+) -> Result<Vec<(String, Vec<u8>)>, EmitError> {
     Ok(vec![
         ("derivation.json".to_string(), json(d).into_bytes()),
-        ("steps.md".to_string(), steps_markdown(d).into_bytes()),
+        (
+            "solution.rs".to_string(),
+            solution_rs(d, templates)?.into_bytes(),
+        ),
+        (
+            "worked_example.tex".to_string(),
+            worked_example_checked(d, templates)?.into_bytes(),
+        ),
+        (
+            "steps.md".to_string(),
+            steps_document(d, templates)?.into_bytes(),
+        ),
+        ("response.svg".to_string(), plot::response_artifact(d)?),
     ])
 }
 

@@ -268,11 +268,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             Rule::Response,
             "Substituting the constants gives the total response.",
             vec![Equation::new(Expr::var(&p.coordinate), response.clone())],
-            Some(if resonant.iter().any(|&r| r) {
-                "(21)"
-            } else {
-                "(12)"
-            }),
+            Some(response_citation(&groups, &resonant)),
         );
         cases.push(Case {
             condition,
@@ -288,6 +284,21 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     }
     log.set_condition(None);
     Ok(cases)
+}
+
+/// The module's equation for the total response: (21) at resonance, (22) for sine forcing,
+/// (12) otherwise.
+fn response_citation(groups: &[Group], resonant: &[bool]) -> &'static str {
+    let sine = groups
+        .iter()
+        .any(|g| g.coeffs.keys().any(|(_, kind)| *kind == Trig::Sin));
+    if sine {
+        "(22)"
+    } else if resonant.iter().any(|&r| r) {
+        "(21)"
+    } else {
+        "(12)"
+    }
 }
 
 /// The group with its frequency replaced by `omega_n` (the resonance case of a symbolic

@@ -1,0 +1,1685 @@
+//! The LaTeX worked example (`worked_example.tex`) and the step log as a LaTeX fragment
+//! (`harmonic steps --format latex`).
+//!
+//! This module turns a [`Derivation`] (and, when there is one, the numerical check's
+//! [`Report`]) into small serialisable context structs: equations printed by
+//! [`print::latex`](crate::print::latex), numbers formatted, free text escaped. The templates
+//! `latex/worked_example.tex.tera` and `latex/steps.tex.tera` hold the prose and the layout.
+//!
+//! **Invariant:** no algebra here. Expressions are only printed and evaluated in `f64`; the
+//! decimal form of the response is the exact response term by term with each constant factor
+//! evaluated.
+
+use super::escape::{escape_latex, prose_latex};
+use super::{EmitError, Templates};
+use crate::derive::Derivation;
+use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
+use crate::model::{Approximation, Motion, System, Term};
+use crate::print::{latex, latex_equation};
+use crate::solve::{Case, FrequencyCase};
+use crate::steps::{Equation, Rule, Stage, Step};
+use crate::verify::Report;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Significant digits of the decimal numbers in the documents.
+pub(super) const SIGNIFICANT_DIGITS: usize = 6;
+
+/// Exact decimals with at most this many significant digits replace their fractions.
+const SHORT_DECIMAL_DIGITS: usize = 4;
+
+/// Rows of the plotted table (intervals + 1).
+pub const PLOT_SAMPLES: usize = 601;
+
+/// The worked example, with the numerical check run here.
+pub fn worked_example_checked(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
+    let report = if d.numeric.is_some() {
+        Some(crate::verify::verify(d).map_err(|e| e.to_string()))
+    } else {
+        None
+    };
+    match &report {
+        Some(Ok(r)) => worked_example(d, templates, Some(r)),
+        Some(Err(e)) => render_worked(d, templates, None, Some(e.clone())),
+        None => worked_example(d, templates, None),
+    }
+}
+
+/// The worked example as a complete LaTeX document; the verification section appears when a
+/// report is given.
+pub fn worked_example(
+    d: &Derivation,
+    templates: &Templates,
+    report: Option<&Report>,
+) -> Result<String, EmitError> {
+    render_worked(d, templates, report, None)
+}
+
+fn render_worked(
+    d: &Derivation,
+    templates: &Templates,
+    report: Option<&Report>,
+    verify_error: Option<String>,
+) -> Result<String, EmitError> {
+    let ctx = WorkedExample::new(d, report, verify_error);
+    templates.render(WORKED_TEMPLATE, &ctx)
+}
+
+/// The step log as a LaTeX fragment (needs `amsmath`).
+pub fn steps_fragment(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
+    templates.render(STEPS_TEMPLATE, &StepLogCtx::new(d, Target::Latex))
+}
+
+/// [`steps_fragment`] with the embedded templates; should they fail (a bug), the plain-text
+/// log as LaTeX comments after the error.
+pub fn steps_latex(d: &Derivation) -> String {
+    match Templates::new().and_then(|t| steps_fragment(d, &t)) {
+        Ok(s) => s,
+        Err(e) => {
+            let mut out = format!("% error: {e}\n");
+            for line in super::steps_text(d).lines() {
+                out.push_str("% ");
+                out.push_str(line);
+                out.push('\n');
+            }
+            out
+        }
+    }
+}
+
+/// The name of the worked-example template.
+pub(super) const WORKED_TEMPLATE: &str = "latex/worked_example.tex.tera";
+/// The name of the LaTeX steps template.
+pub(super) const STEPS_TEMPLATE: &str = "latex/steps.tex.tera";
+
+// ----- numbers -------------------------------------------------------------------------------
+
+/// A finite `x` with [`SIGNIFICANT_DIGITS`] significant digits and no trailing zeros, as
+/// `(mantissa, exponent)`: the exponent is `Some` when scientific notation reads better.
+fn decimal_parts(x: f64) -> (String, Option<i32>) {
+    decimal_parts_sig(x, SIGNIFICANT_DIGITS)
+}
+
+/// [`decimal_parts`] with `sig` significant digits.
+fn decimal_parts_sig(x: f64, sig: usize) -> (String, Option<i32>) {
+    let sig = sig.max(1);
+    if !x.is_finite() {
+        return ("NaN".into(), None);
+    }
+    if x == 0.0 {
+        return ("0".into(), None);
+    }
+    let sci = format!("{:.*e}", sig - 1, x);
+    let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
+    let exp: i32 = exp.parse().unwrap_or(0);
+    if (-4..6).contains(&exp) {
+        let decimals = usize::try_from(sig as i32 - 1 - exp).unwrap_or(0);
+        (trim_zeros(&format!("{x:.decimals$}")), None)
+    } else {
+        (trim_zeros(mantissa), Some(exp))
+    }
+}
+
+fn trim_zeros(s: &str) -> String {
+    let t = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s
+    };
+    if t == "-0" {
+        "0".into()
+    } else {
+        t.to_string()
+    }
+}
+
+/// `x` for LaTeX math: `0.299272`, `-1.5 \times 10^{-9}`.
+pub(super) fn decimal(x: f64) -> String {
+    match decimal_parts(x) {
+        (m, None) => m,
+        (m, Some(e)) if m == "1" => format!("10^{{{e}}}"),
+        (m, Some(e)) if m == "-1" => format!("-10^{{{e}}}"),
+        (m, Some(e)) => format!("{m} \\times 10^{{{e}}}"),
+    }
+}
+
+/// The decimal of an exact rational, when [`decimal`] shows it exactly (`0.01`, `8.16`).
+fn exact_decimal(q: &Rational) -> Option<String> {
+    let x = num_traits::ToPrimitive::to_f64(q)?;
+    let (m, e) = decimal_parts(x);
+    if e.is_some() {
+        return None;
+    }
+    let (negative, digits) = match m.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, m.as_str()),
+    };
+    let mut back = parse_decimal(digits).ok()?;
+    if negative {
+        back = -back;
+    }
+    (&back == q).then_some(m)
+}
+
+/// The value of an expression without symbols.
+fn value(e: &Expr) -> Option<f64> {
+    e.eval_f64(&BTreeMap::new()).ok().filter(|v| v.is_finite())
+}
+
+/// An exact constant for reading: a short exact decimal as such (`0.01`), otherwise the
+/// exact form followed by its decimal (`\frac{3125}{10442} \approx 0.299272`).
+fn constant_latex(e: &Expr) -> String {
+    if let Some(dec) = e.as_num().and_then(exact_decimal) {
+        // A short decimal reads better than its fraction (0.01, 8.16); a long one goes
+        // beside it (5/32 = 0.15625).
+        let digits = dec
+            .trim_start_matches(['-', '0', '.'])
+            .chars()
+            .filter(char::is_ascii_digit)
+            .count();
+        return if digits <= SHORT_DECIMAL_DIGITS || e.as_num().is_some_and(|q| q.is_integer()) {
+            dec
+        } else {
+            format!("{} = {dec}", latex(e))
+        };
+    }
+    match value(e) {
+        Some(v) => format!("{} \\approx {}", latex(e), decimal(v)),
+        None => latex(e),
+    }
+}
+
+/// True when `e` is a number, π or a radical: something with a value and no symbols.
+fn is_constant(e: &Expr) -> bool {
+    e.symbols().is_empty()
+}
+
+// ----- units ---------------------------------------------------------------------------------
+
+/// A unit string as LaTeX text: `m/s^2` is `m/s$^{2}$`, `N*m` is `N\,m`, `1` is `1`.
+pub(super) fn unit_latex(unit: &str) -> String {
+    let mut out = String::new();
+    let mut chars = unit.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '*' | '·' => out.push_str("\\,"),
+            ' ' => {}
+            '^' => {
+                let mut exp = String::new();
+                let bracketed = chars.peek() == Some(&'(');
+                if bracketed {
+                    chars.next();
+                }
+                while let Some(&n) = chars.peek() {
+                    let ok = if bracketed {
+                        n != ')'
+                    } else {
+                        n.is_ascii_digit() || (n == '-' && exp.is_empty())
+                    };
+                    if !ok {
+                        break;
+                    }
+                    exp.push(n);
+                    chars.next();
+                }
+                if bracketed && chars.peek() == Some(&')') {
+                    chars.next();
+                }
+                let exp: String = exp.chars().filter(|c| !c.is_whitespace()).collect();
+                out.push_str(&format!("$^{{{}}}$", escape_latex(&exp)));
+            }
+            c => out.push_str(&escape_latex(&c.to_string())),
+        }
+    }
+    out
+}
+
+/// The unit of the coordinate's rate: `m` gives `m/s`.
+fn rate_unit(unit: &str) -> String {
+    if unit.trim() == "1" {
+        "1/s".into()
+    } else if unit.contains(['/', '*']) {
+        format!("({unit})/s")
+    } else {
+        format!("{unit}/s")
+    }
+}
+
+// ----- equations -----------------------------------------------------------------------------
+
+/// One line of an aligned display: `lhs &= rhs` with an optional module tag.
+#[derive(Clone, Debug, Serialize)]
+pub(super) struct Row {
+    /// The left side.
+    pub lhs: String,
+    /// The relation: `=`, or `\approx` for a decimal form.
+    pub rel: &'static str,
+    /// The right side.
+    pub rhs: String,
+    /// `rhs` with constants shown as decimals where exact, or with `\approx` decimals.
+    pub rhs_read: String,
+    /// The module's equation number(s) for this line, escaped, e.g. `(10)`.
+    pub tag: Option<String>,
+    /// `rhs_read` broken into lines when it is too wide for one (empty when it fits); lines
+    /// after the first start with their sign.
+    pub lines: Vec<String>,
+}
+
+impl Row {
+    /// A row from printed sides; `rhs_read` is `rhs`.
+    fn new(lhs: String, rel: &'static str, rhs: String, tag: Option<String>) -> Row {
+        Row {
+            lines: break_lines(&lhs, &rhs),
+            rhs_read: rhs.clone(),
+            lhs,
+            rel,
+            rhs,
+            tag,
+        }
+    }
+}
+
+/// The width of a display line, in the units of [`visual_width`] (about one letter of 11 pt
+/// math each), that fits the text width of the worked example with room for a tag.
+const LINE_WIDTH: f64 = 60.0;
+
+/// A rough width of LaTeX math: a letter or digit counts 1, a binary operator with its
+/// spacing 1.6, a function name its letters, a fraction its wider part, a sub- or superscript
+/// 0.6 of its content. Good enough to decide where to break a long sum.
+pub(super) fn visual_width(s: &str) -> f64 {
+    let chars: Vec<char> = s.chars().collect();
+    width_of(&chars)
+}
+
+fn width_of(cs: &[char]) -> f64 {
+    let mut w = 0.0;
+    let mut i = 0;
+    while i < cs.len() {
+        match cs[i] {
+            '\\' => {
+                let start = i + 1;
+                let mut j = start;
+                while j < cs.len() && cs[j].is_ascii_alphabetic() {
+                    j += 1;
+                }
+                let name: String = cs[start..j].iter().collect();
+                i = j;
+                match name.as_str() {
+                    "" => {
+                        i += 1;
+                        w += 0.3;
+                    }
+                    "frac" | "tfrac" | "dfrac" => {
+                        let (a, next) = group(cs, i);
+                        let (b, next) = group(cs, next);
+                        i = next;
+                        w += width_of(a).max(width_of(b)) + 0.6;
+                    }
+                    "left" | "right" => {
+                        if i < cs.len() && cs[i] != '\\' {
+                            i += 1;
+                        }
+                        w += 0.5;
+                    }
+                    "sqrt" => {
+                        let (a, next) = group(cs, i);
+                        i = next;
+                        w += width_of(a) + 1.5;
+                    }
+                    "text" | "mathrm" | "dot" | "ddot" | "hat" | "bar" => {
+                        let (a, next) = group(cs, i);
+                        i = next;
+                        w += width_of(a);
+                    }
+                    "sin" | "cos" | "tan" => w += 2.5,
+                    "quad" => w += 1.5,
+                    "qquad" => w += 3.0,
+                    "cdot" | "times" | "approx" | "neq" | "pm" => w += 1.6,
+                    _ => w += 1.0,
+                }
+            }
+            '{' | '}' | ' ' => i += 1,
+            '_' | '^' => {
+                let (a, next) = group(cs, i + 1);
+                i = next;
+                w += 0.6 * width_of(a);
+            }
+            '+' | '-' | '=' => {
+                i += 1;
+                w += 1.6;
+            }
+            _ => {
+                i += 1;
+                w += 1.0;
+            }
+        }
+    }
+    w
+}
+
+/// The brace group (or single character) at `i`, and the index after it.
+fn group(cs: &[char], i: usize) -> (&[char], usize) {
+    if i >= cs.len() {
+        return (&[], i);
+    }
+    if cs[i] != '{' {
+        return (&cs[i..i + 1], i + 1);
+    }
+    let mut depth = 0usize;
+    for (j, &c) in cs.iter().enumerate().skip(i) {
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth = depth.saturating_sub(1);
+                if depth == 0 {
+                    return (&cs[i + 1..j], j + 1);
+                }
+            }
+            _ => {}
+        }
+    }
+    (&cs[i + 1..], cs.len())
+}
+
+/// The top-level terms of a printed sum, each but the first starting with `+ ` or `- `:
+/// splits at ` + ` and ` - ` outside braces and `\left…\right`.
+pub(super) fn split_sum(s: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut depth = 0i32;
+    let mut start = 0;
+    let bytes = s.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        let rest = &s[i..];
+        if rest.starts_with("\\left") {
+            depth += 1;
+            i += 5;
+            continue;
+        }
+        if rest.starts_with("\\right") {
+            depth -= 1;
+            i += 6;
+            continue;
+        }
+        match bytes[i] {
+            b'{' => depth += 1,
+            b'}' => depth -= 1,
+            b' ' if depth == 0
+                && (rest.starts_with(" + ") || rest.starts_with(" - "))
+                && i > start =>
+            {
+                out.push(s[start..i].to_string());
+                start = i + 1;
+                i += 3;
+                continue;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    out.push(s[start..].to_string());
+    out
+}
+
+/// `rhs` broken into lines of whole terms when `lhs = rhs` is wider than [`LINE_WIDTH`];
+/// empty when it fits on one line.
+fn break_lines(lhs: &str, rhs: &str) -> Vec<String> {
+    let first_budget = LINE_WIDTH - visual_width(lhs) - 2.0;
+    let total = visual_width(rhs);
+    if total <= first_budget {
+        return Vec::new();
+    }
+    // As many lines as needed, filled about equally (the continuation lines are indented).
+    let count = (total / (LINE_WIDTH - 6.0)).ceil().max(2.0);
+    let target = total / count;
+    let mut lines: Vec<String> = Vec::new();
+    let mut current = String::new();
+    for term in split_sum(rhs) {
+        let budget = if lines.is_empty() {
+            first_budget
+        } else {
+            LINE_WIDTH - 6.0
+        };
+        let candidate = if current.is_empty() {
+            term.clone()
+        } else {
+            format!("{current} {term}")
+        };
+        let width = visual_width(&candidate);
+        let full = width > budget || (width > target + 4.0 && (lines.len() as f64) < count - 1.0);
+        if !current.is_empty() && full {
+            lines.push(std::mem::replace(&mut current, term));
+        } else {
+            current = candidate;
+        }
+    }
+    if !current.is_empty() {
+        lines.push(current);
+    }
+    if lines.len() < 2 {
+        return Vec::new();
+    }
+    lines
+}
+
+fn row(e: &Equation) -> Row {
+    let printed = latex_equation(&e.lhs, &e.rhs);
+    let (lhs, rhs) = match printed.split_once(" = ") {
+        Some((l, r)) => (l.to_string(), r.to_string()),
+        None => (latex(&e.lhs), latex(&e.rhs)),
+    };
+    let rhs_read = if is_constant(&e.rhs) {
+        constant_latex(&e.rhs)
+    } else {
+        rhs.clone()
+    };
+    Row {
+        lines: break_lines(&lhs, &rhs_read),
+        lhs,
+        rel: "=",
+        rhs,
+        rhs_read,
+        tag: None,
+    }
+}
+
+/// The rows of a step, with its citation spread over them: one number per row when there are
+/// enough rows (`(10), (11)` tags the first two), otherwise all on the first row.
+pub(super) fn rows(equations: &[Equation], cites: Option<&str>) -> Vec<Row> {
+    let mut out: Vec<Row> = equations.iter().map(row).collect();
+    if let Some(c) = cites {
+        let parts: Vec<&str> = c.split(", ").collect();
+        if parts.len() > 1 && parts.len() <= out.len() {
+            for (r, p) in out.iter_mut().zip(parts) {
+                r.tag = Some(escape_latex(p));
+            }
+        } else if let Some(first) = out.first_mut() {
+            first.tag = Some(escape_latex(c));
+        }
+    }
+    out
+}
+
+/// A case condition such as `omega != omega_n and w2 = omega_n` as LaTeX math. The sides
+/// were printed by the text printer, which re-parses; anything that does not parse is shown
+/// as escaped text.
+pub(super) fn condition_latex(condition: &str) -> String {
+    condition
+        .split(" and ")
+        .map(|part| {
+            let (op, tex) = if part.contains(" != ") {
+                (" != ", " \\neq ")
+            } else {
+                (" = ", " = ")
+            };
+            let sides: Vec<&str> = part.splitn(2, op).collect();
+            let parsed: Option<Vec<String>> = sides
+                .iter()
+                .map(|s| crate::parse::parse_expr(s).ok().map(|e| latex(&e)))
+                .collect();
+            match parsed {
+                Some(p) if p.len() == 2 => format!("{}{tex}{}", p[0], p[1]),
+                _ => format!("\\text{{{}}}", escape_latex(part)),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" \\text{ and } ")
+}
+
+fn sym_latex(name: &str, primes: u8) -> String {
+    latex(&Expr::sym(Symbol::with_primes(name, primes)))
+}
+
+// ----- the decimal response ------------------------------------------------------------------
+
+/// The response with every constant factor as a decimal:
+/// `0.001 \sin\left(10 t\right) - 0.289272 \cos\left(10 t\right) + …`. Frequencies inside
+/// `sin`/`cos` of `c t` are decimals too. `None` if a constant does not evaluate.
+pub(super) fn decimal_response(e: &Expr) -> Option<String> {
+    let t = crate::solve::time();
+    // (time-dependent part as printed, summed coefficient), in order of first appearance:
+    // terms that differ only in their constant (7/40 cos(w t) and X cos(w t)) are one term.
+    let mut terms: Vec<(String, f64)> = Vec::new();
+    for term in e.terms() {
+        let mut coeff = 1.0;
+        let mut powers = Vec::new();
+        let mut others = Vec::new();
+        for f in term.factors() {
+            if !f.contains(&t) {
+                coeff *= value(f)?;
+            } else if f.as_sym() == Some(&t)
+                || matches!(f.node(), Node::Pow(b, _) if b.as_sym() == Some(&t))
+            {
+                powers.push(latex(f));
+            } else {
+                others.push(time_factor(f, &t)?);
+            }
+        }
+        powers.extend(others);
+        let body = powers.join(" ");
+        match terms.iter_mut().find(|(b, _)| *b == body) {
+            Some((_, c)) => *c += coeff,
+            None => terms.push((body, coeff)),
+        }
+    }
+    let mut out = String::new();
+    for (body, coeff) in terms.iter().filter(|(_, c)| *c != 0.0) {
+        let magnitude = decimal(coeff.abs());
+        let shown = match (body.is_empty(), magnitude == "1") {
+            (true, _) => magnitude,
+            (false, true) => body.clone(),
+            (false, false) => format!("{magnitude} {body}"),
+        };
+        let sign = match (out.is_empty(), *coeff < 0.0) {
+            (true, false) => "",
+            (true, true) => "-",
+            (false, false) => " + ",
+            (false, true) => " - ",
+        };
+        out.push_str(sign);
+        out.push_str(&shown);
+    }
+    if out.is_empty() {
+        out.push('0');
+    }
+    Some(out)
+}
+
+/// A time-dependent factor: `sin(c t)` with `c` as a decimal, otherwise as printed.
+fn time_factor(f: &Expr, t: &Symbol) -> Option<String> {
+    let Node::Func(func, arg) = f.node() else {
+        return Some(latex(f));
+    };
+    let mut c = 1.0;
+    let mut has_t = false;
+    for g in arg.factors() {
+        if g.as_sym() == Some(t) && !has_t {
+            has_t = true;
+        } else if !g.contains(t) {
+            c *= value(g)?;
+        } else {
+            return Some(latex(f));
+        }
+    }
+    if !has_t {
+        return Some(latex(f));
+    }
+    let inner = if c == 1.0 {
+        "t".to_string()
+    } else if c == -1.0 {
+        "-t".to_string()
+    } else {
+        format!("{} t", decimal(c))
+    };
+    Some(match func {
+        Func::Sin => format!("\\sin\\left({inner}\\right)"),
+        Func::Cos => format!("\\cos\\left({inner}\\right)"),
+        Func::Tan => format!("\\tan\\left({inner}\\right)"),
+        Func::Exp => format!("e^{{{inner}}}"),
+    })
+}
+
+// ----- the step log --------------------------------------------------------------------------
+
+/// Which markup the free text of a step is escaped for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Target {
+    /// LaTeX text.
+    Latex,
+    /// Markdown text.
+    Markdown,
+}
+
+/// A forcing frequency and the resonance decision for it.
+#[derive(Clone, Debug, Serialize)]
+pub(super) struct FreqCtx {
+    /// The frequency, LaTeX math.
+    pub frequency: String,
+    /// True when it equals the natural frequency.
+    pub resonant: bool,
+    /// True for a constant (or polynomial) forcing.
+    pub zero: bool,
+    /// How that was decided, escaped.
+    pub reason: String,
+}
+
+fn freq_ctx(f: &FrequencyCase) -> FreqCtx {
+    FreqCtx {
+        frequency: latex(&f.frequency),
+        resonant: f.multiplicity > 0,
+        zero: f.frequency.is_zero(),
+        reason: reason_latex(&f.reason),
+    }
+}
+
+/// A resonance decision's reason for LaTeX: a leading expression (`16*pi^2 - 553/25 is …`)
+/// as math, and the word `pi` as `$\pi$`.
+fn reason_latex(reason: &str) -> String {
+    if let Some((head, tail)) = reason.split_once(" is ") {
+        if let Ok(e) = crate::parse::parse_expr(head) {
+            return format!("${}$ is {}", latex(&e), sentence_latex(tail));
+        }
+    }
+    sentence_latex(reason)
+}
+
+/// Greek letters spelled out, which the engine's sentences use as names (`omega_n`).
+const GREEK_NAMES: &[&str] = &[
+    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+    "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi",
+    "omega",
+];
+
+/// An engine sentence for LaTeX: backquoted spans in typewriter type, and words written in
+/// the input language (`omega_n`, `r^2`, `theta''`, `sin(theta)`, `X*sin(omega_n*t)`) as math
+/// when they parse; everything else escaped.
+pub(super) fn sentence_latex(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 16);
+    for (i, part) in text.split('`').enumerate() {
+        // Odd parts are inside backquotes (a trailing unpaired one has no closing partner).
+        let closed = i % 2 == 1 && text.split('`').count() % 2 == 1;
+        if closed {
+            out.push_str(&prose_latex(&format!("`{part}`")));
+            continue;
+        }
+        if i % 2 == 1 {
+            out.push('\'');
+        }
+        let words: Vec<String> = part.split(' ').map(word_latex).collect();
+        out.push_str(&words.join(" "));
+    }
+    out
+}
+
+/// One word of a sentence: math if it is an expression of the input language, else escaped.
+fn word_latex(word: &str) -> String {
+    let mut core = word;
+    let mut suffix_len = 0;
+    while let Some(c) = core.chars().last() {
+        let unbalanced = c == ')' && core.matches(')').count() > core.matches('(').count();
+        if matches!(c, '.' | ',' | ';' | ':') || unbalanced {
+            core = &core[..core.len() - 1];
+            suffix_len += 1;
+        } else {
+            break;
+        }
+    }
+    let mut prefix_len = 0;
+    while core.starts_with('(') && core.matches('(').count() > core.matches(')').count() {
+        core = &core[1..];
+        prefix_len += 1;
+    }
+    let looks_like_math = core.is_ascii()
+        && !core.is_empty()
+        && (core.contains(['_', '^', '\'', '*'])
+            || GREEK_NAMES.contains(&core)
+            || ["sin(", "cos(", "tan(", "exp(", "sqrt("]
+                .iter()
+                .any(|f| core.starts_with(f)));
+    if looks_like_math {
+        if let Ok(e) = crate::parse::parse_expr(core) {
+            let prefix = &word[..prefix_len];
+            let suffix = &word[word.len() - suffix_len..];
+            return format!(
+                "{}${}${}",
+                escape_latex(prefix),
+                latex(&e),
+                escape_latex(suffix)
+            );
+        }
+    }
+    escape_latex(word)
+}
+
+/// One step, ready for a template.
+#[derive(Clone, Debug, Serialize)]
+pub(super) struct StepCtx {
+    /// 1-based position in the log.
+    pub number: usize,
+    /// The rule id, e.g. `guess-particular`.
+    pub rule: &'static str,
+    /// The sentence, escaped for the target.
+    pub text: String,
+    /// The condition as LaTeX math, if the step holds only in one case.
+    pub condition: Option<String>,
+    /// The module's equation numbers, escaped for the target.
+    pub cites: Option<String>,
+    /// The equations.
+    pub rows: Vec<Row>,
+}
+
+fn step_ctx(number: usize, s: &Step, target: Target) -> StepCtx {
+    let (text, cites) = match target {
+        Target::Latex => (sentence_latex(&s.text), s.cites.map(escape_latex)),
+        Target::Markdown => (
+            super::escape::escape_markdown(&s.text),
+            s.cites.map(super::escape::escape_markdown),
+        ),
+    };
+    StepCtx {
+        number,
+        rule: s.rule.id(),
+        text,
+        condition: s.condition.as_deref().map(condition_latex),
+        cites,
+        rows: rows(&s.equations, s.cites),
+    }
+}
+
+/// The steps of one stage.
+#[derive(Debug, Serialize)]
+pub(super) struct StageCtx {
+    /// The heading.
+    pub title: &'static str,
+    /// The number of steps before this stage (LaTeX's `enumi` counter at its start).
+    pub offset: usize,
+    /// The steps, in order.
+    pub steps: Vec<StepCtx>,
+}
+
+/// The whole log, grouped by consecutive stages.
+#[derive(Debug, Serialize)]
+pub(super) struct StepLogCtx {
+    /// The title, escaped for the target.
+    pub title: String,
+    /// The file the derivation came from, escaped for the target.
+    pub file: String,
+    /// The stages.
+    pub stages: Vec<StageCtx>,
+}
+
+impl StepLogCtx {
+    pub(super) fn new(d: &Derivation, target: Target) -> StepLogCtx {
+        let mut stages: Vec<StageCtx> = Vec::new();
+        let mut current = None;
+        for (i, s) in d.steps.steps().iter().enumerate() {
+            if current != Some(s.stage) {
+                current = Some(s.stage);
+                stages.push(StageCtx {
+                    title: stage_title(s.stage),
+                    offset: i,
+                    steps: Vec::new(),
+                });
+            }
+            if let Some(last) = stages.last_mut() {
+                last.steps.push(step_ctx(i + 1, s, target));
+            }
+        }
+        let esc = |s: &str| match target {
+            Target::Latex => escape_latex(s),
+            Target::Markdown => super::escape::escape_markdown(s),
+        };
+        StepLogCtx {
+            title: esc(&d.model.title),
+            file: esc(&d.model.file),
+            stages,
+        }
+    }
+}
+
+fn stage_title(stage: Stage) -> &'static str {
+    match stage {
+        Stage::Model => "Equation of motion",
+        Stage::General => "General solution",
+        Stage::Numeric => "With the numbers",
+    }
+}
+
+// ----- the worked example --------------------------------------------------------------------
+
+/// A labelled force, moment or generalised force.
+#[derive(Debug, Serialize)]
+struct LabelledTerm {
+    /// The label, escaped.
+    label: String,
+    /// The term, LaTeX math.
+    latex: String,
+    /// True when the term reads as negative (and is not a sum).
+    negative: bool,
+    /// The term without its leading minus when `negative`.
+    magnitude: String,
+}
+
+fn labelled(t: &Term) -> LabelledTerm {
+    let printed = latex(&t.expr);
+    let is_sum = matches!(t.expr.node(), Node::Add(_));
+    let magnitude = printed.strip_prefix('-').filter(|_| !is_sum);
+    LabelledTerm {
+        label: escape_latex(&t.label),
+        negative: magnitude.is_some(),
+        magnitude: magnitude.unwrap_or(&printed).to_string(),
+        latex: printed.clone(),
+    }
+}
+
+/// One row of the data table.
+#[derive(Debug, Serialize)]
+struct DataRow {
+    /// The symbol, LaTeX math.
+    symbol: String,
+    /// The value, LaTeX math (empty when the file gives none).
+    value: String,
+    /// The unit, LaTeX text.
+    unit: String,
+    /// The description, escaped.
+    about: String,
+}
+
+/// How a value reads: as written, then exact, then decimal, as far as they differ.
+fn value_latex(written: &str, exact: Option<&Expr>) -> String {
+    let mut parts = vec![written.to_string()];
+    if let Some(e) = exact {
+        match e.as_num().and_then(exact_decimal) {
+            Some(dec) => {
+                if dec != written {
+                    parts.push(format!("= {dec}"));
+                }
+            }
+            None => {
+                let exact_tex = latex(e);
+                if exact_tex != written {
+                    parts.push(format!("= {exact_tex}"));
+                }
+                if let Some(v) = value(e) {
+                    parts.push(format!("\\approx {}", decimal(v)));
+                }
+            }
+        }
+    }
+    parts.join(" ")
+}
+
+/// The written form of a parameter's value: a decimal literal as written, an expression
+/// printed.
+fn written_latex(text: &str, fallback: Option<&Expr>) -> String {
+    let trimmed = text.trim();
+    if parse_decimal(trimmed).is_ok() {
+        return trimmed.to_string();
+    }
+    match crate::parse::parse_expr(trimmed) {
+        Ok(e) => e
+            .as_num()
+            .and_then(exact_decimal)
+            .unwrap_or_else(|| latex(&e)),
+        Err(_) => fallback
+            .map(latex)
+            .unwrap_or_else(|| format!("\\text{{{}}}", escape_latex(trimmed))),
+    }
+}
+
+/// The equation of motion section.
+#[derive(Debug, Serialize)]
+struct EomCtx {
+    /// `\ddot{x}`.
+    acceleration: String,
+    /// The inertia (balance form), LaTeX math.
+    inertia: String,
+    /// The balance terms.
+    terms: Vec<LabelledTerm>,
+    /// Lagrange: the derivatives of T and V (lhs is a LaTeX label).
+    lagrange: Vec<Row>,
+    /// `T`, LaTeX math.
+    kinetic: String,
+    /// `V`, LaTeX math.
+    potential: String,
+    /// `Q`, LaTeX math.
+    generalised: String,
+    /// Lagrange's equation as it comes out, before any approximation.
+    original: Row,
+    /// The generalised forces.
+    forces: Vec<LabelledTerm>,
+    /// The terms changed by the small-angle approximation.
+    approximated: Vec<ApproxCtx>,
+    /// The collected linear equation.
+    linear: Row,
+}
+
+#[derive(Debug, Serialize)]
+struct ApproxCtx {
+    label: String,
+    before: String,
+    after: String,
+}
+
+/// The standard-form section.
+#[derive(Debug, Serialize)]
+struct StandardCtx {
+    /// The inertia coefficient divided by.
+    divisor: String,
+    /// The standard form (one row).
+    equation: Vec<Row>,
+    /// `\omega_{n}^{2}` symbolic.
+    omega_n_squared: String,
+    /// `\omega_{n}` symbolic.
+    omega_n: String,
+    /// `\omega_{n}` with numbers: exact, then decimal, as far as they differ.
+    omega_n_value: Option<String>,
+    /// The natural frequency in Hz and the period, when there are numbers.
+    frequency_hz: Option<String>,
+    /// The natural period in s.
+    period: Option<String>,
+    /// The amplitude abbreviations, with decimals where there are numbers.
+    amplitudes: Vec<Row>,
+    /// The standard form with the numbers.
+    numeric: Option<Row>,
+}
+
+/// One case of the solution (a resonance outcome), with its steps.
+#[derive(Debug, Serialize)]
+struct CaseCtx {
+    /// The condition, LaTeX math.
+    condition: Option<String>,
+    /// True at exact resonance.
+    resonant: bool,
+    /// The number of forcing frequencies (each gets its own guess).
+    groups: usize,
+    /// The steps of the case (each with the frequency decision where the rule is
+    /// `resonance-test`).
+    steps: Vec<CaseStep>,
+}
+
+#[derive(Debug, Serialize)]
+struct CaseStep {
+    #[serde(flatten)]
+    step: StepCtx,
+    /// The frequency decision of a `resonance-test` step.
+    frequency: Option<FreqCtx>,
+    /// True for the `particular-solution` step that sums those of several forcing
+    /// frequencies.
+    combined: bool,
+}
+
+fn case_ctx(steps: &[(usize, &Step)], case: Option<&Case>) -> CaseCtx {
+    let mut freqs = case.map(|c| c.frequencies.iter()).into_iter().flatten();
+    let groups = case.map_or(0, |c| c.frequencies.len());
+    let mut seen_particular = 0;
+    let steps = steps
+        .iter()
+        .map(|(i, s)| {
+            if s.rule == Rule::ParticularSolution {
+                seen_particular += 1;
+            }
+            CaseStep {
+                step: step_ctx(*i, s, Target::Latex),
+                frequency: if s.rule == Rule::ResonanceTest {
+                    freqs.next().map(freq_ctx)
+                } else {
+                    None
+                },
+                // solve records one particular solution per frequency, then their sum.
+                combined: groups > 1
+                    && s.rule == Rule::ParticularSolution
+                    && seen_particular > groups,
+            }
+        })
+        .collect();
+    CaseCtx {
+        condition: case
+            .and_then(|c| c.condition.as_deref())
+            .map(condition_latex),
+        resonant: case.is_some_and(|c| c.resonant),
+        groups,
+        steps,
+    }
+}
+
+/// The numeric solution section.
+#[derive(Debug, Serialize)]
+struct NumericCtx {
+    /// The steps with the numbers (before the beats or resonance step).
+    case: CaseCtx,
+    /// The exact response, `q(t) = …`, tagged with the module's number.
+    response: Row,
+    /// The response with decimal coefficients, `q(t) \approx …`.
+    response_decimal: Option<Row>,
+    /// The largest |q| over the plotted time and when.
+    peak: Option<String>,
+    /// When the peak occurs.
+    peak_time: Option<String>,
+    /// `x(0)`, `\dot{x}(0)` with the numbers.
+    x0: String,
+    /// `\dot{x}(0)`.
+    v0: String,
+}
+
+#[derive(Debug, Serialize)]
+struct BeatsCtx {
+    rows: Vec<Row>,
+    envelope: String,
+    carrier: String,
+    amplitude: String,
+    carrier_period: String,
+    envelope_period: String,
+    beat_period: String,
+    tag: Option<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct GrowthCtx {
+    rate: String,
+    envelope: String,
+    tag: Option<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct PlotCtx {
+    /// Seconds plotted.
+    duration: String,
+    /// Column names and rows (`t x [upper lower]`), each row ending in `\\`.
+    table: String,
+    /// True when the table has the envelope columns `upper` and `lower` (drawn dashed).
+    envelope: bool,
+    /// The integrated original equation, for approximated models: `t x` rows.
+    original: Option<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct VerifyCtx {
+    passed: bool,
+    relative_tolerance: String,
+    points: usize,
+    tolerance: String,
+    integrator_tolerance: String,
+    linear_max_error: String,
+    linear_max_error_time: String,
+    peak_closed_form: String,
+    peak_closed_form_time: String,
+    peak_linear: String,
+    peak_linear_time: String,
+    approximated: bool,
+    peak_original: String,
+    peak_original_time: String,
+    model_max_error: String,
+    model_max_error_time: String,
+    /// `|peak_original - peak_linear| / peak_original` in percent.
+    peak_difference_percent: String,
+    /// True when the linear model's peak is below the original's.
+    underestimates: bool,
+}
+
+/// Everything the worked-example template reads.
+#[derive(Debug, Serialize)]
+struct WorkedExample {
+    title: String,
+    file: String,
+    name: String,
+    /// `x`.
+    q: String,
+    /// `\dot{x}`.
+    qdot: String,
+    /// `\ddot{x}`.
+    qddot: String,
+    /// The natural frequency with the numbers, exact (empty without numbers).
+    wn: String,
+    /// `x_{0}`, `v_{0}`: the general solution's names for the initial values.
+    x0_sym: String,
+    v0_sym: String,
+    unit: String,
+    rate_unit: String,
+    rotation: bool,
+    energy: bool,
+    small_angle: bool,
+    has_numbers: bool,
+    missing: Vec<String>,
+    duration: String,
+    data: Vec<DataRow>,
+    initial: Vec<DataRow>,
+    eom: EomCtx,
+    standard: StandardCtx,
+    homogeneous: Option<StepCtx>,
+    general: Vec<CaseCtx>,
+    numeric_values: Option<StepCtx>,
+    numeric: Option<NumericCtx>,
+    beats: Option<BeatsCtx>,
+    growth: Option<GrowthCtx>,
+    plot: Option<PlotCtx>,
+    verification: Option<VerifyCtx>,
+    verify_error: Option<String>,
+}
+
+fn first_step(d: &Derivation, stage: Stage, rule: Rule) -> Option<(usize, &Step)> {
+    d.steps
+        .steps()
+        .iter()
+        .enumerate()
+        .find(|(_, s)| s.stage == stage && s.rule == rule)
+        .map(|(i, s)| (i + 1, s))
+}
+
+impl WorkedExample {
+    fn new(d: &Derivation, report: Option<&Report>, verify_error: Option<String>) -> WorkedExample {
+        let m = &d.model;
+        let q = &m.coordinate.symbol;
+        let values = m.values();
+        let values_f64: BTreeMap<Symbol, f64> = values
+            .iter()
+            .filter_map(|(s, v)| value(v).map(|x| (s.clone(), x)))
+            .collect();
+        let data = m
+            .parameters
+            .iter()
+            .map(|p| DataRow {
+                symbol: latex(&Expr::var(&p.name)),
+                value: match &p.value_text {
+                    Some(text) => {
+                        value_latex(&written_latex(text, p.value.as_ref()), p.value.as_ref())
+                    }
+                    None => String::new(),
+                },
+                unit: unit_latex(&p.unit),
+                about: escape_latex(&p.about),
+            })
+            .collect();
+        let (x0, v0) = match &d.initial {
+            Some((a, b)) => (Some(a), Some(b)),
+            None => (None, None),
+        };
+        let init_value = |t: &Term, exact: Option<&Expr>| {
+            let written = t
+                .expr
+                .as_num()
+                .and_then(exact_decimal)
+                .unwrap_or_else(|| latex(&t.expr));
+            value_latex(&written, exact)
+        };
+        let x0_sym = latex(&Expr::var(&format!("{q}0")));
+        let v0_sym = latex(&Expr::var("v0"));
+        let initial = vec![
+            DataRow {
+                symbol: format!("{x0_sym} = {}(0)", sym_latex(q, 0)),
+                value: init_value(&m.initial_position, x0),
+                unit: unit_latex(&m.coordinate.unit),
+                about: "initial ".to_string()
+                    + match m.coordinate.motion {
+                        Motion::Translation => "position",
+                        Motion::Rotation => "angle",
+                    },
+            },
+            DataRow {
+                symbol: format!("{v0_sym} = {}(0)", sym_latex(q, 1)),
+                value: init_value(&m.initial_velocity, v0),
+                unit: unit_latex(&rate_unit(&m.coordinate.unit)),
+                about: "initial ".to_string()
+                    + match m.coordinate.motion {
+                        Motion::Translation => "velocity",
+                        Motion::Rotation => "angular velocity",
+                    },
+            },
+        ];
+
+        let eom = eom_ctx(d);
+        let standard = standard_ctx(d, &values_f64);
+
+        // The general solution: the shared homogeneous step, then one block per case.
+        let general_steps: Vec<(usize, &Step)> = d
+            .steps
+            .steps()
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.stage == Stage::General)
+            .map(|(i, s)| (i + 1, s))
+            .collect();
+        let homogeneous = general_steps
+            .iter()
+            .find(|(_, s)| s.rule == Rule::Homogeneous)
+            .map(|(i, s)| step_ctx(*i, s, Target::Latex));
+        let general = d
+            .general
+            .iter()
+            .map(|c| {
+                let steps: Vec<(usize, &Step)> = general_steps
+                    .iter()
+                    .filter(|(_, s)| s.condition.is_some() && s.condition == c.condition)
+                    .copied()
+                    .collect();
+                case_ctx(&steps, Some(c))
+            })
+            .collect::<Vec<_>>();
+        // With a single unconditional case, its steps carry no condition.
+        let general = if d.general.len() == 1 && d.general[0].condition.is_none() {
+            let steps: Vec<(usize, &Step)> = general_steps
+                .iter()
+                .filter(|(_, s)| !matches!(s.rule, Rule::Homogeneous | Rule::Check))
+                .copied()
+                .collect();
+            vec![case_ctx(&steps, d.general.first())]
+        } else {
+            general
+        };
+
+        let numeric_values = first_step(d, Stage::Numeric, Rule::Numeric)
+            .map(|(i, s)| step_ctx(i, s, Target::Latex));
+        let numeric = d.numeric.as_ref().map(|case| {
+            let steps: Vec<(usize, &Step)> = d
+                .steps
+                .steps()
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| {
+                    s.stage == Stage::Numeric
+                        && !matches!(
+                            s.rule,
+                            Rule::Numeric
+                                | Rule::Check
+                                | Rule::Beats
+                                | Rule::Resonance
+                                | Rule::Response
+                        )
+                })
+                .map(|(i, s)| (i + 1, s))
+                .collect();
+            let response_step = first_step(d, Stage::Numeric, Rule::Response);
+            let (peak, peak_time) = match report {
+                Some(r) => (
+                    Some(decimal(r.peak_closed_form)),
+                    Some(decimal(r.peak_closed_form_time)),
+                ),
+                None => (None, None),
+            };
+            NumericCtx {
+                case: case_ctx(&steps, Some(case)),
+                response: Row::new(
+                    format!("{}(t)", sym_latex(q, 0)),
+                    "=",
+                    latex(&case.response),
+                    response_step.and_then(|(_, s)| s.cites).map(escape_latex),
+                ),
+                response_decimal: decimal_response(&case.response)
+                    .map(|dec| Row::new(format!("{}(t)", sym_latex(q, 0)), "\\approx", dec, None)),
+                peak,
+                peak_time,
+                x0: x0.map(constant_latex).unwrap_or_default(),
+                v0: v0.map(constant_latex).unwrap_or_default(),
+            }
+        });
+
+        let beats = d.beats.as_ref().map(|b| {
+            let step = first_step(d, Stage::Numeric, Rule::Beats);
+            let period = |e: &Expr| constant_latex(e);
+            BeatsCtx {
+                // The first equation is (13), the first number of the step's range.
+                rows: step
+                    .map(|(_, s)| {
+                        let first = s.cites.and_then(|c| c.split(['–', '-', ',']).next());
+                        rows(&s.equations[..s.equations.len().min(1)], first)
+                    })
+                    .unwrap_or_default(),
+                envelope: latex(&b.envelope),
+                carrier: latex(&b.carrier),
+                amplitude: constant_latex(&b.amplitude),
+                carrier_period: period(&b.carrier_period),
+                envelope_period: period(&b.envelope_period),
+                beat_period: period(&b.beat_period),
+                tag: step.and_then(|(_, s)| s.cites).map(escape_latex),
+            }
+        });
+        let growth = d.growth.as_ref().map(|g| GrowthCtx {
+            rate: constant_latex(&g.rate),
+            envelope: latex(&g.envelope),
+            tag: first_step(d, Stage::Numeric, Rule::Resonance)
+                .and_then(|(_, s)| s.cites)
+                .map(escape_latex),
+        });
+
+        let plot = plot_ctx(d, report);
+        let verification = report.map(verify_ctx);
+        let missing = m
+            .missing_values()
+            .iter()
+            .map(|s| latex(&Expr::var(s)))
+            .collect();
+        WorkedExample {
+            title: escape_latex(&m.title),
+            file: escape_latex(&m.file),
+            name: escape_latex(&m.name),
+            q: sym_latex(q, 0),
+            qdot: sym_latex(q, 1),
+            qddot: sym_latex(q, 2),
+            wn: d
+                .standard
+                .omega_n_value
+                .as_ref()
+                .map(latex)
+                .unwrap_or_default(),
+            x0_sym,
+            v0_sym,
+            unit: unit_latex(&m.coordinate.unit),
+            rate_unit: unit_latex(&rate_unit(&m.coordinate.unit)),
+            rotation: m.coordinate.motion == Motion::Rotation,
+            energy: matches!(m.system, System::Energy { .. }),
+            small_angle: m.approximation == Approximation::SmallAngle,
+            has_numbers: d.numeric.is_some(),
+            missing,
+            duration: decimal(m.duration),
+            data,
+            initial,
+            eom,
+            standard,
+            homogeneous,
+            general,
+            numeric_values,
+            numeric,
+            beats,
+            growth,
+            plot,
+            verification,
+            verify_error: verify_error.map(|e| prose_latex(&e)),
+        }
+    }
+}
+
+/// LaTeX labels for the left sides of the Lagrange step (named `T`, `dT/dq'`, …).
+fn lagrange_label(name: &str, q: &str) -> Option<String> {
+    let qt = sym_latex(q, 0);
+    let qd = sym_latex(q, 1);
+    let table = [
+        ("T".to_string(), "T".to_string()),
+        ("V".to_string(), "V".to_string()),
+        ("Q".to_string(), "Q".to_string()),
+        (
+            format!("dT/d{q}'"),
+            format!("\\frac{{\\partial T}}{{\\partial {qd}}}"),
+        ),
+        (
+            format!("d/dt(dT/d{q}')"),
+            format!("\\frac{{d}}{{dt}} \\frac{{\\partial T}}{{\\partial {qd}}}"),
+        ),
+        (
+            format!("dT/d{q}"),
+            format!("\\frac{{\\partial T}}{{\\partial {qt}}}"),
+        ),
+        (
+            format!("dV/d{q}"),
+            format!("\\frac{{\\partial V}}{{\\partial {qt}}}"),
+        ),
+        (
+            format!("dD/d{q}'"),
+            format!("\\frac{{\\partial D}}{{\\partial {qd}}}"),
+        ),
+    ];
+    table.into_iter().find(|(n, _)| n == name).map(|(_, l)| l)
+}
+
+fn eom_ctx(d: &Derivation) -> EomCtx {
+    let m = &d.model;
+    let q = &m.coordinate.symbol;
+    let (inertia, terms, forces) = match &m.system {
+        System::Balance { inertia, terms } => (
+            latex(&inertia.expr),
+            terms.iter().map(labelled).collect(),
+            Vec::new(),
+        ),
+        System::Energy { forces, .. } => (
+            String::new(),
+            Vec::new(),
+            forces.iter().map(labelled).collect(),
+        ),
+    };
+    let (mut kinetic, mut potential, mut generalised) =
+        (String::new(), String::new(), String::new());
+    let mut lagrange = Vec::new();
+    if let Some((_, s)) = first_step(d, Stage::Model, Rule::Lagrange) {
+        for e in &s.equations {
+            let mut r = row(e);
+            match e.lhs.as_sym().map(|n| n.name()) {
+                Some("T") => kinetic = r.rhs,
+                Some("V") => potential = r.rhs,
+                Some("Q") => generalised = r.rhs,
+                Some(name) => {
+                    if let Some(label) = lagrange_label(name, q) {
+                        r.lhs = label;
+                    }
+                    lagrange.push(r);
+                }
+                None => lagrange.push(r),
+            }
+        }
+    }
+    let linear_cite =
+        first_step(d, Stage::Model, Rule::EquationOfMotion).and_then(|(_, s)| s.cites);
+    EomCtx {
+        acceleration: sym_latex(q, 2),
+        inertia,
+        terms,
+        lagrange,
+        kinetic,
+        potential,
+        generalised,
+        original: row(&d.eom.original),
+        forces,
+        approximated: d
+            .eom
+            .approximated
+            .iter()
+            .map(|a| ApproxCtx {
+                label: escape_latex(&a.label),
+                before: latex(&a.before),
+                after: latex(&a.after),
+            })
+            .collect(),
+        linear: rows(std::slice::from_ref(&d.eom.linear), linear_cite).remove(0),
+    }
+}
+
+fn standard_ctx(d: &Derivation, values: &BTreeMap<Symbol, f64>) -> StandardCtx {
+    let s = &d.standard;
+    let equation = first_step(d, Stage::Model, Rule::StandardForm)
+        .map(|(_, st)| rows(&st.equations, st.cites))
+        .unwrap_or_default();
+    let numeric = first_step(d, Stage::Numeric, Rule::Check)
+        .map(|(_, st)| rows(&st.equations, None))
+        .and_then(|mut r| (!r.is_empty()).then(|| r.remove(0)));
+    let wn = s.omega_n_value.as_ref();
+    let wn_f = wn.and_then(value);
+    let amplitudes = s
+        .amplitudes
+        .iter()
+        .map(|a| {
+            let mut r = row(a);
+            if let Ok(v) = a.rhs.eval_f64(values) {
+                if d.numeric.is_some() && v.is_finite() {
+                    r.rhs_read = format!("{} = {}", r.rhs, decimal(v));
+                }
+            }
+            r
+        })
+        .collect();
+    StandardCtx {
+        divisor: latex(&d.eom.inertia),
+        equation,
+        omega_n_squared: latex(&s.omega_n_squared),
+        omega_n: latex(&s.omega_n),
+        omega_n_value: wn.map(constant_latex),
+        frequency_hz: wn_f.map(|w| decimal(w / (2.0 * std::f64::consts::PI))),
+        period: wn_f.map(|w| decimal(2.0 * std::f64::consts::PI / w)),
+        amplitudes,
+        numeric,
+    }
+}
+
+fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
+    let duration = d.model.duration;
+    if !(duration.is_finite() && duration > 0.0) {
+        return None;
+    }
+    let n = PLOT_SAMPLES - 1;
+    let times: Vec<f64> = (0..=n).map(|i| duration * i as f64 / n as f64).collect();
+    let samples = crate::evaluate(d, &times).ok()?;
+    let envelope = d
+        .beats
+        .as_ref()
+        .map(|b| &b.envelope)
+        .or(d.growth.as_ref().map(|g| &g.envelope));
+    let t = crate::solve::time();
+    let mut table = String::from(if envelope.is_some() {
+        "t x upper lower \\\\\n"
+    } else {
+        "t x \\\\\n"
+    });
+    for (tv, x, _) in &samples {
+        if !x.is_finite() {
+            return None;
+        }
+        table.push_str(&format!("{} {}", plot_number(*tv), plot_number(*x)));
+        if let Some(env) = envelope {
+            let e = env.eval(&|s: &Symbol| (s == &t).then_some(*tv)).ok()?;
+            table.push_str(&format!(" {} {}", plot_number(e), plot_number(-e)));
+        }
+        table.push_str(" \\\\\n");
+    }
+    let original = report
+        .filter(|r| r.approximated && !r.samples.is_empty())
+        .map(|r| {
+            let stride = r.samples.len().div_ceil(PLOT_SAMPLES).max(1);
+            let mut s = String::from("t x \\\\\n");
+            let last = r.samples.len() - 1;
+            for (i, p) in r.samples.iter().enumerate() {
+                if (i % stride == 0 || i == last) && p.original.is_finite() {
+                    s.push_str(&format!(
+                        "{} {} \\\\\n",
+                        plot_number(p.t),
+                        plot_number(p.original)
+                    ));
+                }
+            }
+            s
+        });
+    Some(PlotCtx {
+        duration: plot_number(duration),
+        table,
+        envelope: envelope.is_some(),
+        original,
+    })
+}
+
+/// A number for a pgfplots table or option: plain ASCII, 7 significant digits.
+fn plot_number(x: f64) -> String {
+    match decimal_parts_sig(x, 7) {
+        (m, None) => m,
+        (m, Some(e)) => format!("{m}e{e}"),
+    }
+}
+
+fn verify_ctx(r: &Report) -> VerifyCtx {
+    let diff = if r.peak_original > 0.0 {
+        100.0 * (r.peak_original - r.peak_linear).abs() / r.peak_original
+    } else {
+        0.0
+    };
+    VerifyCtx {
+        passed: r.passed(),
+        relative_tolerance: decimal(crate::verify::RELATIVE_TOLERANCE),
+        points: r.samples.len(),
+        tolerance: decimal(r.tolerance()),
+        integrator_tolerance: decimal(r.integrator_tolerance),
+        linear_max_error: decimal(r.linear_max_error),
+        linear_max_error_time: decimal(r.linear_max_error_time),
+        peak_closed_form: decimal(r.peak_closed_form),
+        peak_closed_form_time: decimal(r.peak_closed_form_time),
+        peak_linear: decimal(r.peak_linear),
+        peak_linear_time: decimal(r.peak_linear_time),
+        approximated: r.approximated,
+        peak_original: decimal(r.peak_original),
+        peak_original_time: decimal(r.peak_original_time),
+        model_max_error: decimal(r.model_max_error),
+        model_max_error_time: decimal(r.model_max_error_time),
+        peak_difference_percent: decimal_parts_sig(diff, 2).0,
+        underestimates: r.peak_linear < r.peak_original,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimals() {
+        let cases: &[(f64, &str)] = &[
+            (0.0, "0"),
+            (-0.0, "0"),
+            (10.0, "10"),
+            (0.01, "0.01"),
+            (3125.0 / 10442.0, "0.299272"),
+            (-151029.0 / 522100.0, "-0.289272"),
+            (4.703190404, "4.70319"),
+            (123456.7, "123457"),
+            (1234567.0, "1.23457 \\times 10^{6}"),
+            (1.5e-9, "1.5 \\times 10^{-9}"),
+            (1e-12, "10^{-12}"),
+            (0.00012345678, "0.000123457"),
+            (9.9999999, "10"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(decimal(*x), *want, "{x}");
+        }
+    }
+
+    #[test]
+    fn exact_decimals() {
+        let q = |n: i64, d: i64| Rational::new(n.into(), d.into());
+        assert_eq!(exact_decimal(&q(1, 100)), Some("0.01".into()));
+        assert_eq!(exact_decimal(&q(204, 25)), Some("8.16".into()));
+        assert_eq!(exact_decimal(&q(-7, 40)), Some("-0.175".into()));
+        assert_eq!(exact_decimal(&q(1, 3)), None);
+        assert_eq!(exact_decimal(&q(3125, 10442)), None);
+    }
+
+    #[test]
+    fn units() {
+        let cases: &[(&str, &str)] = &[
+            ("N/m", "N/m"),
+            ("m/s^2", "m/s$^{2}$"),
+            ("N*m", "N\\,m"),
+            ("kg*m^2", "kg\\,m$^{2}$"),
+            ("s^(-1/2)", "s$^{-1/2}$"),
+            ("s^-1", "s$^{-1}$"),
+            ("1", "1"),
+        ];
+        for (u, want) in cases {
+            assert_eq!(unit_latex(u), *want, "{u}");
+        }
+    }
+
+    #[test]
+    fn conditions() {
+        assert_eq!(
+            condition_latex("omega != omega_n"),
+            "\\omega \\neq \\omega_{n}"
+        );
+        assert_eq!(condition_latex("omega = omega_n"), "\\omega = \\omega_{n}");
+        assert_eq!(
+            condition_latex("w1 != omega_n and w2 = omega_n"),
+            "w_{1} \\neq \\omega_{n} \\text{ and } w_{2} = \\omega_{n}"
+        );
+        assert_eq!(condition_latex("what?"), "\\text{what?}");
+    }
+
+    #[test]
+    fn sentences() {
+        let cases: &[(&str, &str)] = &[
+            (
+                "The roots of r^2 + omega_n^2 = 0 are r = ±i omega_n.",
+                "The roots of $r^{2}$ + $\\omega_{n}^{2}$ = 0 are r = $\\pm$i $\\omega_{n}$.",
+            ),
+            (
+                "For small angles, sin(theta) ≈ theta (in theta'').",
+                "For small angles, $\\sin\\left(\\theta\\right)$ $\\approx$ $\\theta$ (in $\\ddot{\\theta}$).",
+            ),
+            ("the `spring_1` term", "the \\texttt{spring\\_1} term"),
+            ("x'(0) and the word a", "x'(0) and the word a"),
+        ];
+        for (input, want) in cases {
+            assert_eq!(sentence_latex(input), *want, "{input:?}");
+        }
+    }
+
+    #[test]
+    fn plot_numbers() {
+        assert_eq!(plot_number(0.0), "0");
+        assert_eq!(plot_number(1.0), "1");
+        assert_eq!(plot_number(0.0166666666), "0.01666667");
+        assert_eq!(plot_number(10.0), "10");
+        assert_eq!(plot_number(1.5e-9), "1.5e-9");
+        assert_eq!(plot_number(-2.5), "-2.5");
+    }
+}

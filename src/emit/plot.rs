@@ -1,0 +1,549 @@
+//! `response.svg`: the closed-form response over `[0, duration]`, the numerical-integration
+//! samples overlaid as markers, and the envelope (± itself, dashed) for beats and resonance.
+//!
+//! Drawn with plotters' SVG backend into a `String`. No font is needed: without plotters'
+//! `ttf`/`ab_glyph` features the SVG backend writes `<text>` elements itself and plotters
+//! estimates text extents from the character count (only used for layout), so nothing is
+//! read from the system at run time.
+//!
+//! The output is deterministic: plotters writes integer pixel coordinates, the drawing order
+//! is fixed, and nothing is taken from a hash map, the clock or a random source.
+//!
+//! A dashed envelope is drawn with plotters' `DashedLineSeries`, which the SVG backend writes
+//! as many short `<polyline>` segments (it has no `stroke-dasharray`).
+//!
+//! A derivation without numbers (some parameter has no value) has nothing to plot: it gets a
+//! small SVG with the title and a sentence saying so, not an error, so that the other
+//! artifacts of a symbolic derivation are still written.
+
+use super::EmitError;
+use crate::derive::Derivation;
+use crate::expr::{Expr, Symbol};
+use crate::model::Approximation;
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// The picture's size in pixels.
+const SIZE: (u32, u32) = (960, 540);
+/// Points of the closed-form curve (and of each envelope curve).
+const GRID: usize = 2000;
+/// At most this many numerical-integration samples are drawn as markers.
+const MARKERS: usize = 100;
+/// The font family (resolved by whatever renders the SVG).
+const FONT: &str = "sans-serif";
+
+const RESPONSE_COLOR: RGBColor = RGBColor(31, 119, 180);
+const SAMPLE_COLOR: RGBColor = RGBColor(214, 39, 40);
+const ENVELOPE_COLOR: RGBColor = RGBColor(80, 80, 80);
+
+/// Tick labels requested on each axis (plotters picks round values, at most this many).
+const X_LABELS: usize = 11;
+const Y_LABELS: usize = 9;
+
+/// Dash and gap of the envelope, in pixels.
+const DASH: (i32, i32) = (7, 5);
+
+/// Renders `response.svg`. `samples` are `(t, q)` points from the numerical integration of
+/// the original (un-approximated) equation of motion, drawn as markers (thinned to about 100;
+/// non-finite points are skipped); pass `None` to draw the closed form alone.
+///
+/// Without numbers (`d.numeric` is `None`) the result is a small SVG saying there is nothing
+/// to plot. Errors: a duration that is not a positive finite number, a response (or envelope)
+/// that cannot be evaluated or is not finite on `[0, duration]`, or a drawing failure.
+pub fn response_svg(d: &Derivation, samples: Option<&[(f64, f64)]>) -> Result<String, EmitError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        if d.numeric.is_some() {
+            draw_response(&root, d, samples)?;
+        } else {
+            draw_nothing(&root, d)?;
+        }
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
+
+/// `response.svg` as [`render_all`](super::render_all) writes it: with numbers, the markers
+/// are the numerical integration of the original (un-approximated) equation of motion from
+/// [`verify`](crate::verify::verify); without numbers, the "nothing to plot" picture.
+///
+/// If the integration fails, the plot is drawn without markers (and without their legend
+/// entry) rather than withholding every artifact: the failure itself is the business of
+/// `harmonic verify`, which reports it and exits non-zero.
+pub(crate) fn response_artifact(d: &Derivation) -> Result<Vec<u8>, EmitError> {
+    let samples: Option<Vec<(f64, f64)>> = match d.numeric {
+        Some(_) => crate::verify::verify(d)
+            .ok()
+            .map(|report| report.samples.iter().map(|s| (s.t, s.original)).collect()),
+        None => None,
+    };
+    Ok(response_svg(d, samples.as_deref())?.into_bytes())
+}
+
+fn plot_error(e: impl std::fmt::Display) -> EmitError {
+    EmitError::Plot(e.to_string())
+}
+
+/// The curves to draw, in data coordinates.
+struct Curves {
+    response: Vec<(f64, f64)>,
+    /// `+e(t)` on the grid, when an envelope applies.
+    envelope: Option<Vec<(f64, f64)>>,
+    markers: Vec<(f64, f64)>,
+}
+
+impl Curves {
+    fn compute(d: &Derivation, samples: Option<&[(f64, f64)]>) -> Result<Curves, EmitError> {
+        let duration = d.model.duration;
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(EmitError::Plot(format!(
+                "the duration must be a positive number of seconds, not {duration}"
+            )));
+        }
+        let times: Vec<f64> = (0..GRID)
+            .map(|i| duration * i as f64 / (GRID - 1) as f64)
+            .collect();
+        let rows = crate::evaluate(d, &times).map_err(EmitError::Plot)?;
+        let response: Vec<(f64, f64)> = rows.iter().map(|&(t, x, _)| (t, x)).collect();
+        if let Some(&(t, _)) = response.iter().find(|(_, x)| !x.is_finite()) {
+            return Err(EmitError::Plot(format!(
+                "the response is not finite at t = {t}"
+            )));
+        }
+        let envelope_expr = d
+            .beats
+            .as_ref()
+            .map(|b| &b.envelope)
+            .or(d.growth.as_ref().map(|g| &g.envelope));
+        let envelope = envelope_expr.map(|e| sample_expr(e, &times)).transpose()?;
+        let markers = samples.map(thin).unwrap_or_default();
+        Ok(Curves {
+            response,
+            envelope,
+            markers,
+        })
+    }
+
+    /// The y range: every drawn value, padded by 6% of the span on each side.
+    fn y_range(&self) -> (f64, f64) {
+        let envelope = self.envelope.iter().flatten().flat_map(|&(_, e)| [e, -e]);
+        let values = self
+            .response
+            .iter()
+            .chain(&self.markers)
+            .map(|&(_, x)| x)
+            .chain(envelope);
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        if !(lo.is_finite() && hi.is_finite()) {
+            return (-1.0, 1.0);
+        }
+        let span = hi - lo;
+        if span <= f64::EPSILON * hi.abs().max(lo.abs()).max(f64::MIN_POSITIVE) {
+            // A constant response: centre it in a band of its own size (or ±1 around 0).
+            let half = if hi.abs() > 0.0 { hi.abs() } else { 1.0 };
+            return (lo - half, hi + half);
+        }
+        (lo - 0.06 * span, hi + 0.06 * span)
+    }
+}
+
+/// The fewest decimals (at most 9) that print every tick value exactly enough to tell
+/// neighbours apart, so that all labels of an axis share one format.
+fn decimals(ticks: &[f64]) -> usize {
+    let step = ticks
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(f64::INFINITY, f64::min);
+    let step = if step.is_finite() && step > 0.0 {
+        step
+    } else {
+        1.0
+    };
+    (0..=9)
+        .find(|&k| {
+            let scale = 10f64.powi(k as i32);
+            ticks
+                .iter()
+                .all(|v| ((v * scale).round() / scale - v).abs() <= 1e-6 * step)
+        })
+        .unwrap_or(9)
+}
+
+/// A tick label with `decimals` decimals; never `-0`.
+fn tick_label(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
+/// `e(t)` at each time.
+fn sample_expr(e: &Expr, times: &[f64]) -> Result<Vec<(f64, f64)>, EmitError> {
+    let t = Symbol::new("t");
+    times
+        .iter()
+        .map(|&tv| {
+            let env = |s: &Symbol| (s == &t).then_some(tv);
+            e.eval(&env)
+                .map(|v| (tv, v))
+                .map_err(|err| EmitError::Plot(format!("the envelope at t = {tv}: {err}")))
+        })
+        .collect()
+}
+
+/// About `MARKERS` evenly spaced samples (by index), the finite ones only, always including
+/// the last.
+fn thin(samples: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let finite: Vec<(f64, f64)> = samples
+        .iter()
+        .copied()
+        .filter(|(t, x)| t.is_finite() && x.is_finite())
+        .collect();
+    let n = finite.len();
+    if n <= MARKERS {
+        return finite;
+    }
+    let mut picked: Vec<(f64, f64)> = (0..MARKERS)
+        .map(|i| finite[i * (n - 1) / (MARKERS - 1)])
+        .collect();
+    picked.dedup_by(|a, b| a == b);
+    picked
+}
+
+/// One legend entry: the glyph and its label.
+enum Glyph {
+    Line,
+    Dashed,
+    Marker,
+}
+
+fn draw_response<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    d: &Derivation,
+    samples: Option<&[(f64, f64)]>,
+) -> Result<(), EmitError>
+where
+    DB::ErrorType: 'static,
+{
+    let curves = Curves::compute(d, samples)?;
+    let duration = d.model.duration;
+    let q = display_symbol(&d.model.coordinate.symbol);
+    let unit = display_unit(&d.model.coordinate.unit);
+
+    let body = root
+        .titled(&d.model.title, (FONT, 24).into_font())
+        .map_err(plot_error)?;
+    let (header, body) = body.split_vertically(30);
+
+    let mut legend = vec![(Glyph::Line, format!("{q}(t), closed form"))];
+    if !curves.markers.is_empty() {
+        // The samples integrate the original equation: under the small-angle approximation
+        // they differ from the closed form, and the legend says why.
+        legend.push((
+            Glyph::Marker,
+            match d.model.approximation {
+                Approximation::SmallAngle => "numerical integration (nonlinear equation)",
+                Approximation::None => "numerical integration",
+            }
+            .to_string(),
+        ));
+    }
+    if curves.envelope.is_some() {
+        let what = if d.beats.is_some() {
+            "beat envelope"
+        } else {
+            "resonance envelope"
+        };
+        legend.push((Glyph::Dashed, format!("± {what}")));
+    }
+    draw_legend(&header, &legend)?;
+
+    let (y_lo, y_hi) = curves.y_range();
+    let x_decimals = decimals(&RangedCoordf64::from(0.0..duration).key_points(X_LABELS));
+    let y_decimals = decimals(&RangedCoordf64::from(y_lo..y_hi).key_points(Y_LABELS));
+    let mut chart = ChartBuilder::on(&body)
+        .margin_left(10)
+        .margin_right(30)
+        .margin_bottom(10)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..duration, y_lo..y_hi)
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc(if unit.is_empty() {
+            q.clone()
+        } else {
+            format!("{q} ({unit})")
+        })
+        .x_labels(X_LABELS)
+        .y_labels(Y_LABELS)
+        .x_label_formatter(&|v| tick_label(*v, x_decimals))
+        .y_label_formatter(&|v| tick_label(*v, y_decimals))
+        .label_style((FONT, 17).into_font())
+        .axis_desc_style((FONT, 19).into_font())
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(RGBColor(220, 220, 220))
+        .draw()
+        .map_err(plot_error)?;
+
+    if y_lo < 0.0 && y_hi > 0.0 {
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, 0.0), (duration, 0.0)],
+                RGBColor(150, 150, 150),
+            ))
+            .map_err(plot_error)?;
+    }
+    if let Some(envelope) = &curves.envelope {
+        for sign in [1.0, -1.0] {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    envelope.iter().map(|&(t, e)| (t, sign * e)),
+                    DASH.0,
+                    DASH.1,
+                    ENVELOPE_COLOR.stroke_width(2),
+                ))
+                .map_err(plot_error)?;
+        }
+    }
+    chart
+        .draw_series(LineSeries::new(
+            curves.response.iter().copied(),
+            RESPONSE_COLOR.stroke_width(2),
+        ))
+        .map_err(plot_error)?;
+    chart
+        .draw_series(
+            curves
+                .markers
+                .iter()
+                .map(|&p| Circle::new(p, 4, SAMPLE_COLOR.stroke_width(2))),
+        )
+        .map_err(plot_error)?;
+    Ok(())
+}
+
+/// The legend as one centred row: glyph, label, glyph, label, …
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(Glyph, String)],
+) -> Result<(), EmitError>
+where
+    DB::ErrorType: 'static,
+{
+    const GLYPH: i32 = 30;
+    const GAP: i32 = 8;
+    const SPACING: i32 = 36;
+    let style = TextStyle::from((FONT, 16).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let mut widths = Vec::with_capacity(entries.len());
+    for (_, label) in entries {
+        let (w, _) = area.estimate_text_size(label, &style).map_err(plot_error)?;
+        widths.push(i32::try_from(w).unwrap_or(i32::MAX / 8));
+    }
+    let total: i32 = widths.iter().map(|w| GLYPH + GAP + w).sum::<i32>()
+        + SPACING * (entries.len() as i32 - 1).max(0);
+    let (area_w, area_h) = area.dim_in_pixel();
+    let mut x = ((area_w as i32 - total) / 2).max(0);
+    let y = area_h as i32 / 2;
+    for ((glyph, label), w) in entries.iter().zip(widths) {
+        let a = (x, y);
+        let b = (x + GLYPH, y);
+        match glyph {
+            Glyph::Line => area.draw(&PathElement::new([a, b], RESPONSE_COLOR.stroke_width(2))),
+            Glyph::Dashed => area.draw(&DashedPathElement::new(
+                [a, b],
+                DASH.0,
+                DASH.1,
+                ENVELOPE_COLOR.stroke_width(2),
+            )),
+            Glyph::Marker => area.draw(&Circle::new(
+                (x + GLYPH / 2, y),
+                4,
+                SAMPLE_COLOR.stroke_width(2),
+            )),
+        }
+        .map_err(plot_error)?;
+        area.draw(&Text::new(label.as_str(), (x + GLYPH + GAP, y), &style))
+            .map_err(plot_error)?;
+        x += GLYPH + GAP + w + SPACING;
+    }
+    Ok(())
+}
+
+/// The picture for a derivation without numbers.
+fn draw_nothing<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    d: &Derivation,
+) -> Result<(), EmitError>
+where
+    DB::ErrorType: 'static,
+{
+    let body = root
+        .titled(&d.model.title, (FONT, 24).into_font())
+        .map_err(plot_error)?;
+    let missing = d.model.missing_values();
+    let message = if missing.is_empty() {
+        "Nothing to plot: the response could not be evaluated numerically.".to_string()
+    } else {
+        format!(
+            "Nothing to plot: these parameters have no value: {}.",
+            missing.join(", ")
+        )
+    };
+    let (w, h) = body.dim_in_pixel();
+    let style = TextStyle::from((FONT, 18).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+    body.draw(&Text::new(message, (w as i32 / 2, h as i32 / 2), &style))
+        .map_err(plot_error)?;
+    Ok(())
+}
+
+/// Greek letters spelled out, and their Unicode letters.
+const GREEK: &[(&str, char)] = &[
+    ("alpha", 'α'),
+    ("beta", 'β'),
+    ("gamma", 'γ'),
+    ("delta", 'δ'),
+    ("epsilon", 'ε'),
+    ("varepsilon", 'ϵ'),
+    ("zeta", 'ζ'),
+    ("eta", 'η'),
+    ("theta", 'θ'),
+    ("vartheta", 'ϑ'),
+    ("iota", 'ι'),
+    ("kappa", 'κ'),
+    ("lambda", 'λ'),
+    ("mu", 'μ'),
+    ("nu", 'ν'),
+    ("xi", 'ξ'),
+    ("pi", 'π'),
+    ("rho", 'ρ'),
+    ("sigma", 'σ'),
+    ("tau", 'τ'),
+    ("upsilon", 'υ'),
+    ("phi", 'φ'),
+    ("varphi", 'ϕ'),
+    ("chi", 'χ'),
+    ("psi", 'ψ'),
+    ("omega", 'ω'),
+    ("Gamma", 'Γ'),
+    ("Delta", 'Δ'),
+    ("Theta", 'Θ'),
+    ("Lambda", 'Λ'),
+    ("Xi", 'Ξ'),
+    ("Pi", 'Π'),
+    ("Sigma", 'Σ'),
+    ("Phi", 'Φ'),
+    ("Psi", 'Ψ'),
+    ("Omega", 'Ω'),
+];
+
+/// A symbol name for display: Greek names become Greek letters and a subscript (after an
+/// underscore, or trailing digits) becomes Unicode subscripts where they exist:
+/// `theta` → `θ`, `phi_1` → `φ₁`, `x2` → `x₂`, `q_left` → `q_left`.
+pub(crate) fn display_symbol(name: &str) -> String {
+    let (base, sub) = match name.find('_') {
+        Some(i) if i > 0 => (&name[..i], &name[i + 1..]),
+        _ => {
+            let digits = name.trim_end_matches(|c: char| c.is_ascii_digit());
+            if digits.is_empty() {
+                (name, "")
+            } else {
+                (digits, &name[digits.len()..])
+            }
+        }
+    };
+    let mut out = match GREEK.iter().find(|(n, _)| *n == base) {
+        Some((_, c)) => c.to_string(),
+        None => base.to_string(),
+    };
+    if sub.is_empty() {
+        return out;
+    }
+    match sub.chars().map(subscript).collect::<Option<String>>() {
+        Some(s) => out.push_str(&s),
+        None => {
+            out.push('_');
+            out.push_str(sub);
+        }
+    }
+    out
+}
+
+/// The Unicode subscript of a digit or of one of the letters that have one.
+fn subscript(c: char) -> Option<char> {
+    Some(match c {
+        '0'..='9' => char::from_u32(0x2080 + (c as u32 - '0' as u32))?,
+        'a' => 'ₐ',
+        'e' => 'ₑ',
+        'o' => 'ₒ',
+        'x' => 'ₓ',
+        'h' => 'ₕ',
+        'k' => 'ₖ',
+        'l' => 'ₗ',
+        'm' => 'ₘ',
+        'n' => 'ₙ',
+        'p' => 'ₚ',
+        's' => 'ₛ',
+        't' => 'ₜ',
+        _ => return None,
+    })
+}
+
+/// A unit for display: `^2` → `²`, `^3` → `³`, `*` → `·`.
+fn display_unit(unit: &str) -> String {
+    unit.trim()
+        .replace("^-1", "⁻¹")
+        .replace("^-2", "⁻²")
+        .replace("^2", "²")
+        .replace("^3", "³")
+        .replace('*', "·")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn symbols() {
+        assert_eq!(display_symbol("theta"), "θ");
+        assert_eq!(display_symbol("x"), "x");
+        assert_eq!(display_symbol("phi_1"), "φ₁");
+        assert_eq!(display_symbol("x2"), "x₂");
+        assert_eq!(display_symbol("omega_n"), "ωₙ");
+        assert_eq!(display_symbol("q_left"), "q_left");
+        assert_eq!(display_symbol("Theta"), "Θ");
+        assert_eq!(display_symbol("thetas"), "thetas");
+    }
+
+    #[test]
+    fn units() {
+        assert_eq!(display_unit("rad"), "rad");
+        assert_eq!(display_unit("m/s^2"), "m/s²");
+        assert_eq!(display_unit("N*m"), "N·m");
+    }
+
+    #[test]
+    fn thinning() {
+        let s: Vec<(f64, f64)> = (0..1001).map(|i| (i as f64, 0.0)).collect();
+        let t = thin(&s);
+        assert_eq!(t.len(), MARKERS);
+        assert_eq!(t.first(), Some(&(0.0, 0.0)));
+        assert_eq!(t.last(), Some(&(1000.0, 0.0)));
+        let few: Vec<(f64, f64)> = vec![(0.0, 1.0), (1.0, f64::NAN)];
+        assert_eq!(thin(&few), vec![(0.0, 1.0)]);
+    }
+}

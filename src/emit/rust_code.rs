@@ -1,0 +1,993 @@
+//! `solution.rs`: the response as self-contained Rust source, rendered from
+//! `templates/rust/solution.rs.tera`.
+//!
+//! The file has two halves.
+//!
+//! - With the file's numbers (only when every parameter has a value): `NATURAL_FREQUENCY`,
+//!   `position(t)` and `velocity(t)`, printed from the exact numeric response. Each distinct
+//!   trigonometric argument is evaluated once (`sin_cos` when both are needed), and the
+//!   exact rational coefficients print as `(a.0 / b.0)`, which is correctly rounded.
+//! - Parametric: `Parameters` (one field per model parameter plus the initial position and
+//!   velocity) and `position_with` / `velocity_with`, which compute `omega_n` and the forcing
+//!   amplitudes from the parameters at run time, so that they stay right when the parameters
+//!   are moved to resonance. For undamped forcing by constants, cosines and sines the response
+//!   is assembled from the free vibration and a fixed helper `forced(omega_n, w, t)` of the
+//!   template that is smooth through `w = omega_n`; any other forcing falls back to the
+//!   derivation's general cases, chosen at run time by a relative tolerance.
+//!
+//! **Invariant:** no algebra. Expressions reach the template printed by [`print::rust`] and
+//! [`print::text`]; the only new expressions are products and sums rebuilt from existing terms
+//! with a trigonometric factor replaced by the name of a local variable.
+
+use super::{EmitError, Templates};
+use crate::derive::Derivation;
+use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use crate::print::{self, rust_ident};
+use crate::solve::{time, Case};
+use num_traits::One;
+use serde::Serialize;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// The name of the template of `solution.rs`.
+pub(super) const TEMPLATE: &str = "rust/solution.rs.tera";
+
+/// Relative detuning `|w - omega_n| / omega_n` below which the fallback path uses the
+/// resonance case (as printed into the generated file).
+const RESONANCE_TOLERANCE: &str = "1e-9";
+
+/// The items of the generated file, which no local variable may shadow.
+const ITEM_NAMES: &[&str] = &[
+    "NATURAL_FREQUENCY",
+    "Parameters",
+    "RESONANCE_TOLERANCE",
+    "forced",
+    "position",
+    "position_with",
+    "response_with",
+    "sinc",
+    "velocity",
+    "velocity_with",
+];
+
+/// Renders `solution.rs` for a derivation.
+pub fn solution_rs(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
+    let context = context(d)?;
+    templates.render(TEMPLATE, &context)
+}
+
+/// Everything the template needs, already printed.
+#[derive(Debug, Serialize)]
+struct SolutionContext {
+    /// The title of the derivation, on one line.
+    title: String,
+    /// The derivation file.
+    file: String,
+    /// The coordinate as text, e.g. `x`.
+    q: String,
+    /// The coordinate's unit.
+    unit: String,
+    /// The unit of its rate of change.
+    velocity_unit: String,
+    /// Lines of the doc comment: equation of motion, standard form, definitions.
+    model_lines: Vec<String>,
+    /// Lines of the doc comment: the general response, case by case.
+    general_lines: Vec<String>,
+    /// The parameters without a value, joined (empty when all have one).
+    missing: String,
+    /// The half with the file's numbers.
+    numeric: Option<NumericContext>,
+    /// The fields of `Parameters`.
+    fields: Vec<FieldContext>,
+    /// True when every field has a default value (so `impl Default` is emitted).
+    has_default: bool,
+    /// True when some field name is not snake case.
+    fields_allow_non_snake_case: bool,
+    /// The parametric half.
+    parametric: ParametricContext,
+}
+
+/// `NATURAL_FREQUENCY`, `position` and `velocity`.
+#[derive(Debug, Serialize)]
+struct NumericContext {
+    /// The exact natural frequency as text.
+    omega_n_text: String,
+    /// Its `f64` literal or constant expression.
+    omega_n_literal: String,
+    /// True when the literal is close to a constant of `std::f64::consts`.
+    omega_n_allow_approx_constant: bool,
+    /// `position(t)`.
+    position: FnContext,
+    /// `velocity(t)`.
+    velocity: FnContext,
+}
+
+/// The body of a function of `t`.
+#[derive(Debug, Serialize)]
+struct FnContext {
+    /// The closed form as text.
+    closed_form: String,
+    /// The name of the time argument (`t`, or `_t` when unused).
+    time: String,
+    /// `let` statements.
+    lets: Vec<String>,
+    /// The returned expression.
+    value: String,
+}
+
+/// One field of `Parameters`.
+#[derive(Debug, Serialize)]
+struct FieldContext {
+    /// The identifier.
+    name: String,
+    /// Its doc comment (one line).
+    doc: String,
+    /// The `f64` expression of its value in the file.
+    default: Option<String>,
+}
+
+/// `position_with`, `velocity_with` and the private `response_with`.
+#[derive(Debug, Serialize)]
+struct ParametricContext {
+    /// The name of the `&Parameters` argument.
+    arg: String,
+    /// The name of the time argument.
+    time: String,
+    /// True when some local is not snake case.
+    allow_non_snake_case: bool,
+    /// `let Parameters { .. } = *p;`, if any field is used.
+    destructure: Option<String>,
+    /// `let` statements: natural frequency, amplitudes, trigonometric values.
+    lets: Vec<String>,
+    /// The result, case by case; one branch without a condition when there is no choice.
+    branches: Vec<BranchContext>,
+    /// True when the smooth helper `forced` is used.
+    smooth: bool,
+    /// True when a branch compares with `RESONANCE_TOLERANCE`.
+    uses_tolerance: bool,
+    /// The tolerance, as printed.
+    tolerance: String,
+    /// How the response is computed, for the doc comments (lines).
+    method_lines: Vec<String>,
+}
+
+/// One arm of the run-time choice of a case.
+#[derive(Debug, Serialize)]
+struct BranchContext {
+    /// The Rust condition (`None` for the last, unconditional, arm).
+    condition: Option<String>,
+    /// The case's condition as text.
+    comment: String,
+    /// `let` statements of this arm (its sines and cosines).
+    lets: Vec<String>,
+    /// The position.
+    position: String,
+    /// The velocity.
+    velocity: String,
+}
+
+fn unsupported(message: impl Into<String>) -> EmitError {
+    EmitError::Template {
+        name: TEMPLATE.to_string(),
+        message: message.into(),
+    }
+}
+
+/// Doc text on one line, without backticks (which would end the inline code they sit in).
+fn one_line(s: &str) -> String {
+    s.split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .replace('`', "'")
+}
+
+fn context(d: &Derivation) -> Result<SolutionContext, EmitError> {
+    let model = &d.model;
+    let q = model.coordinate.symbol.clone();
+    let base = base_case(&d.general)?;
+    let fields = Fields::new(d);
+
+    let numeric = match (&d.numeric, &d.standard.omega_n_value) {
+        (Some(case), Some(wn)) => Some(numeric_context(case, wn)?),
+        _ => None,
+    };
+    let parametric = parametric_context(d, base, &fields)?;
+
+    let mut field_contexts = Vec::new();
+    for (p, name) in model.parameters.iter().zip(&fields.params) {
+        let about = one_line(&p.about).trim_end_matches('.').to_string();
+        let what = if about.is_empty() {
+            format!("The parameter {}", p.name)
+        } else {
+            capitalise(&about)
+        };
+        field_contexts.push(FieldContext {
+            name: name.clone(),
+            doc: format!("{what}, {}.", unit_phrase(&p.unit)),
+            default: p.value.as_ref().map(print::rust),
+        });
+    }
+    let unit = one_line(&model.coordinate.unit);
+    let velocity_unit = format!("{unit}/s");
+    let (x0_default, v0_default) = match &d.initial {
+        Some((x0, v0)) => (Some(print::rust(x0)), Some(print::rust(v0))),
+        None => (None, None),
+    };
+    field_contexts.push(FieldContext {
+        name: fields.x0.clone(),
+        doc: format!("The initial position {q}(0), in {unit}."),
+        default: x0_default,
+    });
+    field_contexts.push(FieldContext {
+        name: fields.v0.clone(),
+        doc: format!("The initial velocity {q}'(0), in {velocity_unit}."),
+        default: v0_default,
+    });
+    let has_default = field_contexts.iter().all(|f| f.default.is_some());
+    let fields_allow_non_snake_case = field_contexts.iter().any(|f| !is_snake_case(&f.name));
+
+    Ok(SolutionContext {
+        title: one_line(&model.title),
+        file: one_line(&model.file),
+        q: q.clone(),
+        unit,
+        velocity_unit,
+        model_lines: model_lines(d, base),
+        general_lines: general_lines(d, &q),
+        missing: model.missing_values().join(", "),
+        numeric,
+        fields: field_contexts,
+        has_default,
+        fields_allow_non_snake_case,
+        parametric,
+    })
+}
+
+/// `in N/m`, or `dimensionless` for the unit `1`.
+fn unit_phrase(unit: &str) -> String {
+    let unit = one_line(unit);
+    if unit == "1" || unit.is_empty() {
+        "dimensionless".to_string()
+    } else {
+        format!("in {unit}")
+    }
+}
+
+fn capitalise(s: &str) -> String {
+    let mut chars = s.chars();
+    match chars.next() {
+        Some(c) => c.to_uppercase().chain(chars).collect(),
+        None => String::new(),
+    }
+}
+
+/// rustc's `non_snake_case` accepts lowercase letters, digits and underscores.
+fn is_snake_case(ident: &str) -> bool {
+    !ident.chars().any(|c| c.is_uppercase())
+}
+
+/// The general case with the forcing frequencies as written: the one with the fewest
+/// resonant frequencies (the first such).
+fn base_case(general: &[Case]) -> Result<&Case, EmitError> {
+    general
+        .iter()
+        .min_by_key(|c| c.frequencies.iter().filter(|f| f.multiplicity > 0).count())
+        .ok_or_else(|| unsupported("the derivation has no general solution"))
+}
+
+/// The equation of motion, the standard form and the definitions, as text.
+fn model_lines(d: &Derivation, base: &Case) -> Vec<String> {
+    let q = &d.model.coordinate;
+    let mut lines = vec![format!(
+        "{} = {}",
+        print::text(&d.eom.linear.lhs),
+        print::text(&d.eom.linear.rhs)
+    )];
+    let omega_n = Expr::var("omega_n");
+    let standard = Expr::add([
+        Expr::sym(q.symbol_with(2)),
+        Expr::mul([Expr::powi(&omega_n, 2), Expr::sym(q.symbol_with(0))]),
+    ]);
+    lines.push(format!(
+        "{} = {}",
+        print::text(&standard),
+        print::text(&base.forcing)
+    ));
+    lines.push(format!("omega_n = {}", print::text(&d.standard.omega_n)));
+    for a in &d.standard.amplitudes {
+        lines.push(format!("{} = {}", print::text(&a.lhs), print::text(&a.rhs)));
+    }
+    lines
+}
+
+/// The general response, one case after the other, as text.
+fn general_lines(d: &Derivation, q: &str) -> Vec<String> {
+    let mut lines = Vec::new();
+    for case in &d.general {
+        let response = print::text(&case.response);
+        match &case.condition {
+            Some(c) => {
+                lines.push(format!("if {}:", one_line(c)));
+                lines.push(format!("    {q}(t) = {response}"));
+            }
+            None => lines.push(format!("{q}(t) = {response}")),
+        }
+    }
+    lines
+}
+
+// ---------------------------------------------------------------------------------------
+// Names
+
+/// Identifiers handed out so far in one scope; a name already taken gets trailing `_`.
+#[derive(Clone, Default)]
+struct Names {
+    taken: BTreeSet<String>,
+}
+
+impl Names {
+    fn take(&mut self, name: &str) {
+        self.taken.insert(name.to_string());
+    }
+
+    fn fresh(&mut self, base: &str) -> String {
+        let mut name = base.to_string();
+        while self.taken.contains(&name) {
+            name.push('_');
+        }
+        self.taken.insert(name.clone());
+        name
+    }
+}
+
+/// The field names of `Parameters`.
+struct Fields {
+    /// One per model parameter, in file order.
+    params: Vec<String>,
+    /// The initial position.
+    x0: String,
+    /// The initial velocity.
+    v0: String,
+}
+
+impl Fields {
+    fn new(d: &Derivation) -> Fields {
+        let mut names = Names::default();
+        let params = d
+            .model
+            .parameters
+            .iter()
+            .map(|p| names.fresh(&rust_ident(&Symbol::new(&p.name))))
+            .collect();
+        let q = rust_ident(&Symbol::new(&d.model.coordinate.symbol));
+        let x0 = names.fresh(&format!("{q}0"));
+        let v0 = names.fresh("v0");
+        Fields { params, x0, v0 }
+    }
+}
+
+/// The symbols of the general solution for `q(0)` and `q'(0)` (the derivation's convention).
+fn initial_symbols(d: &Derivation) -> (Symbol, Symbol) {
+    (
+        Symbol::new(&format!("{}0", d.model.coordinate.symbol)),
+        Symbol::new("v0"),
+    )
+}
+
+// ---------------------------------------------------------------------------------------
+// With the file's numbers
+
+fn numeric_context(case: &Case, omega_n: &Expr) -> Result<NumericContext, EmitError> {
+    let (omega_n_literal, omega_n_allow_approx_constant) = const_literal(omega_n)?;
+    Ok(NumericContext {
+        omega_n_text: print::text(omega_n),
+        omega_n_literal,
+        omega_n_allow_approx_constant,
+        position: time_function(&case.response)?,
+        velocity: time_function(&case.velocity)?,
+    })
+}
+
+/// The body of a function of `t` alone.
+fn time_function(e: &Expr) -> Result<FnContext, EmitError> {
+    let t = time();
+    let mut names = Names::default();
+    names.take(&rust_ident(&t));
+    let mut hoisted = hoist_trig(&[e], &mut names)?;
+    let mut value = hoisted.values.first().cloned().unwrap_or_else(Expr::zero);
+    if value.as_sym().is_some_and(|s| hoisted.locals.contains(s)) {
+        // `let cos_1 = (..).cos(); cos_1` would be clippy's `let_and_return`.
+        hoisted.lets.clear();
+        hoisted.locals.clear();
+        value = e.clone();
+    }
+    let mut used = value.symbols();
+    used.extend(hoisted.arg_symbols.iter().cloned());
+    let allowed: BTreeSet<Symbol> = hoisted.locals.iter().cloned().chain([t.clone()]).collect();
+    if let Some(s) = used.difference(&allowed).next() {
+        return Err(unsupported(format!(
+            "the numeric response contains the symbol `{s}`, which has no value"
+        )));
+    }
+    Ok(FnContext {
+        closed_form: one_line(&print::text(e)),
+        time: time_name(used.contains(&t)),
+        lets: hoisted.lets,
+        value: print::rust(&value),
+    })
+}
+
+fn time_name(used: bool) -> String {
+    if used { "t" } else { "_t" }.to_string()
+}
+
+/// A constant for `const`: the printed exact value when that is a constant expression (numbers
+/// and π with `+ - * /`), else the nearest `f64` in its shortest round-trip form. The flag
+/// says whether the literal is close to a constant of `std::f64::consts` (clippy's
+/// `approx_constant` would fire).
+fn const_literal(e: &Expr) -> Result<(String, bool), EmitError> {
+    if is_const_expr(e) {
+        return Ok((print::rust(e), false));
+    }
+    let v = e
+        .eval_f64(&BTreeMap::new())
+        .map_err(|err| unsupported(format!("cannot evaluate {}: {err}", print::text(e))))?;
+    if !v.is_finite() {
+        return Err(unsupported(format!("{} is not finite", print::text(e))));
+    }
+    Ok((format!("{v:?}"), near_std_constant(v)))
+}
+
+/// True if the Rust printer prints `e` as an expression that is valid in a `const`.
+fn is_const_expr(e: &Expr) -> bool {
+    match e.node() {
+        Node::Num(_) | Node::Pi => true,
+        Node::Sym(_) | Node::Func(..) => false,
+        Node::Add(cs) | Node::Mul(cs) => cs.iter().all(is_const_expr),
+        Node::Pow(b, x) => x.as_num().is_some_and(|q| *q == -Rational::one()) && is_const_expr(b),
+    }
+}
+
+fn near_std_constant(v: f64) -> bool {
+    use std::f64::consts as c;
+    [
+        c::E,
+        c::FRAC_1_PI,
+        c::FRAC_1_SQRT_2,
+        c::FRAC_2_PI,
+        c::FRAC_2_SQRT_PI,
+        c::FRAC_PI_2,
+        c::FRAC_PI_3,
+        c::FRAC_PI_4,
+        c::FRAC_PI_6,
+        c::FRAC_PI_8,
+        c::LN_10,
+        c::LN_2,
+        c::LOG10_E,
+        c::LOG2_E,
+        c::LOG10_2,
+        c::LOG2_10,
+        c::PI,
+        c::SQRT_2,
+        c::TAU,
+    ]
+    .iter()
+    .any(|k| (v - k).abs() <= 1e-6 * k)
+}
+
+/// Expressions with their sines and cosines of `t` bound to shared locals.
+struct Hoisted {
+    /// `let (sin_1, cos_1) = (10.0 * t).sin_cos();` and the like.
+    lets: Vec<String>,
+    /// The locals bound by `lets`.
+    locals: Vec<Symbol>,
+    /// The symbols of the trigonometric arguments.
+    arg_symbols: BTreeSet<Symbol>,
+    /// The expressions in terms of the locals, in the order given.
+    values: Vec<Expr>,
+}
+
+/// The rest of each term, keyed by (index of the trigonometric argument, is sine).
+type RestsByLocal = BTreeMap<(usize, bool), Vec<Expr>>;
+
+/// Binds each distinct `sin(u)` / `cos(u)` factor (with `u` depending on `t`) of the terms of
+/// the expressions to a local, once per argument (`sin_cos` when both occur), and rewrites
+/// each term with the local in place of the factor; within one expression the terms of one
+/// local are collected into one coefficient (`(a + b) * cos_1`). A term with no such factor,
+/// or with more than one, is kept as it is.
+fn hoist_trig(exprs: &[&Expr], names: &mut Names) -> Result<Hoisted, EmitError> {
+    let t = time();
+    // The distinct arguments in order of first appearance, with the receiver text of the
+    // printed call and the kinds used.
+    struct Arg {
+        arg: Expr,
+        receiver: String,
+        sin: bool,
+        cos: bool,
+    }
+    let mut args: Vec<Arg> = Vec::new();
+    // Per expression: (argument index, is sine) -> the rest of each term; and the terms kept.
+    let mut split: Vec<(RestsByLocal, Vec<Expr>)> = Vec::new();
+    for e in exprs {
+        let mut groups = RestsByLocal::new();
+        let mut kept = Vec::new();
+        for term in e.terms() {
+            let mut trig = term
+                .factors()
+                .iter()
+                .enumerate()
+                .filter_map(|(i, f)| trig_of_t(f, &t).map(|(is_sin, u)| (i, is_sin, u)));
+            let (Some((i, is_sin, u)), None) = (trig.next(), trig.next()) else {
+                kept.push(term.clone());
+                continue;
+            };
+            let index = match args.iter().position(|a| a.arg == *u) {
+                Some(k) => k,
+                None => {
+                    args.push(Arg {
+                        arg: u.clone(),
+                        receiver: receiver(&term.factors()[i])?,
+                        sin: false,
+                        cos: false,
+                    });
+                    args.len() - 1
+                }
+            };
+            if is_sin {
+                args[index].sin = true;
+            } else {
+                args[index].cos = true;
+            }
+            let rest = term
+                .factors()
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| *k != i)
+                .map(|(_, f)| f.clone());
+            groups
+                .entry((index, is_sin))
+                .or_default()
+                .push(Expr::mul(rest));
+        }
+        split.push((groups, kept));
+    }
+    let mut lets = Vec::new();
+    let mut locals = Vec::new();
+    let mut arg_symbols = BTreeSet::new();
+    let mut local_of: BTreeMap<(usize, bool), Symbol> = BTreeMap::new();
+    for (index, a) in args.iter().enumerate() {
+        arg_symbols.extend(a.arg.symbols());
+        let n = index + 1;
+        let s_name = a.sin.then(|| names.fresh(&format!("sin_{n}")));
+        let c_name = a.cos.then(|| names.fresh(&format!("cos_{n}")));
+        let r = &a.receiver;
+        match (&s_name, &c_name) {
+            (Some(s), Some(c)) => lets.push(format!("let ({s}, {c}) = {r}.sin_cos();")),
+            (Some(s), None) => lets.push(format!("let {s} = {r}.sin();")),
+            (None, Some(c)) => lets.push(format!("let {c} = {r}.cos();")),
+            (None, None) => {}
+        }
+        for (is_sin, name) in [(true, s_name), (false, c_name)] {
+            if let Some(name) = name {
+                let sym = Symbol::new(&name);
+                local_of.insert((index, is_sin), sym.clone());
+                locals.push(sym);
+            }
+        }
+    }
+    let mut values = Vec::new();
+    for (groups, kept) in split {
+        let mut terms = Vec::new();
+        for (key, rests) in groups {
+            let Some(sym) = local_of.get(&key) else {
+                return Err(unsupported("internal: a trigonometric factor has no local"));
+            };
+            terms.push(Expr::mul([Expr::add(rests), Expr::sym(sym.clone())]));
+        }
+        terms.extend(kept);
+        values.push(Expr::add(terms));
+    }
+    Ok(Hoisted {
+        lets,
+        locals,
+        arg_symbols,
+        values,
+    })
+}
+
+/// `(true, u)` for `sin(u)`, `(false, u)` for `cos(u)`, when `u` depends on `t`.
+fn trig_of_t<'a>(f: &'a Expr, t: &Symbol) -> Option<(bool, &'a Expr)> {
+    match f.node() {
+        Node::Func(Func::Sin, u) if u.contains(t) => Some((true, u)),
+        Node::Func(Func::Cos, u) if u.contains(t) => Some((false, u)),
+        _ => None,
+    }
+}
+
+/// The method receiver of a printed `sin(u)` or `cos(u)`: `(10.0 * t)` of `(10.0 * t).cos()`.
+fn receiver(factor: &Expr) -> Result<String, EmitError> {
+    let printed = print::rust(factor);
+    printed
+        .strip_suffix(".sin()")
+        .or_else(|| printed.strip_suffix(".cos()"))
+        .map(str::to_string)
+        .ok_or_else(|| {
+            unsupported(format!(
+                "internal: unexpected Rust for a trigonometric factor: {printed}"
+            ))
+        })
+}
+
+// ---------------------------------------------------------------------------------------
+// Parametric
+
+/// The forcing of the base case as `(frequency, cosine coefficient, sine coefficient)` per
+/// frequency, in order of first appearance, when every term is a constant or a constant times
+/// `cos(w t)` or `sin(w t)` (a constant is a cosine of frequency 0). `None` otherwise.
+fn harmonic_groups(forcing: &Expr) -> Option<Vec<(Expr, Expr, Expr)>> {
+    let t = time();
+    let mut groups: Vec<(Expr, Vec<Expr>, Vec<Expr>)> = Vec::new();
+    for term in forcing.terms() {
+        if term.is_zero() {
+            continue;
+        }
+        let mut trig = None;
+        let mut coeff = Vec::new();
+        for f in term.factors() {
+            if !f.contains(&t) {
+                coeff.push(f.clone());
+                continue;
+            }
+            match trig_of_t(f, &t) {
+                Some((is_sin, u)) if trig.is_none() => {
+                    let poly = u.polynomial_in(&t).ok()?;
+                    if poly.degree() != 1 || !poly.coeff(0).is_zero() {
+                        return None;
+                    }
+                    trig = Some((is_sin, poly.coeff(1)));
+                }
+                _ => return None,
+            }
+        }
+        let (is_sin, freq) = trig.unwrap_or((false, Expr::zero()));
+        let index = match groups.iter().position(|(w, _, _)| *w == freq) {
+            Some(i) => i,
+            None => {
+                groups.push((freq, Vec::new(), Vec::new()));
+                groups.len() - 1
+            }
+        };
+        let group = &mut groups[index];
+        if is_sin {
+            group.2.push(Expr::mul(coeff));
+        } else {
+            group.1.push(Expr::mul(coeff));
+        }
+    }
+    Some(
+        groups
+            .into_iter()
+            .map(|(w, c, s)| (w, Expr::add(c), Expr::add(s)))
+            .collect(),
+    )
+}
+
+/// A definition `let name = value;` of the parametric body.
+struct Def {
+    sym: Symbol,
+    value: Expr,
+}
+
+fn parametric_context(
+    d: &Derivation,
+    base: &Case,
+    fields: &Fields,
+) -> Result<ParametricContext, EmitError> {
+    let t = time();
+    let (x0_sym, v0_sym) = initial_symbols(d);
+    let omega_n_sym = Symbol::new("omega_n");
+    let amplitude_syms: Vec<Symbol> = d
+        .standard
+        .amplitudes
+        .iter()
+        .filter_map(|a| a.lhs.as_sym().cloned())
+        .collect();
+    let mut generic: Vec<Symbol> = vec![omega_n_sym.clone()];
+    generic.extend(amplitude_syms.iter().cloned());
+    generic.push(x0_sym.clone());
+    generic.push(v0_sym.clone());
+
+    // The locals of the model parameters: their own identifiers unless that is taken by a
+    // symbol of the general solution or an item of the generated file. A parameter named like
+    // a symbol of the general solution may only feed the definitions.
+    let generic_idents: BTreeSet<String> = generic.iter().map(rust_ident).collect();
+    let mut names = Names::default();
+    names.take(&rust_ident(&t));
+    for n in generic_idents
+        .iter()
+        .map(String::as_str)
+        .chain(ITEM_NAMES.iter().copied())
+    {
+        names.take(n);
+    }
+    let forcing_symbols: BTreeSet<Symbol> =
+        d.general.iter().flat_map(|c| c.forcing.symbols()).collect();
+    let mut param_locals: Vec<String> = Vec::new();
+    let mut rename_defs: BTreeMap<Symbol, Expr> = BTreeMap::new();
+    let mut rename_body: BTreeMap<Symbol, Expr> = BTreeMap::new();
+    for p in &d.model.parameters {
+        let sym = Symbol::new(&p.name);
+        if generic.contains(&sym) && forcing_symbols.contains(&sym) {
+            return Err(unsupported(format!(
+                "the parameter `{}` has the name of a symbol of the general solution and appears in its forcing; rename it",
+                p.name
+            )));
+        }
+        let ident = rust_ident(&sym);
+        let local = names.fresh(&ident);
+        if local != ident {
+            rename_defs.insert(sym.clone(), Expr::var(&local));
+            if !generic.contains(&sym) {
+                rename_body.insert(sym.clone(), Expr::var(&local));
+            }
+        }
+        param_locals.push(local);
+    }
+    let renamed = |e: &Expr, map: &BTreeMap<Symbol, Expr>| {
+        if map.is_empty() {
+            e.clone()
+        } else {
+            e.subs(map)
+        }
+    };
+    let mut defs = vec![Def {
+        sym: omega_n_sym.clone(),
+        value: renamed(&d.standard.omega_n, &rename_defs),
+    }];
+    for a in &d.standard.amplitudes {
+        if let Some(sym) = a.lhs.as_sym() {
+            defs.push(Def {
+                sym: sym.clone(),
+                value: renamed(&a.rhs, &rename_defs),
+            });
+        }
+    }
+    let body = |e: &Expr| renamed(e, &rename_body);
+
+    // The body.
+    let mut lets_after_defs = Vec::new();
+    let mut helper_locals: Vec<Symbol> = Vec::new();
+    let mut extra_symbols: BTreeSet<Symbol> = BTreeSet::new();
+    let groups = if d.eom.damping.is_zero() {
+        harmonic_groups(&body(&base.forcing))
+    } else {
+        None
+    };
+    let smooth = groups.as_ref().is_some_and(|g| !g.is_empty());
+    let mut uses_tolerance = false;
+    let mut method_lines = Vec::new();
+    let branches = if let Some(groups) = groups {
+        let wn = Expr::sym(omega_n_sym.clone());
+        let x0 = Expr::sym(x0_sym.clone());
+        let v0 = Expr::sym(v0_sym.clone());
+        let (sin_n, cos_n) = (names.fresh("sin_n"), names.fresh("cos_n"));
+        let wnt = Expr::sin(Expr::mul([wn.clone(), Expr::time()]));
+        lets_after_defs.push(format!(
+            "let ({sin_n}, {cos_n}) = {}.sin_cos();",
+            receiver(&wnt)?
+        ));
+        extra_symbols.insert(omega_n_sym.clone());
+        extra_symbols.insert(t.clone());
+        let (sn, cn) = (Expr::var(&sin_n), Expr::var(&cos_n));
+        helper_locals.extend([Symbol::new(&sin_n), Symbol::new(&cos_n)]);
+        let mut position = vec![
+            Expr::mul([x0.clone(), cn.clone()]),
+            Expr::mul([v0.clone(), sn.clone(), Expr::powi(&wn, -1)]),
+        ];
+        let mut velocity = vec![
+            Expr::mul([v0.clone(), cn.clone()]),
+            Expr::neg(&Expr::mul([wn.clone(), x0.clone(), sn.clone()])),
+        ];
+        let q = &d.model.coordinate.symbol;
+        method_lines.extend([
+            format!("{q}(t) = {q}0 cos(omega_n t) + (v0/omega_n) sin(omega_n t)"),
+            "       + sum over the forcing terms a cos(w t) + b sin(w t) of a c(t) + b s(t)"
+                .to_string(),
+            "c, s: the responses from rest to cos(w t) and sin(w t), see `forced`;".to_string(),
+            "they are smooth through w = omega_n, so no case is chosen and no digits are lost."
+                .to_string(),
+        ]);
+        for (j, (w, a, b)) in groups.iter().enumerate() {
+            let n = j + 1;
+            let mut bind = |base: &str, used: bool| {
+                if used {
+                    let name = names.fresh(&format!("{base}_{n}"));
+                    helper_locals.push(Symbol::new(&name));
+                    name
+                } else {
+                    "_".to_string()
+                }
+            };
+            let has_cos = !a.is_zero();
+            let has_sin = !b.is_zero();
+            let (xc, vc, xs, vs) = (
+                bind("xc", has_cos),
+                bind("vc", has_cos),
+                bind("xs", has_sin),
+                bind("vs", has_sin),
+            );
+            extra_symbols.extend(w.symbols());
+            lets_after_defs.push(format!(
+                "let ({xc}, {vc}, {xs}, {vs}) = forced({}, {}, {});",
+                rust_ident(&omega_n_sym),
+                print::rust(w),
+                rust_ident(&t)
+            ));
+            if has_cos {
+                position.push(Expr::mul([a.clone(), Expr::var(&xc)]));
+                velocity.push(Expr::mul([a.clone(), Expr::var(&vc)]));
+            }
+            if has_sin {
+                position.push(Expr::mul([b.clone(), Expr::var(&xs)]));
+                velocity.push(Expr::mul([b.clone(), Expr::var(&vs)]));
+            }
+        }
+        vec![(
+            None,
+            String::new(),
+            Expr::add(position),
+            Expr::add(velocity),
+        )]
+    } else {
+        let mut arms = Vec::new();
+        for case in d.general.iter().filter(|c| !std::ptr::eq(*c, base)) {
+            if case.frequencies.len() != base.frequencies.len() {
+                return Err(unsupported(
+                    "internal: the general cases have different forcing groups",
+                ));
+            }
+            let mut tests = Vec::new();
+            for (f, fb) in case.frequencies.iter().zip(&base.frequencies) {
+                if f.multiplicity != fb.multiplicity {
+                    let w = body(&fb.frequency);
+                    extra_symbols.extend(w.symbols());
+                    let detuning = Expr::sub(&w, &Expr::sym(omega_n_sym.clone()));
+                    tests.push(format!(
+                        "f64::abs({}) <= RESONANCE_TOLERANCE * {}",
+                        print::rust(&detuning),
+                        rust_ident(&omega_n_sym)
+                    ));
+                }
+            }
+            if tests.is_empty() {
+                return Err(unsupported(
+                    "internal: a general case differs from the others in no frequency",
+                ));
+            }
+            extra_symbols.insert(omega_n_sym.clone());
+            uses_tolerance = true;
+            arms.push((
+                Some(tests.join(" && ")),
+                case.condition.clone().unwrap_or_default(),
+                body(&case.response),
+                body(&case.velocity),
+            ));
+        }
+        arms.push((
+            None,
+            base.condition.clone().unwrap_or_default(),
+            body(&base.response),
+            body(&base.velocity),
+        ));
+        if arms.len() > 1 {
+            method_lines.push(format!(
+                "The case is chosen at run time: a frequency within a relative {RESONANCE_TOLERANCE} of omega_n counts as resonance."
+            ));
+            method_lines.push(
+                "Close to (but outside) that band the general formula loses digits to cancellation, roughly a relative 1e-16 / detuning.".to_string(),
+            );
+        } else {
+            method_lines.push("The general response, with the parameters' values.".to_string());
+        }
+        arms
+    };
+
+    // Each arm evaluates its sines and cosines once.
+    let mut arms = Vec::new();
+    for (condition, comment, x, v) in branches {
+        let mut arm_names = names.clone();
+        let hoisted = hoist_trig(&[&x, &v], &mut arm_names)?;
+        helper_locals.extend(hoisted.locals.iter().cloned());
+        extra_symbols.extend(hoisted.arg_symbols.iter().cloned());
+        let [x, v] = <[Expr; 2]>::try_from(hoisted.values)
+            .map_err(|_| unsupported("internal: hoisting lost an expression"))?;
+        arms.push((condition, comment, hoisted.lets, x, v));
+    }
+    // Which definitions and fields the body uses, and a check that every name is bound.
+    let mut used: BTreeSet<Symbol> = extra_symbols;
+    for (_, _, _, x, v) in &arms {
+        used.extend(x.symbols());
+        used.extend(v.symbols());
+    }
+    let needed_defs: Vec<&Def> = defs.iter().filter(|def| used.contains(&def.sym)).collect();
+    let mut used_locals: BTreeSet<String> = used.iter().map(rust_ident).collect();
+    for def in &needed_defs {
+        used_locals.extend(def.value.symbols().iter().map(rust_ident));
+    }
+    let mut bound: BTreeSet<String> = [rust_ident(&t)].into_iter().collect();
+    bound.extend(helper_locals.iter().map(rust_ident));
+    bound.extend(needed_defs.iter().map(|def| rust_ident(&def.sym)));
+    let mut pattern = Vec::new();
+    let mut all_fields_used = true;
+    let field_locals = param_locals
+        .iter()
+        .cloned()
+        .zip(fields.params.iter().cloned())
+        .chain([
+            (rust_ident(&x0_sym), fields.x0.clone()),
+            (rust_ident(&v0_sym), fields.v0.clone()),
+        ]);
+    for (local, field) in field_locals {
+        if used_locals.contains(&local) {
+            bound.insert(local.clone());
+            pattern.push(if local == field {
+                local
+            } else {
+                format!("{field}: {local}")
+            });
+        } else {
+            all_fields_used = false;
+        }
+    }
+    if let Some(unbound) = used_locals.difference(&bound).next() {
+        return Err(unsupported(format!(
+            "the general solution uses `{unbound}`, which is neither a parameter nor defined"
+        )));
+    }
+    let mut arg_names = Names {
+        taken: bound.clone(),
+    };
+    let arg = if pattern.is_empty() {
+        arg_names.fresh("_p")
+    } else {
+        arg_names.fresh("p")
+    };
+    if !all_fields_used {
+        pattern.push("..".to_string());
+    }
+    let destructure = (!pattern.is_empty() && pattern != [".."])
+        .then(|| format!("let Parameters {{ {} }} = *{arg};", pattern.join(", ")));
+    let mut lets: Vec<String> = needed_defs
+        .iter()
+        .map(|def| {
+            format!(
+                "let {} = {};",
+                rust_ident(&def.sym),
+                print::rust(&def.value)
+            )
+        })
+        .collect();
+    lets.extend(lets_after_defs);
+    let allow_non_snake_case = bound.iter().any(|b| !is_snake_case(b));
+    let branches = arms
+        .into_iter()
+        .map(|(condition, comment, lets, x, v)| BranchContext {
+            condition,
+            comment: one_line(&comment),
+            lets,
+            position: print::rust(&x),
+            velocity: print::rust(&v),
+        })
+        .collect();
+    Ok(ParametricContext {
+        arg,
+        time: time_name(used_locals.contains(&rust_ident(&t))),
+        allow_non_snake_case,
+        destructure,
+        lets,
+        branches,
+        smooth,
+        uses_tolerance,
+        tolerance: RESONANCE_TOLERANCE.to_string(),
+        method_lines,
+    })
+}

@@ -1,0 +1,512 @@
+//! The LaTeX worked example, the LaTeX step fragment and the Markdown step log: escaping, the
+//! exact LaTeX of key equations for the module's two examples, the data table, determinism,
+//! every rule id in order, and pdflatex over every generated document (every file in
+//! `derivations/`, plus documents with awkward text and with symbolic parameters).
+
+use harmonic::derive::Derivation;
+use harmonic::emit::{
+    escape_latex, render_all, steps_document, steps_fragment, steps_latex, steps_markdown,
+    worked_example, worked_example_checked, Templates,
+};
+use harmonic::report::derive_source;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn derivations_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations")
+}
+
+/// Every derivation file, sorted by name.
+fn derivation_files() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(derivations_dir())
+        .expect("derivations/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "no derivation files");
+    files
+}
+
+fn derive_text(file: &str, source: &str) -> Derivation {
+    derive_source(file, source).unwrap_or_else(|f| panic!("{file} does not derive:\n{f}"))
+}
+
+fn derive_file(path: &Path) -> Derivation {
+    let source = std::fs::read_to_string(path).expect("readable");
+    derive_text(
+        &format!(
+            "derivations/{}",
+            path.file_name().unwrap().to_string_lossy()
+        ),
+        &source,
+    )
+}
+
+fn example(name: &str) -> Derivation {
+    derive_file(&derivations_dir().join(format!("{name}.toml")))
+}
+
+fn templates() -> Templates {
+    Templates::new().expect("the embedded templates compile")
+}
+
+fn tex(d: &Derivation) -> String {
+    worked_example_checked(d, &templates()).expect("the worked example renders")
+}
+
+/// Fails with every expected snippet that is missing, not just the first.
+fn assert_contains_all(doc: &str, what: &str, snippets: &[&str]) {
+    let missing: Vec<&&str> = snippets.iter().filter(|s| !doc.contains(**s)).collect();
+    assert!(
+        missing.is_empty(),
+        "{what} lacks:\n{}",
+        missing
+            .iter()
+            .map(|s| format!("  {s}"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}
+
+// ----- escaping ------------------------------------------------------------------------------
+
+#[test]
+fn escape_latex_cases() {
+    let cases: &[(&str, &str)] = &[
+        ("spring", "spring"),
+        ("omega_n", "omega\\_n"),
+        ("100% & $ # {x}", "100\\% \\& \\$ \\# \\{x\\}"),
+        ("a\\b", "a\\textbackslash{}b"),
+        ("x^2 ~ y", "x\\textasciicircum{}2 \\textasciitilde{} y"),
+        ("sin(theta) ≈ theta", "sin(theta) $\\approx$ theta"),
+        ("r = ±i omega_n", "r = $\\pm$i omega\\_n"),
+        ("cos A − cos B", "cos A $-$ cos B"),
+        ("∂T/∂x", "$\\partial$T/$\\partial$x"),
+        ("x' and x''", "x' and x''"),
+        ("θ′", "$\\theta$$'$"),
+        ("(13)–(17)", "(13)--(17)"),
+        ("l'Hôpital", "l'Hôpital"),
+        ("a\nb", "a b"),
+        ("☃", "[U+2603]"),
+    ];
+    let failures: Vec<String> = cases
+        .iter()
+        .filter_map(|(input, want)| {
+            let got = escape_latex(input);
+            (got != *want).then(|| format!("{input:?}\n   want {want:?}\n    got {got:?}"))
+        })
+        .collect();
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+// ----- the module's examples -----------------------------------------------------------------
+
+#[test]
+fn spring_mass_worked_example() {
+    let doc = tex(&example("spring_mass"));
+    assert_contains_all(
+        &doc,
+        "spring_mass worked example",
+        &[
+            // the data table, with the initial conditions
+            r"$k$ & $1000$ & N/m & spring stiffness \\",
+            r"$m$ & $10$ & kg & mass \\",
+            r"$F_{0}$ & $100$ & N & amplitude of the driving force \\",
+            r"$\omega$ & $8.16$ & rad/s & driving frequency (exactly 204/25) \\",
+            r"$x_{0} = x(0)$ & $0.01$ & m & initial position \\",
+            r"$v_{0} = \dot{x}(0)$ & $0.01$ & m/s & initial velocity \\",
+            // the free-body sum, term by term with the labels, and the equation of motion (2)
+            r"m \ddot{x} =",
+            r"- \underbrace{k x}_{\text{spring}}",
+            r"+ \underbrace{F_{0} \cos\left(\omega t\right)}_{\text{applied force}}",
+            r"m \ddot{x} + k x = F_{0} \cos\left(\omega t\right) \tag*{(2)}",
+            // standard form (3) and the natural frequency, symbolic then numeric
+            r"\ddot{x} + \frac{k x}{m} = \frac{F_{0}}{m} \cos\left(\omega t\right) \tag*{(3)}",
+            r"\omega_{n} = \sqrt{\frac{k}{m}} = 10\ \mathrm{rad/s}",
+            r"$\omega_{n} = 10$~rad/s",
+            r"f_{0} = \frac{F_{0}}{m} = 10",
+            // the general solution: guess (4), amplitude (6), total response (12)
+            r"x_{p} = X \cos\left(\omega t\right) \tag*{(4)}",
+            r"X = \frac{f_{0}}{\omega_{n}^{2} - \omega^{2}} \tag*{(6)}",
+            r"\frac{v_{0}}{\omega_{n}} \sin\left(\omega_{n} t\right)",
+            // the resonance case, with its condition, and the modification rule (18)
+            r"\subsection*{Case $\omega \neq \omega_{n}$}",
+            r"\subsection*{Case $\omega = \omega_{n}$: resonance}",
+            r"x_{p} = X t \sin\left(\omega_{n} t\right) \tag*{(18)}",
+            r"X = \frac{f_{0}}{2 \omega_{n}} \tag*{(19)}",
+            // with the numbers
+            r"X = \frac{3125}{10442} \approx 0.299272 \tag*{(6)}",
+            r"A_{2} &= -\frac{151029}{522100} \approx -0.289272",
+            r"x(t) = \frac{1}{1000} \sin\left(10 t\right) + \frac{3125}{10442} \cos\left(\frac{204}{25} t\right) - \frac{151029}{522100} \cos\left(10 t\right) \tag*{(12)}",
+            r"x(t) \approx 0.001 \sin\left(10 t\right) + 0.299272 \cos\left(8.16 t\right) - 0.289272 \cos\left(10 t\right)",
+            // the plot and the check
+            r"\addplot[thick, blue!70!black] table[x=t, y=x]{\responsetable};",
+            r"xmin=0, xmax=10,",
+            r"peak of the integrated linear equation",
+            r"the closed form is verified",
+            // the reference
+            r"\emph{Engineering Vibration}, 3rd ed.",
+        ],
+    );
+    // The table of the plot starts at x(0) = 0.01 and has one row per sample.
+    assert!(
+        doc.contains("t x \\\\\n0 0.01 \\\\\n"),
+        "the plot table starts at (0, 0.01)"
+    );
+    let rows = doc
+        .lines()
+        .filter(|l| l.ends_with(" \\\\") && l.starts_with(|c: char| c.is_ascii_digit()))
+        .count();
+    assert_eq!(rows, harmonic::emit::PLOT_SAMPLES, "rows of the plot table");
+    assert!(
+        !doc.contains("original nonlinear"),
+        "no approximation, no nonlinear curve"
+    );
+}
+
+#[test]
+fn spring_pendulum_worked_example() {
+    let doc = tex(&example("spring_pendulum"));
+    assert_contains_all(
+        &doc,
+        "spring_pendulum worked example",
+        &[
+            r"$a$ & $\frac{1}{2} l = 0.25$ & m & distance from the pivot to the spring attachment \\",
+            r"$g$ & $9.81$ & m/s$^{2}$ & gravitational acceleration \\",
+            r"$M_{0}$ & $10$ & N\,m & amplitude of the motor moment \\",
+            r"$\omega$ & $4 \pi \approx 12.5664$ & rad/s & driving frequency of the motor \\",
+            r"$\theta_{0} = \theta(0)$ & $0.175$ & rad & initial angle \\",
+            r"$v_{0} = \dot{\theta}(0)$ & $0$ & rad/s & initial angular velocity \\",
+            r"its moment of inertia about the pivot is $J = m l^{2}$",
+            r"- \underbrace{g l m \sin\left(\theta\right)}_{\text{gravity}}",
+            r"- \underbrace{k a^{2} \sin\left(\theta\right) \cos\left(\theta\right)}_{\text{spring}}",
+            r"+ \underbrace{M_{0} \cos\left(\omega t\right)}_{\text{motor}}",
+            // the small-angle step: which terms changed, before -> after
+            r"The gravity and spring terms are nonlinear in $\theta$.",
+            r"\text{gravity:} \quad -g l m \sin\left(\theta\right) &\approx -g l m \theta",
+            r"\text{spring:} \quad -k a^{2} \sin\left(\theta\right) \cos\left(\theta\right) &\approx -k \theta a^{2}",
+            r"m l^{2} \ddot{\theta} + \theta \left(g l m + k a^{2}\right) = M_{0} \cos\left(\omega t\right) \tag*{(2)}",
+            r"\omega_{n} = \sqrt{\frac{g l m + k a^{2}}{l^{2} m}} = \frac{\sqrt{553}}{5} \approx 4.70319\ \mathrm{rad/s}",
+            r"f_{0} = \frac{M_{0}}{l^{2} m} = 20",
+            r"X = -\frac{500}{400 \pi^{2} - 553} \approx -0.147282 \tag*{(6)}",
+            r"\theta(t) \approx 0.322282 \cos\left(4.70319 t\right) - 0.147282 \cos\left(12.5664 t\right)",
+            // the resonance decision is exact: pi is transcendental
+            r"is a nonzero polynomial in $\pi$",
+            // the linear peak (the module reads 0.45 off its plot) against the nonlinear one
+            r"peak of the closed form & $0.46951$",
+            r"peak of the integrated original equation & $0.4748",
+            r"the small-angle approximation underestimates the largest angle",
+            r"original nonlinear equation, integrated",
+        ],
+    );
+}
+
+#[test]
+fn balance_and_energy_forms_give_the_same_response() {
+    let response = |name: &str| {
+        let doc = tex(&example(name));
+        doc.lines()
+            .find(|l| l.trim_start().starts_with(r"\theta(t) = "))
+            .unwrap_or_else(|| panic!("{name}: no response line"))
+            .to_string()
+    };
+    assert_eq!(
+        response("spring_pendulum"),
+        response("spring_pendulum_energy")
+    );
+    let energy = tex(&example("spring_pendulum_energy"));
+    assert_contains_all(
+        &energy,
+        "spring_pendulum_energy worked example",
+        &[
+            r"\frac{d}{dt} \frac{\partial T}{\partial \dot{\theta}} - \frac{\partial T}{\partial \theta} + \frac{\partial V}{\partial \theta} = Q,",
+            r"\frac{\partial T}{\partial \dot{\theta}} &=",
+            r"\frac{\partial V}{\partial \theta} &=",
+            r"T &= \frac{1}{2} m l^{2} \dot{\theta}^{2}, \\",
+            r"V &= ",
+            r"The potential term is nonlinear in $\theta$.",
+        ],
+    );
+}
+
+#[test]
+fn beats_and_resonance_sections() {
+    let beats = tex(&example("beats"));
+    assert_contains_all(
+        &beats,
+        "beats",
+        &[
+            r"\subsection*{Beats}",
+            r"\tag*{(15)}",
+            r"T_{\mathrm{envelope}} = 4 \pi \approx 12.5664~\mathrm{s}. \tag*{(17)}",
+            r"the audible beat period is half of it, $T_{\mathrm{beat}} = 2 \pi \approx 6.28319$~s",
+            r"table[x=t, y=upper]",
+            r"table[x=t, y=lower]",
+        ],
+    );
+    let resonance = tex(&example("resonance"));
+    assert_contains_all(
+        &resonance,
+        "resonance",
+        &[
+            r"\subsection*{Resonance}",
+            r"equals the natural frequency $\omega_{n} = 10$",
+            r"x_{p} = X t \sin\left(10 t\right) \tag*{(18)}",
+            r"\tag*{(21)}",
+            r"0.5 t \sin\left(10 t\right)",
+            r"table[x=t, y=upper]",
+        ],
+    );
+}
+
+// ----- every derivation file -----------------------------------------------------------------
+
+#[test]
+fn every_derivation_renders_deterministically() {
+    for path in derivation_files() {
+        let name = path.display().to_string();
+        let a = derive_file(&path);
+        let b = derive_file(&path);
+        let t = templates();
+        let first = render_all(&a, &t).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let second = render_all(&b, &templates()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(first, second, "{name}: two renders differ");
+        let get = |file: &str| {
+            first
+                .iter()
+                .find(|(n, _)| n == file)
+                .map(|(_, c)| String::from_utf8(c.clone()).expect("UTF-8"))
+                .unwrap_or_else(|| panic!("{name}: no {file}"))
+        };
+        let md = get("steps.md");
+        assert_eq!(
+            md,
+            steps_markdown(&a),
+            "{name}: steps.md = steps --format markdown"
+        );
+        assert_eq!(md, steps_document(&a, &t).unwrap(), "{name}");
+        let tex = get("worked_example.tex");
+        assert!(
+            tex.starts_with('%') && tex.trim_end().ends_with(r"\end{document}"),
+            "{name}"
+        );
+        assert_eq!(steps_latex(&a), steps_fragment(&a, &t).unwrap(), "{name}");
+    }
+}
+
+#[test]
+fn markdown_has_every_rule_id_in_order() {
+    for path in derivation_files() {
+        let name = path.display().to_string();
+        let d = derive_file(&path);
+        let md = steps_markdown(&d);
+        let mut from = 0;
+        for (i, step) in d.steps.steps().iter().enumerate() {
+            let item = format!("{}. `{}`", i + 1, step.rule.id());
+            match md[from..].find(&item) {
+                Some(at) => from += at + item.len(),
+                None => panic!("{name}: step {item} is missing or out of order"),
+            }
+        }
+        for heading in ["## Equation of motion", "## General solution"] {
+            assert!(md.contains(heading), "{name}: no {heading}");
+        }
+        assert_eq!(md.matches("$$").count() % 2, 0, "{name}: unbalanced $$");
+        assert!(!md.starts_with('\n'), "{name}: leading blank line");
+        assert!(
+            md.ends_with('\n') && !md.ends_with("\n\n"),
+            "{name}: one final newline"
+        );
+    }
+}
+
+#[test]
+fn latex_steps_have_every_rule_id_in_order() {
+    let d = example("spring_pendulum");
+    let fragment = steps_latex(&d);
+    let mut from = 0;
+    for step in d.steps.steps() {
+        let item = format!(r"\item \texttt{{{}}}", step.rule.id());
+        match fragment[from..].find(&item) {
+            Some(at) => from += at + item.len(),
+            None => panic!("step {item} is missing or out of order"),
+        }
+    }
+    assert!(fragment.contains(r"\subsection*{With the numbers}"));
+    assert!(fragment.contains(r"(case $\omega \neq \omega_{n}$)"));
+}
+
+// ----- pdflatex --------------------------------------------------------------------------------
+
+fn pdflatex_available() -> bool {
+    Command::new("pdflatex")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// Runs pdflatex on `source` in a fresh temporary directory; panics with the end of the log.
+fn compile(name: &str, source: &str) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join(format!("{name}.tex"));
+    std::fs::write(&file, source).expect("write");
+    let out = Command::new("pdflatex")
+        .args([
+            "-interaction=nonstopmode",
+            "-halt-on-error",
+            "-no-shell-escape",
+        ])
+        .arg(&file)
+        .current_dir(dir.path())
+        .output()
+        .expect("pdflatex runs");
+    let log = std::fs::read_to_string(dir.path().join(format!("{name}.log"))).unwrap_or_default();
+    let errors: Vec<&str> = log.lines().filter(|l| l.starts_with('!')).collect();
+    assert!(
+        out.status.success() && dir.path().join(format!("{name}.pdf")).exists(),
+        "pdflatex failed on {name}: {errors:?}\n{}",
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .rev()
+            .take(30)
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    assert!(
+        !log.contains("Overfull \\hbox"),
+        "{name}: an overfull line (text or equation wider than the page)"
+    );
+}
+
+/// A minimal document around the step fragment.
+fn wrap_fragment(fragment: &str) -> String {
+    format!(
+        "\\documentclass{{article}}\n\\usepackage[T1]{{fontenc}}\n\\usepackage[utf8]{{inputenc}}\n\\usepackage{{lmodern}}\n\\usepackage{{amsmath,amssymb}}\n\\usepackage[margin=2cm]{{geometry}}\n\\begin{{document}}\n{fragment}\n\\end{{document}}\n"
+    )
+}
+
+#[test]
+fn pdflatex_compiles_every_worked_example() {
+    if !pdflatex_available() {
+        eprintln!("SKIPPED pdflatex_compiles_every_worked_example: pdflatex is not installed (apt-get install texlive-latex-base texlive-latex-recommended texlive-pictures)");
+        return;
+    }
+    for path in derivation_files() {
+        let d = derive_file(&path);
+        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+        compile(&stem, &tex(&d));
+        compile(&format!("{stem}_steps"), &wrap_fragment(&steps_latex(&d)));
+    }
+}
+
+/// Free text with every character LaTeX treats specially, in the title, labels and
+/// descriptions, and a parameter without a value (so the solution stays symbolic).
+const AWKWARD: &str = r#"
+name = "awkward_text"
+title = "50% of a_b & #1: {braces} ~ ^ \\ ≈ ± − ∂ θ′ — “quoted” ☃"
+duration = 3.0
+approximation = "none"
+
+[coordinate]
+symbol = "x"
+unit = "m"
+motion = "translation"
+
+[parameters]
+k     = { value = "1000", unit = "N/m", about = "spring_1 stiffness (100% & more) $5 #2" }
+m     = { value = "10",   unit = "kg",  about = "mass ~ ^ {x} \\ path" }
+F0    = { value = "100",  unit = "N",   about = "force ≈ 100 ± 1 N" }
+omega = { value = "8.16", unit = "rad/s", about = "driving frequency" }
+
+[initial]
+position = "0.01"
+velocity = "0"
+
+[balance]
+inertia = "m"
+terms = [
+  { label = "spring_1 & co. 100%", expr = "-k*x" },
+  { label = "force #1 {F} ~ ^", expr = "F0*cos(omega*t)" },
+]
+"#;
+
+const SYMBOLIC: &str = r#"
+name = "symbolic"
+title = "Spring-mass without numbers"
+approximation = "none"
+
+[coordinate]
+symbol = "x"
+unit = "m"
+motion = "translation"
+
+[parameters]
+k     = { unit = "N/m",   about = "spring stiffness" }
+m     = { unit = "kg",    about = "mass" }
+F0    = { unit = "N",     about = "force amplitude" }
+omega = { unit = "rad/s", about = "driving frequency" }
+
+[initial]
+position = "0"
+velocity = "0"
+
+[balance]
+inertia = "m"
+terms = [
+  { label = "spring", expr = "-k*x" },
+  { label = "applied force", expr = "F0*cos(omega*t)" },
+]
+"#;
+
+#[test]
+fn awkward_text_is_escaped() {
+    let d = derive_text("awkward.toml", AWKWARD);
+    let doc = tex(&d);
+    assert_contains_all(
+        &doc,
+        "awkward text",
+        &[
+            r"50\% of a\_b \& \#1: \{braces\} \textasciitilde{} \textasciicircum{} \textbackslash{} $\approx$ $\pm$ $-$ $\partial$ $\theta$$'$ --- ``quoted'' [U+2603]",
+            r"\item spring\_1 \& co. 100\%: $-k x$",
+            r"\underbrace{k x}_{\text{spring\_1 \& co. 100\%}}",
+            r"spring\_1 stiffness (100\% \& more) \$5 \#2",
+        ],
+    );
+    let md = steps_markdown(&d);
+    assert!(
+        md.contains(r"50% of a\_b & \#1: {braces} \~ ^ \\ ≈"),
+        "{}",
+        md.lines().next().unwrap_or("")
+    );
+    if pdflatex_available() {
+        compile("awkward_text", &doc);
+        compile("awkward_text_steps", &wrap_fragment(&steps_latex(&d)));
+    } else {
+        eprintln!(
+            "SKIPPED the pdflatex part of awkward_text_is_escaped: pdflatex is not installed"
+        );
+    }
+}
+
+#[test]
+fn symbolic_parameters_give_a_symbolic_document() {
+    let d = derive_text("symbolic.toml", SYMBOLIC);
+    assert!(d.numeric.is_none());
+    let doc = worked_example(&d, &templates(), None).expect("renders");
+    assert_eq!(doc, tex(&d), "without numbers there is nothing to verify");
+    assert!(doc.contains(r"Some parameters have no value ($k$, $m$, $F_{0}$, $\omega$)"));
+    assert!(doc.contains(r"$k$ & (none) & N/m & spring stiffness \\"));
+    assert!(doc.contains(r"\omega_{n} = \sqrt{\frac{k}{m}}"));
+    assert!(!doc.contains(r"\section*{With the numbers}"));
+    assert!(!doc.contains(r"\section*{Plot of the response}"));
+    assert!(!doc.contains(r"\section*{Check against numerical integration}"));
+    if pdflatex_available() {
+        compile("symbolic", &doc);
+    } else {
+        eprintln!("SKIPPED the pdflatex part of symbolic_parameters_give_a_symbolic_document: pdflatex is not installed");
+    }
+}
