@@ -2,7 +2,7 @@
 
 use harmonic::parse::{
     parse_ast, parse_expr, position, render_diagnostic, symbols, translate, AstKind, ParseError,
-    Position, Span, MAX_DEPTH, MAX_INPUT_BYTES,
+    Position, Span, MAX_DEPTH, MAX_INPUT_BYTES, MAX_NUMBER_BITS,
 };
 use harmonic::{Expr, Func, Symbol};
 
@@ -329,6 +329,35 @@ fn long_flat_sums_are_fine() {
 }
 
 #[test]
+fn exact_arithmetic_is_bounded() {
+    let too_large = format!(
+        "the exact numbers of this expression are too large (at most about {MAX_NUMBER_BITS} bits may be combined)"
+    );
+    let cases = [
+        vec!["3"; 5000].join("*"),
+        vec!["1.001"; 500].join(" * "),
+        format!("x*({})", ["1e999"; 3].join(" + 2*")),
+        (2..2000)
+            .map(|n| format!("1/{n}"))
+            .collect::<Vec<_>>()
+            .join("+"),
+        (2..2000)
+            .map(|n| format!("sqrt({n})"))
+            .collect::<Vec<_>>()
+            .join("*"),
+    ];
+    for src in &cases {
+        assert_eq!(err(src).message, too_large, "{}", &src[..20]);
+    }
+    // A long polynomial with many decimals is fine.
+    let poly: Vec<String> = (0..60)
+        .map(|k| format!("0.{:09}*x^{k}", 123_456_789 + k))
+        .collect();
+    expr(&poly.join(" + "));
+    assert_eq!(expr(&vec!["3"; 1000].join("*")), expr("3^1000"));
+}
+
+#[test]
 fn input_length_is_limited() {
     let src = format!("x{}", " ".repeat(MAX_INPUT_BYTES));
     let e = err(&src);
@@ -424,5 +453,16 @@ fn rendering_never_panics_on_odd_spans() {
     for (a, b) in [(1, 1), (3, 1), (0, 99), (99, 99), (4, 5)] {
         let shown = render_diagnostic("f", src, Span::new(a, b), "m", Some("h"));
         assert!(shown.contains('^'), "{shown}");
+    }
+}
+
+proptest::proptest! {
+    /// Any input gives a value or an error whose span lies inside the input, and renders.
+    #[test]
+    fn never_panics(src in "[-+*/^()., 0-9eExy'_a-z@ω\t\n]{0,40}") {
+        if let Err(e) = parse_expr(&src) {
+            proptest::prop_assert!(e.span.start <= e.span.end && e.span.end <= src.len());
+            proptest::prop_assert!(e.render("f", &src).contains('^'));
+        }
     }
 }

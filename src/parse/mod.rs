@@ -19,10 +19,12 @@
 //!
 //! So `-x^2` is `-(x^2)`, `a-b-c` is `(a-b)-c` and `a^b^c` is `a^(b^c)`.
 //!
-//! **Input-safety promise:** no input makes the parser panic or overflow the stack. Inputs longer
-//! than [`MAX_INPUT_BYTES`] are refused, and nesting (parentheses, calls, unary minus, powers)
-//! deeper than [`MAX_DEPTH`] is an error found before the recursion descends. Runs of `+ -` and
-//! `* /` are stored as flat [`AstKind::Chain`]s, so long sums do not deepen the tree.
+//! **Input-safety promise:** no input makes parsing or translation panic, overflow the stack or
+//! run long. Neither recurses: nesting lives on explicit stacks. Inputs longer than
+//! [`MAX_INPUT_BYTES`] are refused; nesting (parentheses, calls, unary minus, powers) deeper than
+//! [`MAX_DEPTH`] is an error, so the trees and expressions handed to later, recursive stages
+//! stay shallow; runs of `+ -` and `* /` are flat [`AstKind::Chain`]s, so long sums do not
+//! deepen them. [`MAX_POWER_EXPONENT`] and [`MAX_NUMBER_BITS`] bound the exact arithmetic.
 //!
 //! Parsing knows nothing about parameters or units: the model layer checks the names returned
 //! by [`symbols`] and renders its own errors with [`render_diagnostic`].
@@ -48,6 +50,10 @@ pub const MAX_DEPTH: usize = 256;
 pub const MAX_PRIMES: u8 = 3;
 /// The largest absolute value of a numeric exponent, so that `x^1000000` cannot blow up later.
 pub const MAX_POWER_EXPONENT: u32 = 10_000;
+/// About how many bits of exact numbers the sums and products of one expression may combine
+/// (see [`translate`]). Ordinary inputs use a few hundred; the bound keeps the slow exact
+/// arithmetic of pathological inputs such as `3*3*3*…` under half a second (release build).
+pub const MAX_NUMBER_BITS: u64 = 1 << 13;
 /// The functions of the expression language, in the order error messages list them.
 pub const FUNCTIONS: [&str; 5] = ["sin", "cos", "tan", "exp", "sqrt"];
 

@@ -1,14 +1,15 @@
 //! From the syntax tree to the canonical [`Expr`], through the smart constructors.
 
 use super::ast::{AstKind, AstNode, BinOp};
-use super::{ParseError, Span, FUNCTIONS, MAX_POWER_EXPONENT};
+use super::{ParseError, Span, FUNCTIONS, MAX_NUMBER_BITS, MAX_POWER_EXPONENT};
 use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
 use num_traits::Signed;
 
 /// Builds the canonical expression of a syntax tree. Errors point at the offending node:
 /// malformed numbers, unknown functions, wrong argument counts, division by (an expression that
 /// simplifies to) zero, numeric exponents beyond [`MAX_POWER_EXPONENT`], `pi'`, a function
-/// name used as a value, `tan` at an odd multiple of `pi/2`, and real roots of negative numbers.
+/// name used as a value, `tan` at an odd multiple of `pi/2`, real roots of negative numbers, and
+/// sums and products whose exact numbers would outgrow [`MAX_NUMBER_BITS`].
 ///
 /// The tree is walked with an explicit stack, so a deep tree built by hand cannot overflow the
 /// call stack here (later stages recurse over the result, though: keep to
@@ -17,6 +18,7 @@ pub fn translate(ast: &AstNode) -> Result<Expr, ParseError> {
     // Post-order: a node is built once the values of its children are on `done`.
     let mut todo: Vec<(&AstNode, Option<usize>)> = vec![(ast, None)];
     let mut done: Vec<Expr> = Vec::new();
+    let mut budget = MAX_NUMBER_BITS;
     while let Some((node, arity)) = todo.pop() {
         let Some(arity) = arity else {
             check_call(node)?;
@@ -26,7 +28,7 @@ pub fn translate(ast: &AstNode) -> Result<Expr, ParseError> {
             continue;
         };
         let values = done.split_off(done.len().saturating_sub(arity));
-        done.push(build(node, &values)?);
+        done.push(build(node, &values, &mut budget)?);
     }
     done.pop()
         .ok_or_else(|| ParseError::new("internal error: nothing translated", ast.span))
@@ -55,7 +57,7 @@ fn check_call(node: &AstNode) -> Result<(), ParseError> {
 }
 
 /// One node from the values of its children.
-fn build(node: &AstNode, values: &[Expr]) -> Result<Expr, ParseError> {
+fn build(node: &AstNode, values: &[Expr], budget: &mut u64) -> Result<Expr, ParseError> {
     let span = node.span;
     match (&node.kind, values) {
         (AstKind::Number(text), []) => parse_decimal(text)
@@ -64,7 +66,9 @@ fn build(node: &AstNode, values: &[Expr]) -> Result<Expr, ParseError> {
         (AstKind::Ident { name, primes }, []) => ident(name, *primes, span),
         (AstKind::Neg(_), [u]) => Ok(Expr::neg(u)),
         (AstKind::Paren(_), [u]) => Ok(u.clone()),
-        (AstKind::Chain { rest, .. }, [first, others @ ..]) => chain(first, rest, others),
+        (AstKind::Chain { rest, .. }, [first, others @ ..]) => {
+            chain(first, rest, others, span, budget)
+        }
         (AstKind::Pow { exp, .. }, [b, e]) => power(b, e, exp.span, span),
         (AstKind::Call { name, .. }, [u]) => call(name, u, span),
         _ => Err(ParseError::new(
@@ -94,19 +98,34 @@ fn ident(name: &str, primes: u8, span: Span) -> Result<Expr, ParseError> {
 /// A sum or product built in one call, which is fast for long runs. The parser puts only
 /// `+ -` or only `* /` in one chain; should a hand-built chain mix them, what came before a
 /// change of kind is folded first, as left-associativity requires.
-fn chain(first: &Expr, rest: &[(BinOp, AstNode)], values: &[Expr]) -> Result<Expr, ParseError> {
-    let build = |additive: bool, items: Vec<Expr>| {
-        if additive {
+fn chain(
+    first: &Expr,
+    rest: &[(BinOp, AstNode)],
+    values: &[Expr],
+    span: Span,
+    budget: &mut u64,
+) -> Result<Expr, ParseError> {
+    let mut build = |additive: bool, items: Vec<Expr>| {
+        let bits = combined_bits(additive, &items);
+        if bits > *budget {
+            let message = format!(
+                "the exact numbers of this expression are too large (at most about \
+                 {MAX_NUMBER_BITS} bits may be combined)"
+            );
+            return Err(ParseError::new(message, span));
+        }
+        *budget -= bits;
+        Ok(if additive {
             Expr::add(items)
         } else {
             Expr::mul(items)
-        }
+        })
     };
     let mut items = vec![first.clone()];
     let mut additive = true;
     for (i, ((op, node), v)) in rest.iter().zip(values).enumerate() {
         if i > 0 && op.is_additive() != additive {
-            items = vec![build(additive, items)];
+            items = vec![build(additive, items)?];
         }
         additive = op.is_additive();
         items.push(match op {
@@ -118,7 +137,43 @@ fn chain(first: &Expr, rest: &[(BinOp, AstNode)], values: &[Expr]) -> Result<Exp
             BinOp::Div => Expr::pow(v.clone(), Expr::int(-1)),
         });
     }
-    Ok(build(additive, items))
+    build(additive, items)
+}
+
+/// About how many bits the exact numbers combined by a sum or product of `items` can grow to:
+/// a sum keeps the largest numerator of its coefficients but multiplies their denominators; a
+/// product multiplies its coefficients and numeric bases, and adds the exponents of equal
+/// bases. Exact arithmetic on large rationals is slow (every step takes a gcd), so
+/// [`translate`] spends at most [`MAX_NUMBER_BITS`] of these on one expression.
+fn combined_bits(additive: bool, items: &[Expr]) -> u64 {
+    let size = |n: &num_bigint::BigInt| {
+        if n.magnitude() <= &1u32.into() {
+            0
+        } else {
+            n.bits()
+        }
+    };
+    let (mut numer, mut denom) = (0, 0);
+    for item in items {
+        let parts = if additive {
+            item.terms()
+        } else {
+            item.factors()
+        };
+        for part in parts {
+            let (c, rest) = part.split_coeff();
+            let n = size(c.numer());
+            numer = if additive { numer.max(n) } else { numer + n };
+            denom += size(c.denom());
+            if let (false, Node::Pow(b, e)) = (additive, rest.node()) {
+                let e = e.split_coeff().0;
+                let b = b.as_num().map_or(0, |q| size(q.numer()) + size(q.denom()));
+                numer += b + size(e.numer());
+                denom += size(e.denom());
+            }
+        }
+    }
+    numer + denom
 }
 
 fn power(b: &Expr, e: &Expr, exp_span: Span, span: Span) -> Result<Expr, ParseError> {
