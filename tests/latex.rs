@@ -186,7 +186,7 @@ fn spring_pendulum_worked_example() {
             r"The gravity and spring terms are nonlinear in $\theta$.",
             r"\text{gravity:} \quad -g l m \sin\left(\theta\right) &\approx -g l m \theta",
             r"\text{spring:} \quad -k a^{2} \sin\left(\theta\right) \cos\left(\theta\right) &\approx -k \theta a^{2}",
-            r"m l^{2} \ddot{\theta} + \theta \left(g l m + k a^{2}\right) = M_{0} \cos\left(\omega t\right) \tag*{(2)}",
+            r"m l^{2} \ddot{\theta} + \left(g l m + k a^{2}\right) \theta = M_{0} \cos\left(\omega t\right) \tag*{(2)}",
             r"\omega_{n} = \sqrt{\frac{g l m + k a^{2}}{l^{2} m}} = \frac{\sqrt{553}}{5} \approx 4.70319\ \mathrm{rad/s}",
             r"f_{0} = \frac{M_{0}}{l^{2} m} = 20",
             r"X = -\frac{500}{400 \pi^{2} - 553} \approx -0.147282 \tag*{(6)}",

@@ -215,16 +215,17 @@ impl LatexPrinter {
         Doc::new(format!("{b}^{{{x}}}"), Prec::Pow)
     }
 
-    /// Display rank of a factor: numbers, π, parameters (plain before subscripted), time,
-    /// the coordinate (by primes), sums and other powers, exponentials, trigonometry.
+    /// Display rank of a factor: numbers, π, parameters (plain before subscripted), sums and
+    /// other powers, time, the coordinate (by primes), exponentials, trigonometry: so a
+    /// coefficient reads before what it multiplies, `(g l m + k a^2) \theta`.
     fn factor_rank(&self, f: &Factor) -> (u8, u8) {
         match f.base.node() {
             Node::Num(_) => (0, 0),
             Node::Pi => (1, 0),
-            Node::Sym(s) if s.is_time() => (3, 0),
-            Node::Sym(s) if self.coordinates.contains(s.name()) => (4, s.primes()),
+            Node::Sym(s) if s.is_time() => (4, 0),
+            Node::Sym(s) if self.coordinates.contains(s.name()) => (5, s.primes()),
             Node::Sym(s) => (2, u8::from(!split_name(s.name()).subs.is_empty())),
-            Node::Add(_) | Node::Mul(_) | Node::Pow(..) => (5, 0),
+            Node::Add(_) | Node::Mul(_) | Node::Pow(..) => (3, 0),
             Node::Func(Func::Exp, _) => (6, 0),
             Node::Func(..) => (7, 0),
         }
