@@ -6,8 +6,10 @@
 //! **Invariant:** derive does no parsing and no IO; it reads the `Model` and writes `Expr`s.
 
 mod beats;
+mod damping;
 
-pub use beats::{Beats, Growth};
+pub use beats::{Beats, Growth, BEATS_RELATIVE_DETUNING};
+pub use damping::{Damping, SteadyState};
 
 use crate::expr::{Expr, Symbol};
 use crate::model::{Approximation, Model, Motion, System, Term};
@@ -149,6 +151,10 @@ pub struct Derivation {
     pub beats: Option<Beats>,
     /// The growing envelope at exact resonance, where it applies.
     pub growth: Option<Growth>,
+    /// The damping ratio, regime and damped frequency (absent without a `q'` term).
+    pub damping: Option<Damping>,
+    /// The steady state as amplitude and phase per forcing frequency (damped systems).
+    pub steady: Vec<SteadyState>,
     /// Every step, in order.
     pub steps: StepLog,
 }
@@ -341,21 +347,32 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         );
     }
 
-    // 6. The general solution, in the textbook's symbols.
+    // 5b. Damping: the ratio, the regime and the damped frequency.
+    let damping_info = damping::damping(&a, &b, &c, all_values.then_some(&values), &mut log)?;
+
+    // 6. The general solution, in the textbook's symbols (one problem per damping regime).
     log.set_stage(Stage::General);
     let x0_sym = Expr::var(&format!("{q}0"));
     let v0_sym = Expr::var("v0");
-    let general_problem = Problem {
-        coordinate: q.clone(),
-        damping: damping.clone(),
-        omega_n: omega_n_sym.clone(),
-        forcing: generic_forcing.clone(),
-        x0: x0_sym.clone(),
-        v0: v0_sym.clone(),
+    let general_problem = Problem::undamped(
+        q,
+        omega_n_sym.clone(),
+        generic_forcing.clone(),
+        x0_sym.clone(),
+        v0_sym.clone(),
+    );
+    let general_problems = if damping_info.is_some() {
+        damping::general_problems(&general_problem)
+    } else {
+        vec![(general_problem, BTreeMap::new())]
     };
-    let general = solve::solve(&general_problem, &mut log)?;
-    for case in &general {
-        check(&general_problem, case, &mut log, false)?;
+    let mut general = Vec::new();
+    for (problem, aliases) in &general_problems {
+        let cases = solve::solve(problem, &mut log)?;
+        for case in &cases {
+            check(problem, case, aliases, &mut log, false)?;
+        }
+        general.extend(cases);
     }
 
     // 7. The file's numbers.
@@ -363,6 +380,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     let mut initial = None;
     let mut beats = None;
     let mut growth = None;
+    let mut steady = Vec::new();
     let forcing_value = all_values.then(|| f_t.subs(&values).expand());
     if let (Some(wn), Some(fv)) = (&omega_n_value, &forcing_value) {
         log.set_stage(Stage::Numeric);
@@ -378,20 +396,17 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
             ],
         );
         let problem = Problem {
-            coordinate: q.clone(),
             damping: damping.subs(&values),
-            omega_n: wn.clone(),
-            forcing: fv.clone(),
-            x0: x0.clone(),
-            v0: v0.clone(),
+            ..Problem::undamped(q, wn.clone(), fv.clone(), x0.clone(), v0.clone())
         };
         let mut cases = solve::solve(&problem, &mut log)?;
         if let [case] = cases.as_slice() {
             beats = beats::beats(&problem, case, &mut log);
             growth = beats::growth(case, &mut log);
+            steady = damping::steady_state(case, q, &mut log);
         }
         for case in &cases {
-            check(&problem, case, &mut log, true)?;
+            check(&problem, case, &BTreeMap::new(), &mut log, true)?;
         }
         if cases.len() == 1 {
             numeric = Some(cases.remove(0));
@@ -424,6 +439,8 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         initial,
         beats,
         growth,
+        damping: damping_info,
+        steady,
         steps: log,
     })
 }
@@ -592,9 +609,15 @@ fn abbreviate_forcing(f_t: &Expr, model: &Model) -> (Expr, Vec<Equation>) {
 
 /// Substitutes the solution into the equation of motion and the initial conditions; the
 /// residuals must vanish identically. Records the `check` step.
-fn check(p: &Problem, case: &Case, log: &mut StepLog, numeric: bool) -> Result<(), DeriveError> {
+fn check(
+    p: &Problem,
+    case: &Case,
+    aliases: &BTreeMap<Symbol, Expr>,
+    log: &mut StepLog,
+    numeric: bool,
+) -> Result<(), DeriveError> {
     let t = solve::time();
-    let x = &case.response;
+    let x = &case.response.subs(aliases);
     let v = x.diff(&t)?;
     let acc = v.diff(&t)?;
     let omega2 = Expr::powi(&p.omega_n, 2);

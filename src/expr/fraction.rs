@@ -107,6 +107,46 @@ fn primitive(e: &Expr) -> (Rational, Expr) {
     (content, Expr::mul([inv, e.clone()]))
 }
 
+/// The powers of atoms common to every term of a sum, and the sum divided by them.
+fn monomial_content(e: &Expr) -> (BTreeMap<Expr, BigInt>, Expr) {
+    let powers = |t: &Expr| -> BTreeMap<Expr, BigInt> {
+        t.factors()
+            .iter()
+            .filter_map(|f| {
+                let (b, x) = f.split_pow();
+                let k = x.as_num().filter(|q| q.is_integer() && q.is_positive())?;
+                (b.as_num().is_none() && !matches!(b.node(), Node::Add(_)))
+                    .then(|| (b, k.to_integer()))
+            })
+            .collect()
+    };
+    let mut terms = e.terms().iter();
+    let Some(first) = terms.next() else {
+        return (BTreeMap::new(), e.clone());
+    };
+    let mut common = powers(first);
+    for t in terms {
+        if common.is_empty() {
+            break;
+        }
+        let p = powers(t);
+        common = common
+            .into_iter()
+            .filter_map(|(b, k)| p.get(&b).map(|j| (b, k.min(j.clone()))))
+            .collect();
+    }
+    if common.is_empty() {
+        return (common, e.clone());
+    }
+    let mut factors = vec![e.clone()];
+    factors.extend(
+        common
+            .iter()
+            .map(|(b, k)| Expr::pow(b.clone(), Expr::num(Rational::from_integer(-k.clone())))),
+    );
+    (common, Expr::mul(factors).expand())
+}
+
 /// Writes `e` (a numerator about to become a denominator) as `r * D`.
 fn as_denom(e: &Expr) -> (Rational, Denom) {
     let (mut c, rest) = e.split_coeff();
@@ -122,10 +162,16 @@ fn as_denom(e: &Expr) -> (Rational, Denom) {
             .map(|q| q.to_integer());
         match (b.node(), k) {
             (Node::Add(_), Some(k)) => {
+                // A monomial common to every term is a factor of its own, so that
+                // `omega_n^2 P` and `P` share the base `P`.
+                let (monomial, b) = monomial_content(&b);
                 let (pc, p) = primitive(&b);
                 if let Some(k32) = k.to_u32() {
                     c *= num_traits::Pow::pow(&pc, k32);
-                    *d.bases.entry(p).or_insert_with(BigInt::zero) += k;
+                    *d.bases.entry(p).or_insert_with(BigInt::zero) += &k;
+                    for (base, e) in monomial {
+                        *d.bases.entry(base).or_insert_with(BigInt::zero) += e * &k;
+                    }
                 } else {
                     *d.bases.entry(f.clone()).or_insert_with(BigInt::zero) += BigInt::one();
                 }

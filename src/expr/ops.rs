@@ -135,7 +135,9 @@ impl Expr {
     /// True if the value is identically zero as a rational function of its atoms (powers
     /// with non-integer exponents and function applications count as atoms).
     pub fn is_identically_zero(&self) -> bool {
-        super::fraction::numer_denom(self).0.is_zero()
+        // Expanded first: a sum of products of atoms and negative powers is the shape the
+        // common-denominator step recognises shared factors in best.
+        super::fraction::numer_denom(&self.expand()).0.is_zero()
     }
 }
 
@@ -146,7 +148,13 @@ fn distribute(factors: Vec<Expr>) -> Expr {
         let mut next = Vec::with_capacity(acc.len() * fterms.len());
         for a in &acc {
             for b in fterms {
-                next.push(Expr::mul([a.clone(), b.clone()]));
+                let p = Expr::mul([a.clone(), b.clone()]);
+                // Radicals can merge into a sum (sqrt(u)*sqrt(u) = u): multiply it out too.
+                if p.factors().iter().any(|f| matches!(f.node(), Node::Add(_))) {
+                    next.extend(p.expand().terms().iter().cloned());
+                } else {
+                    next.push(p);
+                }
             }
         }
         acc = Expr::add(next).terms().to_vec();

@@ -28,9 +28,6 @@ pub enum SolveError {
     /// A forcing term outside the family constant × polynomial in t × cos/sin(w t).
     #[error("the forcing term `{0}` is not of the form constant × polynomial in t × cos or sin of (w t); undetermined coefficients cannot handle it")]
     UnsupportedForcing(String),
-    /// Damping is not yet supported.
-    #[error("the equation has a damping term `{0}`; only undamped systems are supported so far")]
-    Damped(String),
     /// An equality could not be decided.
     #[error("cannot decide whether {0}")]
     Undecidable(String),
@@ -57,6 +54,57 @@ pub struct Problem {
     pub x0: Expr,
     /// `q'(0)`.
     pub v0: Expr,
+    /// The damping regime, when the caller has fixed it (a case of a symbolic damping ratio);
+    /// `None` to decide it from the numbers.
+    pub regime: Option<Regime>,
+    /// The symbol to write for the damped frequency in the underdamped case (e.g. `omega_d`),
+    /// or `None` to write its value.
+    pub damped_frequency: Option<Expr>,
+    /// A condition that holds for the whole problem (e.g. `zeta < 1`), joined to the cases'.
+    pub condition: Option<String>,
+}
+
+impl Problem {
+    /// An undamped problem with no fixed regime.
+    pub fn undamped(coordinate: &str, omega_n: Expr, forcing: Expr, x0: Expr, v0: Expr) -> Problem {
+        Problem {
+            coordinate: coordinate.to_string(),
+            damping: Expr::zero(),
+            omega_n,
+            forcing,
+            x0,
+            v0,
+            regime: None,
+            damped_frequency: None,
+            condition: None,
+        }
+    }
+}
+
+/// The kind of the characteristic roots of `r^2 + b r + omega_n^2`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Regime {
+    /// `b = 0`: roots `±i omega_n`.
+    Undamped,
+    /// `0 < zeta < 1`: complex roots `-zeta omega_n ± i omega_d`.
+    Underdamped,
+    /// `zeta = 1`: the double root `-omega_n`.
+    CriticallyDamped,
+    /// `zeta > 1`: two real negative roots.
+    Overdamped,
+}
+
+impl Regime {
+    /// A short name, e.g. "underdamped".
+    pub fn name(self) -> &'static str {
+        match self {
+            Regime::Undamped => "undamped",
+            Regime::Underdamped => "underdamped",
+            Regime::CriticallyDamped => "critically damped",
+            Regime::Overdamped => "overdamped",
+        }
+    }
 }
 
 /// One kind of function in a guess: `t^power * cos(freq t)` or `t^power * sin(freq t)`.
@@ -110,6 +158,10 @@ pub struct Case {
     /// The forcing as solved in this case (a symbolic frequency set to `omega_n` in its
     /// resonance case).
     pub forcing: Expr,
+    /// The damping regime of this case.
+    pub regime: Regime,
+    /// The homogeneous part of the response with its constants: the transient when damped.
+    pub transient: Expr,
 }
 
 /// The symbol `t`.
@@ -120,34 +172,28 @@ pub fn time() -> Symbol {
 /// Solves the problem. With symbolic parameters the result holds one case per resonance
 /// outcome, each with its condition; with numbers, exactly one case.
 pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
-    if !p.damping.is_zero() {
-        return Err(SolveError::Damped(
-            Expr::mul([
-                p.damping.clone(),
-                Expr::sym(Symbol::with_primes(&p.coordinate, 1)),
-            ])
-            .to_string(),
-        ));
-    }
     let groups = classify(&p.forcing)?;
-    let t = Expr::time();
-    let (a1, a2) = (Expr::var("A_1"), Expr::var("A_2"));
-    let wt = Expr::mul([p.omega_n.clone(), t.clone()]);
-    let homogeneous = Expr::add([
-        Expr::mul([a1.clone(), Expr::sin(wt.clone())]),
-        Expr::mul([a2.clone(), Expr::cos(wt.clone())]),
-    ]);
+    let regime = match p.regime {
+        Some(r) => r,
+        None => regime_of(&p.damping, &p.omega_n)?,
+    };
     let q = Symbol::new(&p.coordinate);
+    let (homogeneous, text, homogeneous_cite) = homogeneous_solution(p, regime);
+    log.set_condition(p.condition.clone());
     log.push_cited(
         Rule::Homogeneous,
-        "The characteristic equation r^2 + omega_n^2 = 0 has the roots r = ±i omega_n, so the homogeneous solution is a sine and a cosine of the natural frequency (A sin(omega_n t + phi) written as A_1 sin + A_2 cos).",
+        text,
         vec![Equation::new(Expr::sym(q.derivative(0)), homogeneous.clone())],
-        Some("(9)"),
+        homogeneous_cite,
     );
 
     // Decide resonance for each group; undecided ones split the cases.
     let mut decided: Vec<(Option<bool>, String)> = Vec::new();
     for g in &groups {
+        if regime != Regime::Undamped {
+            decided.push((Some(false), "with damping the characteristic roots have a negative real part, so no forcing term duplicates a homogeneous solution".into()));
+            continue;
+        }
         if g.freq.is_zero() {
             decided.push((Some(false), "a constant or polynomial forcing has frequency 0, and 0 is not a root because omega_n > 0".into()));
             continue;
@@ -180,6 +226,10 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     }
     let mut cases = Vec::new();
     for (condition, resonant) in scenarios {
+        let condition = match (&p.condition, condition) {
+            (Some(a), Some(b)) => Some(format!("{a} and {b}")),
+            (a, b) => b.or_else(|| a.clone()),
+        };
         log.set_condition(condition.clone());
         let mut freq_cases = Vec::new();
         let mut particular_terms = Vec::new();
@@ -230,7 +280,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             Rule::TotalSolution,
             "The equation is linear, so the total solution is the homogeneous solution plus the particular solution.",
             vec![Equation::new(Expr::var(&p.coordinate), total.clone())],
-            Some(if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" }),
+            cite(p, if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" }),
         );
         // Initial conditions: q(0) = x0, q'(0) = v0, linear in A_1, A_2.
         let at0: BTreeMap<Symbol, Expr> = [(time(), Expr::zero())].into_iter().collect();
@@ -259,7 +309,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 p.coordinate, p.coordinate
             ),
             ic_eqs,
-            Some("(10), (11)"),
+            cite(p, "(10), (11)"),
         );
         let values: BTreeMap<Symbol, Expr> = unknowns.iter().cloned().zip(sol).collect();
         let response = total.subs(&values).expand();
@@ -268,7 +318,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             Rule::Response,
             "Substituting the constants gives the total response.",
             vec![Equation::new(Expr::var(&p.coordinate), response.clone())],
-            Some(response_citation(&groups, &resonant)),
+            cite(p, response_citation(&groups, &resonant)),
         );
         cases.push(Case {
             condition,
@@ -278,12 +328,87 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             constants,
             resonant: resonant.iter().any(|&r| r),
             forcing: Expr::add(forcing_terms),
+            regime,
+            transient: homogeneous.subs(&values).expand(),
             response,
             velocity,
         });
     }
     log.set_condition(None);
     Ok(cases)
+}
+
+/// Decides the damping regime from the sign of `b^2 - 4 omega_n^2`.
+pub fn regime_of(damping: &Expr, omega_n: &Expr) -> Result<Regime, SolveError> {
+    if damping.is_zero() {
+        return Ok(Regime::Undamped);
+    }
+    let disc = Expr::sub(&Expr::powi(damping, 2), &Expr::mul([Expr::int(4), Expr::powi(omega_n, 2)]));
+    match resonance::sign(&disc) {
+        Some(std::cmp::Ordering::Less) => Ok(Regime::Underdamped),
+        Some(std::cmp::Ordering::Equal) => Ok(Regime::CriticallyDamped),
+        Some(std::cmp::Ordering::Greater) => Ok(Regime::Overdamped),
+        None => Err(SolveError::Undecidable(format!("the damping ratio is below, at or above 1 ({disc} against 0)"))),
+    }
+}
+
+/// The homogeneous solution with constants `A_1`, `A_2`, its explanation and citation.
+fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, String, Option<&'static str>) {
+    let t = Expr::time();
+    let (a1, a2) = (Expr::var("A_1"), Expr::var("A_2"));
+    let wn = &p.omega_n;
+    let decay = Expr::mul([Expr::ratio(-1, 2), p.damping.clone()]);
+    let exp_of = |rate: &Expr| Expr::func(Func::Exp, Expr::mul([rate.clone(), t.clone()]));
+    match regime {
+        Regime::Undamped => {
+            let wt = Expr::mul([wn.clone(), t.clone()]);
+            (
+                Expr::add([
+                    Expr::mul([a1, Expr::sin(wt.clone())]),
+                    Expr::mul([a2, Expr::cos(wt)]),
+                ]),
+                "The characteristic equation r^2 + omega_n^2 = 0 has the roots r = ±i omega_n, so the homogeneous solution is a sine and a cosine of the natural frequency (A sin(omega_n t + phi) written as A_1 sin + A_2 cos).".into(),
+                Some("(9)"),
+            )
+        }
+        Regime::Underdamped => {
+            let wd = p.damped_frequency.clone().unwrap_or_else(|| {
+                Expr::sqrt(Expr::sub(&Expr::powi(wn, 2), &Expr::powi(&decay, 2)).together())
+            });
+            let wdt = Expr::mul([wd, t.clone()]);
+            (
+                Expr::mul([
+                    exp_of(&decay),
+                    Expr::add([
+                        Expr::mul([a1, Expr::sin(wdt.clone())]),
+                        Expr::mul([a2, Expr::cos(wdt)]),
+                    ]),
+                ]),
+                "The characteristic equation r^2 + 2 zeta omega_n r + omega_n^2 = 0 has the complex roots r = -zeta omega_n ± i omega_d (underdamped, zeta < 1), so the homogeneous solution is a decaying oscillation at the damped frequency omega_d.".into(),
+                None,
+            )
+        }
+        Regime::CriticallyDamped => (
+            Expr::mul([exp_of(&decay), Expr::add([a1, Expr::mul([a2, t.clone()])])]),
+            "The characteristic equation r^2 + 2 zeta omega_n r + omega_n^2 = 0 has the double root r = -omega_n (critically damped, zeta = 1), so the homogeneous solution is (A_1 + A_2 t) times a decaying exponential.".into(),
+            None,
+        ),
+        Regime::Overdamped => {
+            let root = Expr::sqrt(Expr::sub(&Expr::powi(&decay, 2), &Expr::powi(wn, 2)).together());
+            let r1 = Expr::add([decay.clone(), root.clone()]);
+            let r2 = Expr::sub(&decay, &root);
+            (
+                Expr::add([Expr::mul([a1, exp_of(&r1)]), Expr::mul([a2, exp_of(&r2)])]),
+                "The characteristic equation r^2 + 2 zeta omega_n r + omega_n^2 = 0 has two real negative roots r = -zeta omega_n ± omega_n sqrt(zeta^2 - 1) (overdamped, zeta > 1), so the homogeneous solution is a sum of two decaying exponentials.".into(),
+                None,
+            )
+        }
+    }
+}
+
+/// The module's equation numbers apply to the undamped system only.
+fn cite(p: &Problem, eq: &'static str) -> Option<&'static str> {
+    p.damping.is_zero().then_some(eq)
 }
 
 /// The module's equation for the total response: (21) at resonance, (22) for sine forcing,
@@ -397,7 +522,7 @@ fn particular_for_group(
             Rule::GuessParticular,
             "Undetermined coefficients: guess a particular solution of the same form as the forcing.",
             vec![Equation::new(Expr::var(&xp_name), guess.clone())],
-            Some("(4)"),
+            cite(p, "(4)"),
         );
     }
     // L[guess] = forcing of this group.
@@ -416,7 +541,7 @@ fn particular_for_group(
         Rule::Substitute,
         "Substitute the guess into the equation of motion.",
         vec![Equation::new(lhs.clone(), rhs.clone())],
-        Some(if s > 0 { "(19)" } else { "(5)" }),
+        cite(p, if s > 0 { "(19)" } else { "(5)" }),
     );
     let lhs_c = decompose(&lhs, &g.freq)?;
     let mut rows: std::collections::BTreeSet<(u32, Trig)> = lhs_c.keys().cloned().collect();
@@ -440,7 +565,7 @@ fn particular_for_group(
         Rule::MatchCoefficients,
         "Equate the coefficients of like functions on both sides and solve for the unknown coefficients.",
         eqs,
-        Some(if s > 0 { "(19)" } else { "(6)" }),
+        cite(p, if s > 0 { "(19)" } else { "(6)" }),
     );
     let map: BTreeMap<Symbol, Expr> = unknowns.into_iter().zip(values).collect();
     let xp = guess.subs(&map).expand();
@@ -448,7 +573,7 @@ fn particular_for_group(
         Rule::ParticularSolution,
         "The particular solution for this forcing.",
         vec![Equation::new(Expr::var(&xp_name), xp.clone())],
-        Some(if s > 0 { "(18), (19)" } else { "(7)" }),
+        cite(p, if s > 0 { "(18), (19)" } else { "(7)" }),
     );
     Ok(xp)
 }

@@ -59,3 +59,28 @@ pub fn decide_equal(w: &Expr, wn: &Expr) -> Decision {
         _ => Decision::Unknown,
     }
 }
+
+/// The sign of a constant expression: exact for rationals and for polynomials in pi with
+/// rational coefficients whose value is far from 0, otherwise by a wide floating-point
+/// margin; `None` when it depends on symbols or is too close to 0 to tell.
+pub fn sign(e: &Expr) -> Option<std::cmp::Ordering> {
+    use std::cmp::Ordering;
+    let e = e.expand();
+    if !e.symbols().is_empty() {
+        return None;
+    }
+    if let Some(q) = e.as_num() {
+        return Some(q.cmp(&num_traits::Zero::zero()));
+    }
+    if e.is_identically_zero() {
+        return Some(Ordering::Equal);
+    }
+    let v = e.eval_f64(&BTreeMap::new()).ok()?;
+    // Nonzero for certain (the expression is not identically zero); the margin makes the
+    // rounding error of the evaluation irrelevant.
+    if v.abs() > 1e-9 * (1.0 + e.terms().iter().filter_map(|t| t.eval_f64(&BTreeMap::new()).ok()).map(f64::abs).sum::<f64>()) {
+        Some(if v > 0.0 { Ordering::Greater } else { Ordering::Less })
+    } else {
+        None
+    }
+}

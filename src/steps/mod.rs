@@ -26,6 +26,12 @@ pub enum Rule {
     NaturalFrequency,
     /// Abbreviations for the forcing amplitudes per unit inertia.
     ForcingAmplitude,
+    /// `zeta = c / (2 sqrt(k m))`.
+    DampingRatio,
+    /// `omega_d = omega_n sqrt(1 - zeta^2)` and the damping regime.
+    DampedFrequency,
+    /// The damped response split into transient and steady state (amplitude and phase).
+    SteadyState,
     /// The homogeneous solution from the characteristic roots.
     Homogeneous,
     /// Is a forcing frequency equal to the natural frequency?
@@ -68,6 +74,9 @@ impl Rule {
             Rule::StandardForm => "standard-form",
             Rule::NaturalFrequency => "natural-frequency",
             Rule::ForcingAmplitude => "forcing-amplitude",
+            Rule::DampingRatio => "damping-ratio",
+            Rule::DampedFrequency => "damped-frequency",
+            Rule::SteadyState => "steady-state",
             Rule::Homogeneous => "homogeneous",
             Rule::ResonanceTest => "resonance-test",
             Rule::GuessParticular => "guess-particular",
