@@ -9,7 +9,10 @@ use harmonic::solve::Regime;
 use harmonic::steps::Rule;
 
 fn damped(name: &str) -> Derivation {
-    let path = format!("{}/tests/fixtures/damped/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/tests/fixtures/damped/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let src = std::fs::read_to_string(&path).expect("fixture");
     derive_source(&path, &src).unwrap_or_else(|f| panic!("{f}"))
 }
@@ -21,7 +24,10 @@ fn e(s: &str) -> Expr {
 #[track_caller]
 fn same_value(actual: &Expr, expected: &Expr) {
     let diff = Expr::sub(actual, expected);
-    assert!(diff.is_identically_zero(), "\n  actual   {actual}\n  expected {expected}");
+    assert!(
+        diff.is_identically_zero(),
+        "\n  actual   {actual}\n  expected {expected}"
+    );
 }
 
 const NAMES: [&str; 6] = [
@@ -59,7 +65,11 @@ fn damping_ratio_is_exact_and_classified() {
 /// As = f0 (wn^2 - w^2)/D, Bs = 2 zeta wn w f0/D, D = (wn^2 - w^2)^2 + (2 zeta wn w)^2.
 #[test]
 fn particular_solution_matches_section_7() {
-    for (name, zeta) in [("damped_light", "1/20"), ("damped_critical", "1"), ("damped_over", "3/2")] {
+    for (name, zeta) in [
+        ("damped_light", "1/20"),
+        ("damped_critical", "1"),
+        ("damped_over", "3/2"),
+    ] {
         let d = damped(name);
         let (wn, w, f0, z) = (e("10"), e("204/25"), e("10"), e(zeta));
         let d2 = Expr::sub(&Expr::powi(&wn, 2), &Expr::powi(&w, 2));
@@ -70,7 +80,10 @@ fn particular_solution_matches_section_7() {
         let expected = a_s.clone() * e("cos(204*t/25)") + b_s.clone() * e("sin(204*t/25)");
         same_value(&d.numeric.as_ref().expect("numeric").particular, &expected);
         let steady = &d.steady[0];
-        same_value(&steady.amplitude, &Expr::sqrt(Expr::add([Expr::powi(&a_s, 2), Expr::powi(&b_s, 2)])));
+        same_value(
+            &steady.amplitude,
+            &Expr::sqrt(Expr::add([Expr::powi(&a_s, 2), Expr::powi(&b_s, 2)])),
+        );
         let (x, y) = (
             a_s.eval_f64(&Default::default()).expect("value"),
             b_s.eval_f64(&Default::default()).expect("value"),
@@ -104,9 +117,19 @@ fn homogeneous_forms_of_each_regime() {
 fn general_form_states_every_regime() {
     let d = damped("damped_light");
     let conditions: Vec<Option<&str>> = d.general.iter().map(|c| c.condition.as_deref()).collect();
-    assert_eq!(conditions, [Some("zeta < 1"), Some("zeta = 1"), Some("zeta > 1")]);
+    assert_eq!(
+        conditions,
+        [Some("zeta < 1"), Some("zeta = 1"), Some("zeta > 1")]
+    );
     let regimes: Vec<Regime> = d.general.iter().map(|c| c.regime).collect();
-    assert_eq!(regimes, [Regime::Underdamped, Regime::CriticallyDamped, Regime::Overdamped]);
+    assert_eq!(
+        regimes,
+        [
+            Regime::Underdamped,
+            Regime::CriticallyDamped,
+            Regime::Overdamped
+        ]
+    );
     for rule in [Rule::DampingRatio, Rule::DampedFrequency, Rule::SteadyState] {
         assert!(d.steps.steps().iter().any(|s| s.rule == rule), "{rule:?}");
     }
@@ -146,7 +169,10 @@ fn closed_forms_agree_with_integration() {
             report.peak_closed_form
         );
         if !name.contains("pendulum") {
-            assert!(report.model_max_error <= 1e-9 * report.peak_closed_form, "{name}");
+            assert!(
+                report.model_max_error <= 1e-9 * report.peak_closed_form,
+                "{name}"
+            );
         }
     }
 }

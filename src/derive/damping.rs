@@ -36,7 +36,13 @@ pub fn damping(
         return Ok(None);
     }
     let zeta_sym = Expr::var("zeta");
-    let zeta = Expr::div(b, &Expr::mul([Expr::int(2), Expr::sqrt(Expr::mul([a.clone(), c.clone()]).together())]));
+    let zeta = Expr::div(
+        b,
+        &Expr::mul([
+            Expr::int(2),
+            Expr::sqrt(Expr::mul([a.clone(), c.clone()]).together()),
+        ]),
+    );
     let zeta_value = values.map(|v| {
         let z = zeta.subs(v);
         Expr::div(&z.as_numer_denom().0, &z.as_numer_denom().1)
@@ -57,7 +63,10 @@ pub fn damping(
         let damping_coeff = Expr::div(b, a).subs(v).together();
         let r = solve::regime_of(&damping_coeff, &Expr::sqrt(wn2.clone()))?;
         regime = Some(r);
-        let symbolic = Expr::mul([Expr::var("omega_n"), Expr::sqrt(Expr::sub(&Expr::one(), &Expr::powi(&zeta_sym, 2)))]);
+        let symbolic = Expr::mul([
+            Expr::var("omega_n"),
+            Expr::sqrt(Expr::sub(&Expr::one(), &Expr::powi(&zeta_sym, 2))),
+        ]);
         match r {
             Regime::Underdamped => {
                 let wd = Expr::sqrt(
@@ -104,7 +113,10 @@ pub fn general_problems(base: &Problem) -> Vec<(Problem, BTreeMap<Symbol, Expr>)
     let zeta = Expr::var("zeta");
     let wn = base.omega_n.clone();
     let two_zeta_wn = Expr::mul([Expr::int(2), zeta.clone(), wn.clone()]);
-    let omega_d = Expr::mul([wn.clone(), Expr::sqrt(Expr::sub(&Expr::one(), &Expr::powi(&zeta, 2)))]);
+    let omega_d = Expr::mul([
+        wn.clone(),
+        Expr::sqrt(Expr::sub(&Expr::one(), &Expr::powi(&zeta, 2))),
+    ]);
     let under = Problem {
         damping: two_zeta_wn.clone(),
         regime: Some(Regime::Underdamped),
@@ -125,7 +137,11 @@ pub fn general_problems(base: &Problem) -> Vec<(Problem, BTreeMap<Symbol, Expr>)
         ..base.clone()
     };
     let aliases: BTreeMap<Symbol, Expr> = [(Symbol::new("omega_d"), omega_d)].into_iter().collect();
-    vec![(under, aliases), (critical, BTreeMap::new()), (over, BTreeMap::new())]
+    vec![
+        (under, aliases),
+        (critical, BTreeMap::new()),
+        (over, BTreeMap::new()),
+    ]
 }
 
 /// The steady state at one forcing frequency: `X cos(omega t - phi)`.
@@ -156,7 +172,9 @@ pub fn steady_state(case: &Case, coordinate: &str, log: &mut StepLog) -> Vec<Ste
         let mut trig = None;
         for f in term.factors() {
             match f.node() {
-                Node::Func(func @ (Func::Cos | Func::Sin), arg) if trig.is_none() && f.contains(&t) => {
+                Node::Func(func @ (Func::Cos | Func::Sin), arg)
+                    if trig.is_none() && f.contains(&t) =>
+                {
                     trig = arg.polynomial_in(&t).ok().map(|p| (*func, p.coeff(1)));
                 }
                 _ => rest.push(f.clone()),
@@ -175,7 +193,8 @@ pub fn steady_state(case: &Case, coordinate: &str, log: &mut StepLog) -> Vec<Ste
     let mut eqs = Vec::new();
     for (w, (cs, ss)) in by_freq {
         let (a_s, b_s) = (Expr::add(cs), Expr::add(ss));
-        let amplitude = Expr::sqrt(Expr::add([Expr::powi(&a_s, 2), Expr::powi(&b_s, 2)]).together());
+        let amplitude =
+            Expr::sqrt(Expr::add([Expr::powi(&a_s, 2), Expr::powi(&b_s, 2)]).together());
         let phase = match (value(&b_s), value(&a_s)) {
             (Some(y), Some(x)) => y.atan2(x),
             _ => f64::NAN,
@@ -190,8 +209,14 @@ pub fn steady_state(case: &Case, coordinate: &str, log: &mut StepLog) -> Vec<Ste
         });
     }
     if !out.is_empty() {
-        eqs.push(Equation::new(Expr::var(&format!("{coordinate}_transient")), case.transient.clone()));
-        eqs.push(Equation::new(Expr::var(&format!("{coordinate}_steady")), case.particular.clone()));
+        eqs.push(Equation::new(
+            Expr::var(&format!("{coordinate}_transient")),
+            case.transient.clone(),
+        ));
+        eqs.push(Equation::new(
+            Expr::var(&format!("{coordinate}_steady")),
+            case.particular.clone(),
+        ));
         let phases = out
             .iter()
             .map(|s| format!("phi = {:.6} rad at omega = {}", s.phase, s.frequency))

@@ -183,7 +183,10 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     log.push_cited(
         Rule::Homogeneous,
         text,
-        vec![Equation::new(Expr::sym(q.derivative(0)), homogeneous.clone())],
+        vec![Equation::new(
+            Expr::sym(q.derivative(0)),
+            homogeneous.clone(),
+        )],
         homogeneous_cite,
     );
 
@@ -343,12 +346,17 @@ pub fn regime_of(damping: &Expr, omega_n: &Expr) -> Result<Regime, SolveError> {
     if damping.is_zero() {
         return Ok(Regime::Undamped);
     }
-    let disc = Expr::sub(&Expr::powi(damping, 2), &Expr::mul([Expr::int(4), Expr::powi(omega_n, 2)]));
+    let disc = Expr::sub(
+        &Expr::powi(damping, 2),
+        &Expr::mul([Expr::int(4), Expr::powi(omega_n, 2)]),
+    );
     match resonance::sign(&disc) {
         Some(std::cmp::Ordering::Less) => Ok(Regime::Underdamped),
         Some(std::cmp::Ordering::Equal) => Ok(Regime::CriticallyDamped),
         Some(std::cmp::Ordering::Greater) => Ok(Regime::Overdamped),
-        None => Err(SolveError::Undecidable(format!("the damping ratio is below, at or above 1 ({disc} against 0)"))),
+        None => Err(SolveError::Undecidable(format!(
+            "the damping ratio is below, at or above 1 ({disc} against 0)"
+        ))),
     }
 }
 

@@ -78,8 +78,20 @@ pub fn sign(e: &Expr) -> Option<std::cmp::Ordering> {
     let v = e.eval_f64(&BTreeMap::new()).ok()?;
     // Nonzero for certain (the expression is not identically zero); the margin makes the
     // rounding error of the evaluation irrelevant.
-    if v.abs() > 1e-9 * (1.0 + e.terms().iter().filter_map(|t| t.eval_f64(&BTreeMap::new()).ok()).map(f64::abs).sum::<f64>()) {
-        Some(if v > 0.0 { Ordering::Greater } else { Ordering::Less })
+    if v.abs()
+        > 1e-9
+            * (1.0
+                + e.terms()
+                    .iter()
+                    .filter_map(|t| t.eval_f64(&BTreeMap::new()).ok())
+                    .map(f64::abs)
+                    .sum::<f64>())
+    {
+        Some(if v > 0.0 {
+            Ordering::Greater
+        } else {
+            Ordering::Less
+        })
     } else {
         None
     }
