@@ -34,6 +34,18 @@ pub enum DeriveError {
         /// Where the term is in the file.
         span: Option<Span>,
     },
+    /// A forcing term outside the family undetermined coefficients handles.
+    #[error(
+        "the term `{label}` ({term}) is not a forcing that undetermined coefficients can handle"
+    )]
+    UnsupportedForcing {
+        /// The term's label.
+        label: String,
+        /// The term as printed.
+        term: String,
+        /// Where the term is in the file.
+        span: Option<Span>,
+    },
     /// The coefficient of the second derivative vanishes.
     #[error("the inertia (the coefficient of {0}'') is zero, so there is no equation of motion")]
     ZeroInertia(String),
@@ -61,7 +73,9 @@ impl DeriveError {
     /// Where the fault is in the file, if known.
     pub fn span(&self) -> Option<Span> {
         match self {
-            DeriveError::Nonlinear { span, .. } => *span,
+            DeriveError::Nonlinear { span, .. } | DeriveError::UnsupportedForcing { span, .. } => {
+                *span
+            }
             _ => None,
         }
     }
@@ -72,6 +86,9 @@ impl DeriveError {
             DeriveError::Nonlinear { .. } => Some(
                 "add `approximation = \"small-angle\"` at the top of the file to linearise about 0"
                     .into(),
+            ),
+            DeriveError::UnsupportedForcing { .. } => Some(
+                "a forcing may be a constant, a polynomial in t, cos(w*t) or sin(w*t), and products of a polynomial with those".into(),
             ),
             DeriveError::ZeroInertia(_) => Some("give the mass or moment of inertia a nonzero value".into()),
             DeriveError::NoRestoringForce(_) => Some(
@@ -238,6 +255,17 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
             (lhs_terms.clone(), rhs_terms.clone())
         }
     };
+
+    // Every term free of the coordinate is forcing: check it here, to point at it in the file.
+    for t in lhs_lin.iter().chain(&rhs_lin) {
+        if !qs.iter().any(|s| t.expr.contains(s)) && solve::check_forcing(&t.expr).is_err() {
+            return Err(DeriveError::UnsupportedForcing {
+                label: t.label.clone(),
+                term: t.expr.to_string(),
+                span: Some(t.span),
+            });
+        }
+    }
 
     // 3. Collect a q'' + b q' + c q = F(t).
     let residual = Expr::sub(&join(&lhs_lin), &join(&rhs_lin)).expand();

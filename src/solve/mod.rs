@@ -653,6 +653,11 @@ fn split_term(term: &Expr) -> Result<(u32, Trig, Expr, Expr), SolveError> {
     Ok((k, kind, freq, Expr::mul(rest)))
 }
 
+/// Checks that undetermined coefficients can handle a forcing term.
+pub fn check_forcing(forcing: &Expr) -> Result<(), SolveError> {
+    classify(forcing).map(|_| ())
+}
+
 /// Groups the forcing by frequency. Phases `cos(w t + phi)` are expanded by angle addition.
 fn classify(forcing: &Expr) -> Result<Vec<Group>, SolveError> {
     let expanded = expand_phases(&forcing.expand())?.expand();

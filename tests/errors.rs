@@ -1,0 +1,63 @@
+//! Golden error reports: every file in `tests/errors/*.toml` is wrong in one way (or, for
+//! `several_errors`, in two), and `harmonic derive FILE --json` must exit 1 with exactly the
+//! report in the `.stderr` file beside it: the file, line and column, the source line with the
+//! fault underlined, a label, and a help line where a fix is known.
+//!
+//! After a deliberate change to the messages, rerun with `UPDATE_EXPECT=1` and read every
+//! changed `.stderr` file before committing it.
+
+use std::path::Path;
+use std::process::Command;
+
+#[test]
+fn error_reports_are_pinned() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = root.join("tests/errors");
+    let mut inputs: Vec<_> = std::fs::read_dir(&dir)
+        .expect("tests/errors")
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    inputs.sort();
+    assert!(inputs.len() >= 25, "at least 25 distinct bad inputs");
+    let update = std::env::var_os("UPDATE_EXPECT").is_some();
+    let mut failures = Vec::new();
+    for input in &inputs {
+        let rel = input.strip_prefix(root).expect("inside the crate");
+        let out = Command::new(env!("CARGO_BIN_EXE_harmonic"))
+            .args(["derive", "--json"])
+            .arg(rel)
+            .current_dir(root)
+            .output()
+            .expect("run harmonic");
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        let name = rel.display();
+        if out.status.code() != Some(1) {
+            failures.push(format!(
+                "{name}: exit {:?}, expected 1\n{stderr}",
+                out.status.code()
+            ));
+            continue;
+        }
+        if !out.stdout.is_empty() {
+            failures.push(format!("{name}: wrote to stdout"));
+        }
+        if stderr.contains("panicked") {
+            failures.push(format!("{name}: panicked\n{stderr}"));
+        }
+        let expected_path = input.with_extension("stderr");
+        if update {
+            std::fs::write(&expected_path, &stderr).expect("write the expected report");
+            continue;
+        }
+        let expected = std::fs::read_to_string(&expected_path).unwrap_or_default();
+        if stderr != expected {
+            failures.push(format!(
+                "{name}: the report differs from {}\n--- expected\n{expected}\n--- actual\n{stderr}",
+                expected_path.display()
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
