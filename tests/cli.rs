@@ -240,3 +240,66 @@ fn missing_section() {
 fn not_toml() {
     bad("this is not = = toml [[[", &["bad.toml:"]);
 }
+
+#[test]
+fn derive_over_a_directory_keeps_going_past_a_bad_file() {
+    let inputs = tempfile::tempdir().expect("tempdir");
+    let out = tempfile::tempdir().expect("tempdir");
+    std::fs::write(inputs.path().join("a_good.toml"), GOOD).expect("write");
+    std::fs::write(
+        inputs.path().join("b_bad.toml"),
+        GOOD.replace("-k*x", "-q*x"),
+    )
+    .expect("write");
+    let o = harmonic(&[
+        "derive",
+        inputs.path().to_str().expect("utf-8"),
+        "--out",
+        out.path().to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("unknown symbol `q`"), "{err}");
+    assert!(err.contains("1 of 2 files failed"), "{err}");
+    assert!(err.contains("[1/2]"), "progress line: {err}");
+    for f in [
+        "solution.rs",
+        "worked_example.tex",
+        "steps.md",
+        "derivation.json",
+        "response.svg",
+    ] {
+        assert!(
+            out.path().join("spring_mass").join(f).is_file(),
+            "{f} written for the good file"
+        );
+    }
+    // Nothing half-written is left behind: no temporary files.
+    let leftovers: Vec<_> = std::fs::read_dir(out.path().join("spring_mass"))
+        .expect("dir")
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_symlinked_output_folder_is_refused() {
+    let out = tempfile::tempdir().expect("tempdir");
+    let elsewhere = tempfile::tempdir().expect("tempdir");
+    std::os::unix::fs::symlink(elsewhere.path(), out.path().join("spring_mass")).expect("symlink");
+    let o = harmonic(&[
+        "derive",
+        "derivations/spring_mass.toml",
+        "--out",
+        out.path().to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("symbolic link"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_dir(elsewhere.path()).expect("dir").count(),
+        0,
+        "nothing written through the link"
+    );
+}
