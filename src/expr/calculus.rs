@@ -8,18 +8,31 @@ impl Expr {
     /// The derivative, where `d(s)` gives the derivative of each symbol. This one mechanism
     /// serves both `diff` (by a symbol) and `diff_t` (by time, through the chain rule).
     pub fn diff_by(&self, d: &dyn Fn(&Symbol) -> Expr) -> Result<Expr, OpError> {
+        self.diff_where(d, &|_: &Expr| true)
+    }
+
+    /// `diff_by`, where `varies(e)` is false only for subtrees whose derivative is 0 (they
+    /// contain no symbol with a nonzero derivative); those are skipped.
+    fn diff_where(
+        &self,
+        d: &dyn Fn(&Symbol) -> Expr,
+        varies: &dyn Fn(&Expr) -> bool,
+    ) -> Result<Expr, OpError> {
+        if !varies(self) {
+            return Ok(Expr::zero());
+        }
         Ok(match self.node() {
             Node::Num(_) | Node::Pi => Expr::zero(),
             Node::Sym(s) => d(s),
             Node::Add(ts) => Expr::add(
                 ts.iter()
-                    .map(|t| t.diff_by(d))
+                    .map(|t| t.diff_where(d, varies))
                     .collect::<Result<Vec<_>, _>>()?,
             ),
             Node::Mul(fs) => {
                 let mut terms = Vec::with_capacity(fs.len());
                 for (i, f) in fs.iter().enumerate() {
-                    let df = f.diff_by(d)?;
+                    let df = f.diff_where(d, varies)?;
                     if df.is_zero() {
                         continue;
                     }
@@ -32,11 +45,11 @@ impl Expr {
                 Expr::add(terms)
             }
             Node::Pow(b, e) => {
-                let de = e.diff_by(d)?;
+                let de = e.diff_where(d, varies)?;
                 if !de.is_zero() {
                     return Err(OpError::VariableExponent(self.to_string()));
                 }
-                let db = b.diff_by(d)?;
+                let db = b.diff_where(d, varies)?;
                 if db.is_zero() {
                     return Ok(Expr::zero());
                 }
@@ -47,7 +60,7 @@ impl Expr {
                 ])
             }
             Node::Func(f, u) => {
-                let du = u.diff_by(d)?;
+                let du = u.diff_where(d, varies)?;
                 if du.is_zero() {
                     return Ok(Expr::zero());
                 }
@@ -64,13 +77,16 @@ impl Expr {
 
     /// The partial derivative with respect to `s` (every other symbol is held fixed).
     pub fn diff(&self, s: &Symbol) -> Result<Expr, OpError> {
-        self.diff_by(&|x: &Symbol| {
-            if x == s {
-                Expr::one()
-            } else {
-                Expr::zero()
-            }
-        })
+        self.diff_where(
+            &|x: &Symbol| {
+                if x == s {
+                    Expr::one()
+                } else {
+                    Expr::zero()
+                }
+            },
+            &|e: &Expr| e.contains(s),
+        )
     }
 
     /// The total time derivative, where `coordinate` depends on time: `t` gives 1, the

@@ -350,3 +350,66 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
     }
     (numer, denom)
 }
+
+/// True if `e` contains a function application anywhere.
+fn contains_func(e: &Expr) -> bool {
+    e.has_func()
+}
+
+/// True if `e` is zero as a rational function of its atoms: the numerator of
+/// [`numer_denom`] of the expanded value vanishes.
+///
+/// Fast path, with the same answer: when every term of the expanded value is a product of
+/// function-free factors and of function applications (or positive integer powers of them),
+/// the terms are grouped by their function part, normalised as `numer_denom` normalises it
+/// (the argument over a common denominator). Multiplying by function-free factors never merges
+/// two distinct canonical products of function applications, so the numerator of the whole
+/// sum is the sum over the groups of distinct function products times function-free
+/// polynomials, and it vanishes exactly when each group's numerator does. Each group has
+/// only the denominators of its own terms, which keeps the common denominators small (and
+/// the cost linear in the number of groups rather than exponential).
+pub(super) fn is_identically_zero(e: &Expr) -> bool {
+    let x = e.expand();
+    match x.node() {
+        Node::Num(q) => return q.is_zero(),
+        Node::Pi | Node::Sym(_) => return false,
+        _ => {}
+    }
+    if x.is_undefined() || !contains_func(&x) {
+        return numer_denom(&x).0.is_zero();
+    }
+    let mut groups: BTreeMap<Expr, Vec<Expr>> = BTreeMap::new();
+    for term in x.terms() {
+        let mut shape = Vec::new();
+        for f in term.factors() {
+            if !contains_func(f) {
+                continue;
+            }
+            let simple = match f.node() {
+                Node::Func(..) => true,
+                Node::Pow(b, k) => {
+                    matches!(b.node(), Node::Func(..))
+                        && k.as_num()
+                            .is_some_and(|q| q.is_integer() && q.is_positive())
+                }
+                _ => false,
+            };
+            if !simple {
+                return numer_denom(&x).0.is_zero();
+            }
+            shape.push(f.clone());
+        }
+        let key = if shape.is_empty() {
+            Expr::one()
+        } else {
+            numer_denom(&Expr::mul(shape)).0.split_coeff().1
+        };
+        groups.entry(key).or_default().push(term.clone());
+    }
+    if groups.len() == 1 {
+        return numer_denom(&x).0.is_zero();
+    }
+    groups
+        .into_values()
+        .all(|terms| numer_denom(&Expr::add(terms)).0.is_zero())
+}

@@ -23,6 +23,7 @@ mod eval;
 mod fraction;
 mod number;
 mod ops;
+mod small;
 
 pub use eval::{EvalError, Scalar};
 pub use number::{parse_decimal, NumberError};
@@ -31,9 +32,12 @@ pub use ops::{OpError, Polynomial};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
+use small::Q;
+use smallvec::SmallVec;
+use std::cmp::Ordering;
 use std::collections::BTreeMap;
 use std::fmt;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// An exact rational number.
 pub type Rational = BigRational;
@@ -155,8 +159,266 @@ pub enum Node {
 }
 
 /// A canonical, immutable, cheaply clonable expression.
-#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Expr(Arc<Node>);
+///
+/// Equality, order and hashing are those of the [`Node`] (structural); shared subtrees compare
+/// equal without being walked.
+#[derive(Clone)]
+pub struct Expr(Arc<Inner>);
+
+/// A node with facts about its subtree, computed once when it is built.
+struct Inner {
+    node: Node,
+    /// A structural hash: equal nodes have equal hashes.
+    hash: u64,
+    /// `EXPANDED`, `HAS_FUNC`, `UNDEFINED`.
+    flags: u8,
+    /// One bit per symbol that occurs (a bit chosen by the symbol's hash): a clear bit proves
+    /// the absence of every symbol that maps to it.
+    symbols: u64,
+}
+
+/// `expand` would return the value unchanged.
+const EXPANDED: u8 = 1;
+/// A function application occurs.
+const HAS_FUNC: u8 = 2;
+/// `is_undefined` holds.
+const UNDEFINED: u8 = 4;
+
+fn mix(h: u64, x: u64) -> u64 {
+    (h.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95)
+}
+
+fn hash_bytes(mut h: u64, bytes: &[u8]) -> u64 {
+    for chunk in bytes.chunks(8) {
+        let mut w = [0u8; 8];
+        w[..chunk.len()].copy_from_slice(chunk);
+        h = mix(h, u64::from_le_bytes(w));
+    }
+    mix(h, bytes.len() as u64)
+}
+
+fn hash_bigint(h: u64, n: &BigInt) -> u64 {
+    use num_traits::ToPrimitive;
+    match n.to_i64() {
+        Some(v) => mix(h, v as u64),
+        None => {
+            let (sign, digits) = n.to_u64_digits();
+            let mut h = mix(h, sign as u64 + 0x9e37);
+            for d in digits {
+                h = mix(h, d);
+            }
+            h
+        }
+    }
+}
+
+impl Symbol {
+    fn structural_hash(&self) -> u64 {
+        mix(
+            hash_bytes(0x5eed, self.name.as_bytes()),
+            u64::from(self.primes),
+        )
+    }
+}
+
+impl Inner {
+    fn new(node: Node) -> Inner {
+        let kind = u64::from(kind_index(&node));
+        let mut h = mix(0xcbf2_9ce4_8422_2325, kind);
+        let (flags, symbols) = match &node {
+            Node::Num(q) => {
+                h = hash_bigint(hash_bigint(h, q.numer()), q.denom());
+                (EXPANDED, 0)
+            }
+            Node::Pi => (EXPANDED, 0),
+            Node::Sym(s) => {
+                let sh = s.structural_hash();
+                h = mix(h, sh);
+                (EXPANDED, 1u64 << (sh % 64))
+            }
+            Node::Add(cs) | Node::Mul(cs) => {
+                let mut flags = EXPANDED;
+                let mut symbols = 0;
+                let is_mul = matches!(node, Node::Mul(_));
+                for c in cs {
+                    h = mix(h, c.0.hash);
+                    flags |= c.0.flags & (HAS_FUNC | UNDEFINED);
+                    flags &= c.0.flags | !EXPANDED;
+                    symbols |= c.0.symbols;
+                    if is_mul && matches!(c.node(), Node::Add(_)) {
+                        flags &= !EXPANDED;
+                    }
+                }
+                (flags, symbols)
+            }
+            Node::Pow(b, e) => {
+                h = mix(mix(h, b.0.hash), e.0.hash);
+                let mut flags = (b.0.flags | e.0.flags) & (HAS_FUNC | UNDEFINED);
+                flags |= b.0.flags & e.0.flags & EXPANDED;
+                let int = e.as_num().filter(|q| q.is_integer());
+                let expands = match b.node() {
+                    Node::Add(_) => int.is_some_and(|q| {
+                        q.is_positive() && *q.numer() <= BigInt::from(ops::MAX_EXPANDED_POWER)
+                    }),
+                    Node::Mul(_) => int.is_some(),
+                    _ => false,
+                };
+                if expands {
+                    flags &= !EXPANDED;
+                }
+                if b.is_zero() && !e.as_num().is_some_and(Signed::is_positive) {
+                    flags |= UNDEFINED;
+                }
+                (flags, b.0.symbols | e.0.symbols)
+            }
+            Node::Func(f, u) => {
+                h = mix(mix(h, *f as u64), u.0.hash);
+                (HAS_FUNC | (u.0.flags & (EXPANDED | UNDEFINED)), u.0.symbols)
+            }
+        };
+        Inner {
+            node,
+            hash: h,
+            flags,
+            symbols,
+        }
+    }
+}
+
+impl std::hash::Hash for Expr {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        state.write_u64(self.0.hash);
+    }
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+            || (self.0.hash == other.0.hash && self.0.node == other.0.node)
+    }
+}
+
+impl Eq for Expr {}
+
+impl PartialOrd for Expr {
+    fn partial_cmp(&self, other: &Expr) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Expr {
+    fn cmp(&self, other: &Expr) -> Ordering {
+        if Arc::ptr_eq(&self.0, &other.0) {
+            Ordering::Equal
+        } else {
+            self.0.node.cmp(&other.0.node)
+        }
+    }
+}
+
+/// The position of a node kind in the derived order of [`Node`] (its declaration order).
+fn kind_index(n: &Node) -> u8 {
+    match n {
+        Node::Num(_) => 0,
+        Node::Pi => 1,
+        Node::Sym(_) => 2,
+        Node::Add(_) => 3,
+        Node::Mul(_) => 4,
+        Node::Pow(..) => 5,
+        Node::Func(..) => 6,
+    }
+}
+
+/// The order of the non-numeric parts of two terms, each given as its factors without the
+/// coefficient (one factor stands for itself, several for their product), exactly as `Ord`
+/// orders the expressions they stand for.
+fn rest_cmp(a: &[Expr], b: &[Expr]) -> Ordering {
+    fn one_vs_product(x: &Expr, fs: &[Expr]) -> Ordering {
+        match x.node() {
+            Node::Mul(xs) => xs.as_slice().cmp(fs),
+            other => kind_index(other).cmp(&4),
+        }
+    }
+    match (a.len(), b.len()) {
+        (1, 1) => a[0].cmp(&b[0]),
+        (1, _) => one_vs_product(&a[0], b),
+        (_, 1) => one_vs_product(&b[0], a).reverse(),
+        _ => a.cmp(b),
+    }
+}
+
+/// A fast, deterministic hasher for the number table (FxHash's multiply-rotate).
+#[derive(Default)]
+struct WordHasher(u64);
+
+impl std::hash::Hasher for WordHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        self.0 = hash_bytes(self.0, bytes);
+    }
+    fn write_i64(&mut self, n: i64) {
+        self.0 = mix(self.0, n as u64);
+    }
+}
+
+type NumberTable =
+    std::collections::HashMap<(i64, i64), Expr, std::hash::BuildHasherDefault<WordHasher>>;
+
+/// The most numbers the per-thread table keeps before it starts over.
+const NUMBER_TABLE_LIMIT: usize = 4096;
+
+thread_local! {
+    /// Numbers that fit machine words, shared within a thread so that building one is a
+    /// lookup rather than three allocations.
+    static NUMBERS: std::cell::RefCell<NumberTable> = std::cell::RefCell::new(NumberTable::default());
+}
+
+/// The shared number `n / d` (`d > 0`, reduced), built with `make` the first time.
+fn shared_number(n: i64, d: i64, make: impl FnOnce() -> Rational) -> Expr {
+    if d == 1 {
+        if let Some(e) = small_int(n) {
+            return e;
+        }
+    }
+    NUMBERS.with(|table| {
+        let mut table = table.borrow_mut();
+        if let Some(e) = table.get(&(n, d)) {
+            return e.clone();
+        }
+        if table.len() >= NUMBER_TABLE_LIMIT {
+            table.clear();
+        }
+        let e = Expr::from_node(Node::Num(make()));
+        table.insert((n, d), e.clone());
+        e
+    })
+}
+
+/// The small integers, built once and shared.
+fn small_int(n: i64) -> Option<Expr> {
+    const LOW: i64 = -2;
+    const HIGH: i64 = 4;
+    static CACHE: OnceLock<Vec<Expr>> = OnceLock::new();
+    if !(LOW..=HIGH).contains(&n) {
+        return None;
+    }
+    let cache = CACHE.get_or_init(|| {
+        (LOW..=HIGH)
+            .map(|k| Expr::from_node(Node::Num(Rational::from_integer(BigInt::from(k)))))
+            .collect()
+    });
+    cache.get(usize::try_from(n - LOW).ok()?).cloned()
+}
+
+/// One term of a sum being collected: its coefficient, its factors without the coefficient,
+/// and the term itself (reused when nothing combines with it).
+struct Collected<'a> {
+    coeff: Q,
+    rest: &'a [Expr],
+    term: &'a Expr,
+}
 
 impl fmt::Debug for Expr {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -177,24 +439,47 @@ pub const MAX_FOLDED_BITS: u64 = 1 << 16;
 
 impl Expr {
     fn from_node(node: Node) -> Expr {
-        Expr(Arc::new(node))
+        Expr(Arc::new(Inner::new(node)))
     }
 
     /// The node at the root.
     pub fn node(&self) -> &Node {
-        &self.0
+        &self.0.node
+    }
+
+    /// True if `expand` returns the value unchanged (known from its structure).
+    pub(crate) fn is_expanded(&self) -> bool {
+        self.0.flags & EXPANDED != 0
+    }
+
+    /// True if a function application occurs.
+    pub(crate) fn has_func(&self) -> bool {
+        self.0.flags & HAS_FUNC != 0
     }
 
     // ----- atoms -------------------------------------------------------------------------
 
     /// An exact rational number.
     pub fn num(q: Rational) -> Expr {
-        Expr::from_node(Node::Num(q))
+        use num_traits::ToPrimitive;
+        match (q.numer().to_i64(), q.denom().to_i64()) {
+            (Some(n), Some(d)) => shared_number(n, d, || q),
+            _ => Expr::from_node(Node::Num(q)),
+        }
+    }
+
+    /// The number held by an accumulator.
+    fn num_q(q: &Q) -> Expr {
+        match q {
+            Q::Small(n, d) => shared_number(*n, *d, || q.to_rational()),
+            Q::Big(r) => Expr::num(r.clone()),
+        }
     }
 
     /// An integer.
     pub fn int(n: i64) -> Expr {
-        Expr::num(Rational::from_integer(BigInt::from(n)))
+        small_int(n)
+            .unwrap_or_else(|| Expr::from_node(Node::Num(Rational::from_integer(BigInt::from(n)))))
     }
 
     /// The rational `n / d`. `d` must not be zero.
@@ -321,6 +606,13 @@ impl Expr {
 
     /// True if `s` occurs anywhere in the value.
     pub fn contains(&self, s: &Symbol) -> bool {
+        if self.misses_symbols(Expr::symbol_bit(s)) {
+            return false;
+        }
+        self.contains_walk(s)
+    }
+
+    fn contains_walk(&self, s: &Symbol) -> bool {
         match self.node() {
             Node::Num(_) | Node::Pi => false,
             Node::Sym(x) => x == s,
@@ -365,15 +657,21 @@ impl Expr {
 
     /// True if the value contains an undefined power such as `0^-1` (a division by zero).
     pub fn is_undefined(&self) -> bool {
+        let known = self.0.flags & UNDEFINED != 0;
+        debug_assert_eq!(known, self.is_undefined_walk());
+        known
+    }
+
+    fn is_undefined_walk(&self) -> bool {
         match self.node() {
             Node::Num(_) | Node::Pi | Node::Sym(_) => false,
-            Node::Add(cs) | Node::Mul(cs) => cs.iter().any(Expr::is_undefined),
+            Node::Add(cs) | Node::Mul(cs) => cs.iter().any(Expr::is_undefined_walk),
             Node::Pow(b, e) => {
                 (b.is_zero() && !e.as_num().is_some_and(Signed::is_positive))
-                    || b.is_undefined()
-                    || e.is_undefined()
+                    || b.is_undefined_walk()
+                    || e.is_undefined_walk()
             }
-            Node::Func(_, u) => u.is_undefined(),
+            Node::Func(_, u) => u.is_undefined_walk(),
         }
     }
 
@@ -381,31 +679,78 @@ impl Expr {
 
     /// The canonical sum of `terms`.
     pub fn add(terms: impl IntoIterator<Item = Expr>) -> Expr {
-        let mut constant = Rational::zero();
-        let mut collected: BTreeMap<Expr, Rational> = BTreeMap::new();
-        let mut push = |t: &Expr, constant: &mut Rational| {
-            let (c, m) = t.split_coeff();
-            if m.is_one() {
-                *constant += c;
-            } else {
-                let slot = collected.entry(m).or_insert_with(Rational::zero);
-                *slot += c;
-            }
-        };
+        let terms: SmallVec<[Expr; 8]> = terms.into_iter().collect();
+        Expr::add_slice(&terms)
+    }
+
+    /// The canonical sum of the terms of a slice.
+    fn add_slice(terms: &[Expr]) -> Expr {
+        if let [only] = terms {
+            return only.clone();
+        }
+        let mut constant = Q::zero();
+        // The only numeric term, when there is exactly one (reused as it is).
+        let mut constant_term: Option<&Expr> = None;
+        let mut constants = 0usize;
+        let mut items: SmallVec<[Collected<'_>; 16]> = SmallVec::new();
         for t in terms {
-            match t.node() {
-                Node::Add(ts) => ts.iter().for_each(|u| push(u, &mut constant)),
-                _ => push(&t, &mut constant),
+            let inner: &[Expr] = match t.node() {
+                Node::Add(ts) => ts,
+                _ => std::slice::from_ref(t),
+            };
+            for u in inner {
+                match u.node() {
+                    Node::Num(q) => {
+                        constants += 1;
+                        constant_term = Some(u);
+                        constant = constant.add(&Q::of(q));
+                    }
+                    Node::Mul(fs) => match fs[0].node() {
+                        Node::Num(q) => items.push(Collected {
+                            coeff: Q::of(q),
+                            rest: &fs[1..],
+                            term: u,
+                        }),
+                        _ => items.push(Collected {
+                            coeff: Q::one(),
+                            rest: fs,
+                            term: u,
+                        }),
+                    },
+                    _ => items.push(Collected {
+                        coeff: Q::one(),
+                        rest: std::slice::from_ref(u),
+                        term: u,
+                    }),
+                }
             }
         }
-        let mut out = Vec::with_capacity(collected.len() + 1);
+        items.sort_by(|a, b| rest_cmp(a.rest, b.rest));
+        let mut out = Vec::with_capacity(items.len() + 1);
         if !constant.is_zero() {
-            out.push(Expr::num(constant));
+            out.push(match (constants, constant_term) {
+                (1, Some(c)) => c.clone(),
+                _ => Expr::num_q(&constant),
+            });
         }
-        for (m, c) in collected {
-            if !c.is_zero() {
-                out.push(Expr::with_coeff(c, m));
+        let mut i = 0;
+        while i < items.len() {
+            let mut j = i + 1;
+            while j < items.len() && rest_cmp(items[i].rest, items[j].rest) == Ordering::Equal {
+                j += 1;
             }
+            if j == i + 1 {
+                out.push(items[i].term.clone());
+            } else {
+                let mut c = items[i].coeff.clone();
+                for item in &items[i + 1..j] {
+                    c = c.add(&item.coeff);
+                }
+                if !c.is_zero() {
+                    out.push(Expr::with_coeff_rest(&c, &items[i]));
+                }
+            }
+            i = j;
         }
         match out.len() {
             0 => Expr::zero(),
@@ -414,6 +759,39 @@ impl Expr {
             // change: that makes `is_negative_form` exclusive between `e` and `-e`.
             _ => Expr::from_node(Node::Add(out)),
         }
+    }
+
+    /// `c * rest` for a collected term, reusing the term's own nodes where they fit.
+    fn with_coeff_rest(c: &Q, item: &Collected<'_>) -> Expr {
+        let rest = item.rest;
+        // The term without its coefficient, when it has none, is the rest itself.
+        let whole = match item.term.node() {
+            Node::Mul(fs) => fs.len() == rest.len(),
+            _ => true,
+        };
+        if c.is_one() {
+            return if rest.len() == 1 {
+                rest[0].clone()
+            } else if whole {
+                item.term.clone()
+            } else {
+                Expr::from_node(Node::Mul(rest.to_vec()))
+            };
+        }
+        if let Node::Mul(fs) = item.term.node() {
+            if !whole && c.equals(fs[0].as_num().expect("coefficient")) {
+                return item.term.clone();
+            }
+        }
+        if rest.len() == 1 {
+            if let Node::Add(_) = rest[0].node() {
+                return Expr::mul([Expr::num_q(c), rest[0].clone()]);
+            }
+        }
+        let mut v = Vec::with_capacity(rest.len() + 1);
+        v.push(Expr::num_q(c));
+        v.extend(rest.iter().cloned());
+        Expr::from_node(Node::Mul(v))
     }
 
     /// `c * m` for a coefficient and a coefficient-free term, without re-canonicalising `m`.
@@ -438,7 +816,116 @@ impl Expr {
 
     /// The canonical product of `factors`.
     pub fn mul(factors: impl IntoIterator<Item = Expr>) -> Expr {
-        Expr::mul_depth(factors, 0)
+        let factors: SmallVec<[Expr; 8]> = factors.into_iter().collect();
+        Expr::mul_slice(&factors)
+    }
+
+    /// The canonical product of the factors of a slice.
+    fn mul_slice(factors: &[Expr]) -> Expr {
+        match Expr::mul_fast(factors) {
+            Some(e) => {
+                #[cfg(debug_assertions)]
+                {
+                    let slow = Expr::mul_depth(factors.iter().cloned(), 0);
+                    debug_assert_eq!(e, slow, "fast product of {factors:?}");
+                }
+                e
+            }
+            None => Expr::mul_depth(factors.iter().cloned(), 0),
+        }
+    }
+
+    /// The product when no two factors share a base and at most one factor is a power of a
+    /// number: then every factor is already its own canonical power, and the product is the
+    /// coefficient times the sorted factors. `None` when the general path is needed.
+    fn mul_fast(factors: &[Expr]) -> Option<Expr> {
+        let mut coeff = Q::one();
+        // The only numeric factor different from one, reused when it is the coefficient.
+        let mut coeff_factor: Option<&Expr> = None;
+        let mut numbers = 0usize;
+        let mut out: SmallVec<[&Expr; 12]> = SmallVec::new();
+        // The only factor other than the number one, returned as it is.
+        let mut sole: Option<&Expr> = None;
+        let mut others = 0usize;
+        for f in factors {
+            if f.is_one() {
+                continue;
+            }
+            others += 1;
+            sole = Some(f);
+            let inner: &[Expr] = match f.node() {
+                Node::Mul(fs) => fs,
+                _ => std::slice::from_ref(f),
+            };
+            for g in inner {
+                match g.node() {
+                    Node::Num(q) => {
+                        numbers += 1;
+                        coeff_factor = Some(g);
+                        coeff = coeff.mul(&Q::of(q));
+                    }
+                    _ => out.push(g),
+                }
+            }
+        }
+        if others == 0 {
+            return Some(Expr::one());
+        }
+        if others == 1 {
+            return sole.cloned();
+        }
+        if coeff.is_zero() {
+            return Some(Expr::zero());
+        }
+        if out.len() > 12 {
+            return None;
+        }
+        let mut radicals = 0;
+        for (i, f) in out.iter().enumerate() {
+            let b = match f.node() {
+                Node::Pow(b, _) => b,
+                _ => *f,
+            };
+            if b.as_num().is_some() {
+                radicals += 1;
+                if radicals > 1 {
+                    return None;
+                }
+            }
+            for g in &out[i + 1..] {
+                let c = match g.node() {
+                    Node::Pow(c, _) => c,
+                    _ => *g,
+                };
+                if b == c {
+                    return None;
+                }
+            }
+        }
+        out.sort();
+        if out.is_empty() {
+            return Some(match (numbers, coeff_factor) {
+                (1, Some(c)) => c.clone(),
+                _ => Expr::num_q(&coeff),
+            });
+        }
+        if out.len() == 1 && coeff.is_one() {
+            return Some(out[0].clone());
+        }
+        if out.len() == 1 {
+            if let Node::Add(_) = out[0].node() {
+                return None;
+            }
+        }
+        let mut v = Vec::with_capacity(out.len() + 1);
+        if !coeff.is_one() {
+            v.push(match (numbers, coeff_factor) {
+                (1, Some(c)) => c.clone(),
+                _ => Expr::num_q(&coeff),
+            });
+        }
+        v.extend(out.into_iter().cloned());
+        Some(Expr::from_node(Node::Mul(v)))
     }
 
     fn mul_depth(factors: impl IntoIterator<Item = Expr>, depth: u8) -> Expr {
@@ -670,14 +1157,75 @@ impl Expr {
     }
 
     /// Rebuilds the value with `f` applied to every child, through the smart constructors.
+    ///
+    /// When `f` returns every child unchanged, the value itself is returned (rebuilding a
+    /// canonical value from its own children gives it back).
     pub fn map_children(&self, f: &mut dyn FnMut(&Expr) -> Expr) -> Expr {
+        let same =
+            |old: &[Expr], new: &[Expr]| old.iter().zip(new).all(|(a, b)| Arc::ptr_eq(&a.0, &b.0));
+        let rebuilt = match self.node() {
+            Node::Num(_) | Node::Pi | Node::Sym(_) => return self.clone(),
+            Node::Add(ts) => {
+                let new: SmallVec<[Expr; 8]> = ts.iter().map(&mut *f).collect();
+                if same(ts, &new) {
+                    None
+                } else {
+                    Some(Expr::add_slice(&new))
+                }
+            }
+            Node::Mul(fs) => {
+                let new: SmallVec<[Expr; 8]> = fs.iter().map(&mut *f).collect();
+                if same(fs, &new) {
+                    None
+                } else {
+                    Some(Expr::mul_slice(&new))
+                }
+            }
+            Node::Pow(b, e) => {
+                let (nb, ne) = (f(b), f(e));
+                if Arc::ptr_eq(&nb.0, &b.0) && Arc::ptr_eq(&ne.0, &e.0) {
+                    None
+                } else {
+                    Some(Expr::pow(nb, ne))
+                }
+            }
+            Node::Func(g, u) => {
+                let nu = f(u);
+                if Arc::ptr_eq(&nu.0, &u.0) {
+                    None
+                } else {
+                    Some(Expr::func(*g, nu))
+                }
+            }
+        };
+        match rebuilt {
+            Some(e) => e,
+            None => {
+                debug_assert_eq!(self, &self.rebuild(), "rebuilding a canonical value");
+                self.clone()
+            }
+        }
+    }
+
+    /// The value rebuilt from its own children through the smart constructors.
+    fn rebuild(&self) -> Expr {
         match self.node() {
             Node::Num(_) | Node::Pi | Node::Sym(_) => self.clone(),
-            Node::Add(ts) => Expr::add(ts.iter().map(&mut *f).collect::<Vec<_>>()),
-            Node::Mul(fs) => Expr::mul(fs.iter().map(&mut *f).collect::<Vec<_>>()),
-            Node::Pow(b, e) => Expr::pow(f(b), f(e)),
-            Node::Func(g, u) => Expr::func(*g, f(u)),
+            Node::Add(ts) => Expr::add_slice(ts),
+            Node::Mul(fs) => Expr::mul_depth(fs.iter().cloned(), 0),
+            Node::Pow(b, e) => Expr::pow(b.clone(), e.clone()),
+            Node::Func(g, u) => Expr::func(*g, u.clone()),
         }
+    }
+
+    /// True if no symbol of `mask` (bits as in the symbol set of a node) can occur.
+    pub(crate) fn misses_symbols(&self, mask: u64) -> bool {
+        self.0.symbols & mask == 0
+    }
+
+    /// The bit of a symbol in the symbol sets of nodes.
+    pub(crate) fn symbol_bit(s: &Symbol) -> u64 {
+        1u64 << (s.structural_hash() % 64)
     }
 }
 

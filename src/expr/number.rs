@@ -4,7 +4,6 @@ use super::{Expr, Node, Rational, MAX_FOLDED_BITS, MAX_FOLDED_EXPONENT};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Pow, Signed, ToPrimitive, Zero};
-use std::sync::Arc;
 
 /// Why a numeric literal was refused.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -209,7 +208,7 @@ pub(super) fn numeric_pow(base: &Rational, exp: &Rational) -> Expr {
     match all.len() {
         0 => Expr::one(),
         1 => all.pop().expect("one"),
-        _ => Expr(Arc::new(Node::Mul(all))),
+        _ => Expr::from_node(Node::Mul(all)),
     }
 }
 
@@ -249,10 +248,10 @@ fn merge_same_exponent(radicals: Vec<Expr>) -> Vec<Expr> {
         }
     }
     for (e, b) in by_exp {
-        other.push(Expr(Arc::new(Node::Pow(
+        other.push(Expr::from_node(Node::Pow(
             Expr::num(Rational::from_integer(b)),
             e,
-        ))));
+        )));
     }
     other
 }

@@ -48,15 +48,37 @@ pub const MAX_EXPANDED_POWER: u32 = 64;
 impl Expr {
     /// Replaces symbols by expressions, rebuilding through the smart constructors.
     pub fn subs(&self, map: &BTreeMap<Symbol, Expr>) -> Expr {
+        let mask = map.keys().fold(0, |m, s| m | Expr::symbol_bit(s));
+        self.subs_masked(map, mask)
+    }
+
+    /// `subs`, skipping the subtrees in which no symbol of the map (bits `mask`) occurs.
+    fn subs_masked(&self, map: &BTreeMap<Symbol, Expr>, mask: u64) -> Expr {
+        if self.misses_symbols(mask) {
+            return self.clone();
+        }
         match self.node() {
             Node::Sym(s) => map.get(s).cloned().unwrap_or_else(|| self.clone()),
             Node::Num(_) | Node::Pi => self.clone(),
-            _ => self.map_children(&mut |c| c.subs(map)),
+            _ => self.map_children(&mut |c| c.subs_masked(map, mask)),
         }
     }
 
     /// Multiplies out products of sums and positive integer powers of sums, everywhere.
     pub fn expand(&self) -> Expr {
+        if self.is_expanded() {
+            #[cfg(debug_assertions)]
+            {
+                let full = self.expand_full();
+                debug_assert_eq!(&full, self, "expand of an expanded value");
+            }
+            return self.clone();
+        }
+        self.expand_full()
+    }
+
+    /// `expand` without the shortcut for values known to be expanded.
+    fn expand_full(&self) -> Expr {
         match self.node() {
             Node::Num(_) | Node::Pi | Node::Sym(_) => self.clone(),
             Node::Add(ts) => Expr::add(ts.iter().map(Expr::expand).collect::<Vec<_>>()),
@@ -137,7 +159,7 @@ impl Expr {
     pub fn is_identically_zero(&self) -> bool {
         // Expanded first: a sum of products of atoms and negative powers is the shape the
         // common-denominator step recognises shared factors in best.
-        super::fraction::numer_denom(&self.expand()).0.is_zero()
+        super::fraction::is_identically_zero(self)
     }
 }
 

@@ -59,7 +59,11 @@ pub fn simplest(e: &Expr) -> Expr {
     let candidates = [e.clone(), e.expand(), e.together()];
     let mut best = candidates[0].clone();
     let mut best_len = crate::print::text(&best).len();
-    for c in &candidates[1..] {
+    for (i, c) in candidates.iter().enumerate().skip(1) {
+        // A candidate equal to an earlier one prints the same and cannot be shorter.
+        if candidates[..i].contains(c) {
+            continue;
+        }
         let len = crate::print::text(c).len();
         if len < best_len {
             best = c.clone();

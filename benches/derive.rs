@@ -1,0 +1,161 @@
+//! The benchmarks of issue #5 (criterion). The ids are a contract: outside checks read them
+//! from criterion's output, so they must not change.
+//!
+//! - `derive/spring_mass`, `derive/spring_pendulum`: derivation file text to a complete
+//!   `Derivation`, with no file IO.
+//! - `emit/spring_mass`: a `Derivation` to all its text artifacts (Rust, LaTeX, Markdown,
+//!   JSON); the templates are compiled once, outside the measured loop, and so is the
+//!   numerical verification whose report the worked example quotes.
+//! - `scale/forcing_terms/N`: derivation of a spring-mass system driven by N cosines of
+//!   distinct frequencies, N = 1, 4, 16, and 64 when `HARMONIC_BENCH_SCALE_64` is set.
+//! - `eval/position`: the generated `position(t)` of `generated/spring_mass/solution.rs`,
+//!   with `eval/position_hand` the hand-written closed form it is compared with.
+//! - `eval/sample`: the generated batch `sample` over the same grid, per sample.
+//!
+//! Measurement times are kept short so that `cargo bench` over every id takes a few minutes.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use std::hint::black_box;
+use std::time::Duration;
+
+#[rustfmt::skip]
+#[path = "../generated/spring_mass/solution.rs"]
+#[allow(dead_code)]
+mod spring_mass;
+
+const SPRING_MASS: &str = include_str!("../derivations/spring_mass.toml");
+const SPRING_PENDULUM: &str = include_str!("../derivations/spring_pendulum.toml");
+
+/// A spring-mass system driven by `n` cosines of distinct frequencies `(2j + 1) w` with
+/// `w = 1/7` rad/s (never 10 = omega_n) and amplitudes `j F`, `F = 1` N, j = 1..n.
+pub fn forcing_terms_source(n: usize) -> String {
+    let mut s = String::from(
+        "name = \"forcing_terms\"\ntitle = \"Many forcing terms\"\nduration = 10.0\n\
+         approximation = \"none\"\n\n[coordinate]\nsymbol = \"x\"\nunit = \"m\"\n\
+         motion = \"translation\"\n\n[parameters]\n\
+         k = { value = \"1000\", unit = \"N/m\" }\nm = { value = \"10\", unit = \"kg\" }\n\
+         F = { value = \"1\", unit = \"N\" }\nw = { value = \"1/7\", unit = \"rad/s\" }\n\n\
+         [initial]\nposition = \"0.01\"\nvelocity = \"0.01\"\n\n[balance]\ninertia = \"m\"\n\
+         terms = [\n  { label = \"spring\", expr = \"-k*x\" },\n",
+    );
+    for j in 1..=n {
+        s.push_str(&format!(
+            "  {{ label = \"drive {j}\", expr = \"{j}*F*cos({}*w*t)\" }},\n",
+            2 * j + 1
+        ));
+    }
+    s.push_str("]\n");
+    s
+}
+
+fn derive(c: &mut Criterion) {
+    let mut g = c.benchmark_group("derive");
+    g.warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
+    for (name, text) in [
+        ("spring_mass", SPRING_MASS),
+        ("spring_pendulum", SPRING_PENDULUM),
+    ] {
+        let file = format!("derivations/{name}.toml");
+        g.bench_function(name, |b| {
+            b.iter(|| harmonic::report::derive_source(black_box(&file), black_box(text)))
+        });
+    }
+    g.finish();
+}
+
+fn emit(c: &mut Criterion) {
+    let d = harmonic::report::derive_source("derivations/spring_mass.toml", SPRING_MASS)
+        .expect("spring_mass derives");
+    let templates = harmonic::emit::Templates::new().expect("templates compile");
+    let report = harmonic::verify::verify(&d).expect("spring_mass verifies");
+    let mut g = c.benchmark_group("emit");
+    g.warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
+    g.bench_function("spring_mass", |b| {
+        b.iter(|| {
+            let d = black_box(&d);
+            let json = harmonic::emit::json(d);
+            let rust = harmonic::emit::solution_rs(d, &templates).expect("solution.rs");
+            let tex = harmonic::emit::worked_example(d, &templates, Some(&report))
+                .expect("worked_example.tex");
+            let md = harmonic::emit::steps_document(d, &templates).expect("steps.md");
+            (json, rust, tex, md)
+        })
+    });
+    g.finish();
+}
+
+fn scale(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scale/forcing_terms");
+    g.warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3))
+        .sample_size(20);
+    // N = 64 takes over a minute per derivation for now (the general solution has N + 1
+    // cases of N groups each); it runs only when HARMONIC_BENCH_SCALE_64 is set.
+    let mut sizes = vec![1usize, 4, 16];
+    if std::env::var_os("HARMONIC_BENCH_SCALE_64").is_some() {
+        sizes.push(64);
+    }
+    for n in sizes {
+        let text = forcing_terms_source(n);
+        harmonic::report::derive_source("forcing_terms.toml", &text)
+            .unwrap_or_else(|e| panic!("forcing_terms/{n}: {e}"));
+        g.bench_with_input(BenchmarkId::from_parameter(n), &text, |b, text| {
+            b.iter(|| harmonic::report::derive_source("forcing_terms.toml", black_box(text)))
+        });
+    }
+    g.finish();
+}
+
+/// The spring-mass response written by hand: `x(t) = A cos(10 t) + B cos(204 t/25) +
+/// C sin(10 t)` with the constants precomputed.
+fn position_hand(t: f64) -> f64 {
+    const A: f64 = -151029.0 / 522100.0;
+    const B: f64 = 3125.0 / 10442.0;
+    const C: f64 = 1.0 / 1000.0;
+    const W: f64 = 204.0 / 25.0;
+    let (s, c) = (10.0 * t).sin_cos();
+    A * c + B * (W * t).cos() + C * s
+}
+
+/// The grid of the evaluation benchmarks: 1000 times over the example's 10 s.
+const GRID: usize = 1000;
+const DT: f64 = 10.0 / GRID as f64;
+
+fn eval(c: &mut Criterion) {
+    let times: Vec<f64> = (0..GRID).map(|i| i as f64 * DT).collect();
+    let mut g = c.benchmark_group("eval");
+    g.warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+        .throughput(Throughput::Elements(GRID as u64));
+    g.bench_function("position", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &t in black_box(&times) {
+                acc += spring_mass::position(t);
+            }
+            acc
+        })
+    });
+    g.bench_function("position_hand", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &t in black_box(&times) {
+                acc += position_hand(t);
+            }
+            acc
+        })
+    });
+    let mut out = vec![0.0; GRID];
+    g.bench_function("sample", |b| {
+        b.iter(|| {
+            spring_mass::sample(black_box(0.0), black_box(DT), &mut out);
+            out[GRID - 1]
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, derive, emit, scale, eval);
+criterion_main!(benches);

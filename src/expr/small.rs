@@ -1,0 +1,190 @@
+//! Exact coefficient arithmetic with a machine-word fast path.
+//!
+//! [`Q`] is an exact rational that is either a reduced fraction of `i64`s or a
+//! [`BigRational`]. Every operation is exact: a result that does not fit a machine word moves
+//! to the big representation, never rounds. Stored numbers stay `BigRational` (in
+//! `Node::Num`); `Q` only accumulates sums and products inside the smart constructors, where
+//! `num-rational`'s normalisation through `BigInt` gcds and allocations dominated the cost.
+
+use super::Rational;
+use num_bigint::BigInt;
+use num_traits::{One, ToPrimitive, Zero};
+
+/// An exact rational: `Small(n, d)` has `d > 0` and `gcd(n, d) = 1`.
+#[derive(Clone, Debug)]
+pub(super) enum Q {
+    /// `n / d` in machine words.
+    Small(i64, i64),
+    /// Anything larger.
+    Big(Rational),
+}
+
+fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        let r = a % b;
+        a = b;
+        b = r;
+    }
+    a
+}
+
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if a <= u128::from(u64::MAX) && b <= u128::from(u64::MAX) {
+        return u128::from(gcd_u64(a as u64, b as u64));
+    }
+    while b != 0 {
+        let r = a % b;
+        a = b;
+        b = r;
+    }
+    a
+}
+
+/// `n / d` (with `d > 0`) reduced, small if it fits.
+fn from_i128(n: i128, d: i128) -> Q {
+    debug_assert!(d > 0);
+    let g = gcd_u128(n.unsigned_abs(), d.unsigned_abs()) as i128;
+    let (n, d) = if g > 1 { (n / g, d / g) } else { (n, d) };
+    match (i64::try_from(n), i64::try_from(d)) {
+        (Ok(n), Ok(d)) => Q::Small(n, d),
+        _ => Q::Big(Rational::new_raw(BigInt::from(n), BigInt::from(d))),
+    }
+}
+
+impl Q {
+    /// Zero.
+    pub(super) fn zero() -> Q {
+        Q::Small(0, 1)
+    }
+
+    /// One.
+    pub(super) fn one() -> Q {
+        Q::Small(1, 1)
+    }
+
+    /// The value of a stored number.
+    pub(super) fn of(q: &Rational) -> Q {
+        match (q.numer().to_i64(), q.denom().to_i64()) {
+            (Some(n), Some(d)) => Q::Small(n, d),
+            _ => Q::Big(q.clone()),
+        }
+    }
+
+    /// True if zero.
+    pub(super) fn is_zero(&self) -> bool {
+        match self {
+            Q::Small(n, _) => *n == 0,
+            Q::Big(q) => q.is_zero(),
+        }
+    }
+
+    /// True if one.
+    pub(super) fn is_one(&self) -> bool {
+        match self {
+            Q::Small(n, d) => *n == 1 && *d == 1,
+            Q::Big(q) => q.is_one(),
+        }
+    }
+
+    /// The stored form.
+    pub(super) fn to_rational(&self) -> Rational {
+        match self {
+            Q::Small(n, d) => Rational::new_raw(BigInt::from(*n), BigInt::from(*d)),
+            Q::Big(q) => q.clone(),
+        }
+    }
+
+    fn big(&self) -> Rational {
+        self.to_rational()
+    }
+
+    /// `self + other`.
+    pub(super) fn add(&self, other: &Q) -> Q {
+        match (self, other) {
+            (Q::Small(a, b), Q::Small(c, d)) => {
+                if *b == 1 && *d == 1 {
+                    return match a.checked_add(*c) {
+                        Some(s) => Q::Small(s, 1),
+                        None => from_i128(i128::from(*a) + i128::from(*c), 1),
+                    };
+                }
+                let (a, b, c, d) = (
+                    i128::from(*a),
+                    i128::from(*b),
+                    i128::from(*c),
+                    i128::from(*d),
+                );
+                let g = gcd_u128(b as u128, d as u128) as i128;
+                let (bg, dg) = (b / g, d / g);
+                // |a*dg| and |c*bg| are below 2^126, so the sum cannot overflow.
+                from_i128(a * dg + c * bg, b * dg)
+            }
+            _ => Q::Big(self.big() + other.big()),
+        }
+    }
+
+    /// `self * other`.
+    pub(super) fn mul(&self, other: &Q) -> Q {
+        match (self, other) {
+            (Q::Small(a, b), Q::Small(c, d)) => {
+                if *b == 1 && *d == 1 {
+                    return match a.checked_mul(*c) {
+                        Some(p) => Q::Small(p, 1),
+                        None => from_i128(i128::from(*a) * i128::from(*c), 1),
+                    };
+                }
+                let g1 = gcd_u64(a.unsigned_abs(), d.unsigned_abs()) as i128;
+                let g2 = gcd_u64(c.unsigned_abs(), b.unsigned_abs()) as i128;
+                let n = (i128::from(*a) / g1) * (i128::from(*c) / g2);
+                let m = (i128::from(*b) / g2) * (i128::from(*d) / g1);
+                match (i64::try_from(n), i64::try_from(m)) {
+                    (Ok(n), Ok(m)) => Q::Small(n, m),
+                    _ => Q::Big(Rational::new_raw(BigInt::from(n), BigInt::from(m))),
+                }
+            }
+            _ => Q::Big(self.big() * other.big()),
+        }
+    }
+
+    /// True if `self` equals the stored number `q`.
+    pub(super) fn equals(&self, q: &Rational) -> bool {
+        match self {
+            Q::Small(n, d) => q.numer().to_i64() == Some(*n) && q.denom().to_i64() == Some(*d),
+            Q::Big(b) => b == q,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn r(n: i64, d: i64) -> Rational {
+        Rational::new(BigInt::from(n), BigInt::from(d))
+    }
+
+    #[test]
+    fn small_arithmetic_agrees_with_big() {
+        let values = [
+            r(0, 1),
+            r(1, 1),
+            r(-1, 1),
+            r(3, 7),
+            r(-22, 15),
+            r(i64::MAX, 1),
+            r(i64::MIN + 1, 3),
+            r(1, i64::MAX),
+            r(i64::MAX - 1, i64::MAX),
+        ];
+        for a in &values {
+            for b in &values {
+                let (qa, qb) = (Q::of(a), Q::of(b));
+                assert_eq!(qa.add(&qb).to_rational(), a + b, "{a} + {b}");
+                assert_eq!(qa.mul(&qb).to_rational(), a * b, "{a} * {b}");
+                let sum = qa.add(&qb).to_rational();
+                assert_eq!(sum.numer(), (a + b).numer());
+                assert_eq!(sum.denom(), (a + b).denom());
+            }
+        }
+    }
+}
