@@ -10,7 +10,9 @@
 //! **Invariants:** [`text`] re-parses to the same canonical expression; [`rust`] is an `f64`
 //! expression whose brackets come from the tree. Printing does no algebra and never panics.
 
+mod js;
 mod latex;
+mod mathml;
 mod names;
 mod prec;
 mod rust;
@@ -19,6 +21,7 @@ mod text;
 
 use crate::expr::Expr;
 
+pub use js::js_ident;
 pub use rust::rust_ident;
 
 /// Plain text in the input language that re-parses to the same expression:
@@ -46,4 +49,27 @@ pub fn latex_equation(lhs: &Expr, rhs: &Expr) -> String {
 /// `(204.0 / 25.0) * t`, `x.powi(2)`, `(omega * t).cos()`, `std::f64::consts::PI`.
 pub fn rust(e: &Expr) -> String {
     rust::RustPrinter::new().print(e).text
+}
+
+/// MathML presentation markup (one element, without the `<math>` wrapper), ordered for
+/// reading as [`latex`] is: `<msub><mi>F</mi><mn>0</mn></msub>` for `F0`.
+pub fn mathml(e: &Expr) -> String {
+    mathml::MathmlPrinter::for_exprs(&[e]).print(e).text
+}
+
+/// The MathML equation `lhs = rhs` as one `<mrow>`, both sides ordered with the same
+/// coordinates.
+pub fn mathml_equation(lhs: &Expr, rhs: &Expr) -> String {
+    let printer = mathml::MathmlPrinter::for_exprs(&[lhs, rhs]);
+    format!(
+        "<mrow>{}<mo>=</mo>{}</mrow>",
+        printer.print(lhs).text,
+        printer.print(rhs).text
+    )
+}
+
+/// A JavaScript expression (strict mode), with symbols named by [`js_ident`]:
+/// `(204 / 25) * t`, `Math.pow(x, 2)`, `Math.cos(omega * t)`, `Math.PI`.
+pub fn js(e: &Expr) -> String {
+    js::JsPrinter::new().print(e).text
 }

@@ -1,7 +1,8 @@
 //! Symbol names: the Greek-letter table and the split of a name into base and subscripts.
 //!
-//! One table serves two printers: LaTeX turns `omega` (or `ω`) into `\omega`, and the Rust
-//! printer turns `ω` into the identifier `omega`.
+//! One table serves the printers: LaTeX turns `omega` (or `ω`) into `\omega`, MathML turns
+//! `omega` into the letter `ω`, and the Rust and JavaScript printers turn `ω` into the
+//! identifier `omega`.
 
 /// Greek letters: the spelled-out name, the Unicode letter and the LaTeX command.
 /// `omicron` has no command of its own in LaTeX and prints as a Latin `o`.
@@ -59,6 +60,20 @@ pub(crate) fn greek_latex(piece: &str) -> Option<&'static str> {
         .iter()
         .find(|(name, letter, _)| *name == piece || Some(*letter) == single)
         .map(|(_, _, tex)| *tex)
+}
+
+/// The Unicode letter of a Greek letter spelled out (`omega` gives `ω`) or already written as
+/// one Unicode letter.
+pub(crate) fn greek_letter(piece: &str) -> Option<char> {
+    let mut chars = piece.chars();
+    let single = match (chars.next(), chars.next()) {
+        (Some(c), None) => Some(c),
+        _ => None,
+    };
+    GREEK
+        .iter()
+        .find(|(name, letter, _)| *name == piece || Some(*letter) == single)
+        .map(|(_, letter, _)| *letter)
 }
 
 /// The spelled-out name of a Unicode Greek letter: `ω` gives `omega`.
@@ -144,5 +159,8 @@ mod tests {
         assert_eq!(greek_latex("Omega"), Some("\\Omega"));
         assert_eq!(greek_latex("omegas"), None);
         assert_eq!(greek_ascii('θ'), Some("theta"));
+        assert_eq!(greek_letter("omega"), Some('ω'));
+        assert_eq!(greek_letter("Ω"), Some('Ω'));
+        assert_eq!(greek_letter("omegas"), None);
     }
 }

@@ -1,0 +1,587 @@
+//! The interactive page `index.html` in a real browser (headless Chromium, `--dump-dom`): its
+//! readouts agree with `harmonic::evaluate` over the same grid at several driving frequencies
+//! (off resonance, in the beats range, at exact resonance), its regime word follows the rule,
+//! and no script error occurs. A screenshot of every page is saved for review. The JavaScript
+//! printer is checked against the tree's own evaluation in the browser's JavaScript engine.
+//!
+//! Without Chromium these tests say so on stderr and pass (CI installs it; see `.ci/run`).
+
+#[allow(dead_code)]
+#[path = "print/support.rs"]
+mod support;
+
+use harmonic::derive::{Derivation, BEATS_RELATIVE_DETUNING};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::{Condvar, Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// The page's grid: `t_i = duration * i / (SAMPLES - 1)`.
+const SAMPLES: usize = 2001;
+/// The page's resonance rule: `|w - omega_n| <= RESONANCE_TOLERANCE * omega_n`.
+const RESONANCE_TOLERANCE: f64 = 1e-9;
+/// How long one browser run may take.
+const TIMEOUT: Duration = Duration::from_secs(90);
+
+/// The Chromium binary, if one runs.
+fn chromium() -> Option<&'static str> {
+    ["chromium", "chromium-browser"].into_iter().find(|b| {
+        Command::new(b)
+            .arg("--version")
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success())
+    })
+}
+
+fn skip() -> Option<&'static str> {
+    let found = chromium();
+    if found.is_none() {
+        eprintln!("SKIPPED: chromium is not installed (CI installs it; see .ci/run)");
+    }
+    found
+}
+
+/// At most this many browsers run at once (more only compete for the same cores).
+fn max_browsers() -> usize {
+    std::thread::available_parallelism().map_or(2, |n| n.get().clamp(2, 8))
+}
+
+/// A slot among the browsers that may run at once, held while it lives.
+struct Slot;
+
+static RUNNING: Mutex<usize> = Mutex::new(0);
+static FREED: Condvar = Condvar::new();
+
+impl Slot {
+    fn take() -> Slot {
+        let mut running = RUNNING.lock().unwrap_or_else(|e| e.into_inner());
+        while *running >= max_browsers() {
+            running = FREED.wait(running).unwrap_or_else(|e| e.into_inner());
+        }
+        *running += 1;
+        Slot
+    }
+}
+
+impl Drop for Slot {
+    fn drop(&mut self) {
+        let mut running = RUNNING.lock().unwrap_or_else(|e| e.into_inner());
+        *running -= 1;
+        FREED.notify_one();
+    }
+}
+
+/// Runs Chromium headless on `url` with a fresh profile and the given extra arguments;
+/// returns its standard output.
+fn run_chromium(browser: &str, url: &str, extra: &[String]) -> String {
+    let _slot = Slot::take();
+    let profile = tempfile::tempdir().expect("profile directory");
+    let mut child = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--virtual-time-budget=5000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .args(extra)
+        .arg(url)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start chromium");
+    let mut stdout = child.stdout.take().expect("chromium's stdout");
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut stdout, &mut s).map(|_| s)
+    });
+    let start = Instant::now();
+    loop {
+        match child.try_wait().expect("wait for chromium") {
+            Some(status) => {
+                assert!(status.success(), "chromium failed on {url}: {status}");
+                break;
+            }
+            None if start.elapsed() > TIMEOUT => {
+                let _ = child.kill();
+                let _ = child.wait();
+                panic!("chromium took longer than {TIMEOUT:?} on {url}");
+            }
+            None => std::thread::sleep(Duration::from_millis(50)),
+        }
+    }
+    reader
+        .join()
+        .expect("reader thread")
+        .expect("chromium's output is UTF-8")
+}
+
+fn file_url(path: &Path, query: &str) -> String {
+    format!("file://{}{query}", path.display())
+}
+
+/// The text content of the element with `id` in a dumped DOM (up to its first child tag).
+fn text_of(dom: &str, id: &str) -> Option<String> {
+    let at = dom.find(&format!("id=\"{id}\""))?;
+    let open_end = at + dom[at..].find('>')? + 1;
+    let len = dom[open_end..].find('<')?;
+    Some(
+        dom[open_end..open_end + len]
+            .replace("&amp;", "&")
+            .replace("&lt;", "<")
+            .replace("&gt;", ">"),
+    )
+}
+
+/// An attribute of the element with `id` in a dumped DOM.
+fn attribute_of(dom: &str, id: &str, name: &str) -> Option<String> {
+    let at = dom.find(&format!("id=\"{id}\""))?;
+    let tag_start = dom[..at].rfind('<')?;
+    let tag_end = at + dom[at..].find('>')?;
+    let tag = &dom[tag_start..tag_end];
+    let key = format!(" {name}=\"");
+    let from = tag.find(&key)? + key.len();
+    let len = tag[from..].find('"')?;
+    Some(tag[from..from + len].to_string())
+}
+
+fn derivation_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(Path::new(ROOT).join("derivations"))
+        .expect("derivations/")
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .collect();
+    names.sort();
+    names
+}
+
+fn source(name: &str) -> (String, String) {
+    let path = format!("derivations/{name}.toml");
+    let text = std::fs::read_to_string(Path::new(ROOT).join(&path)).expect("derivation file");
+    (path, text)
+}
+
+fn derive(path: &str, text: &str) -> Derivation {
+    harmonic::report::derive_source(path, text).unwrap_or_else(|f| panic!("{f}"))
+}
+
+/// The derivation file with the value of the parameter `omega` replaced by `v`.
+fn with_omega(text: &str, v: &str) -> String {
+    let mut replaced = 0;
+    let lines: Vec<String> = text
+        .lines()
+        .map(|line| {
+            let is_omega = line.trim_start().strip_prefix("omega").is_some_and(|rest| {
+                rest.trim_start().starts_with('=') && line.contains("value = \"")
+            });
+            if !is_omega {
+                return line.to_string();
+            }
+            replaced += 1;
+            let start = line
+                .find("value = \"")
+                .map_or(0, |i| i + "value = \"".len());
+            let end = start + line[start..].find('"').unwrap_or(0);
+            format!("{}{v}{}", &line[..start], &line[end..])
+        })
+        .collect();
+    assert_eq!(
+        replaced, 1,
+        "one `omega = {{ value = \"…\" }}` line expected"
+    );
+    lines.join("\n") + "\n"
+}
+
+/// The peak of |q| over the page's grid, from `harmonic::evaluate`.
+fn peak(d: &Derivation) -> f64 {
+    let n = SAMPLES - 1;
+    let times: Vec<f64> = (0..SAMPLES)
+        .map(|i| d.model.duration * i as f64 / n as f64)
+        .collect();
+    harmonic::evaluate(d, &times)
+        .expect("numeric response")
+        .iter()
+        .map(|r| r.1.abs())
+        .fold(0.0, f64::max)
+}
+
+fn omega_n(d: &Derivation) -> f64 {
+    d.standard
+        .omega_n_value
+        .as_ref()
+        .and_then(|w| w.eval_f64(&Default::default()).ok())
+        .expect("omega_n with numbers")
+}
+
+/// The page's regime rule, on the frequency alone.
+fn regime(w: f64, wn: f64) -> &'static str {
+    let detuning = (w - wn).abs();
+    if detuning == 0.0 || detuning <= RESONANCE_TOLERANCE * wn {
+        "resonance"
+    } else if detuning <= BEATS_RELATIVE_DETUNING * wn {
+        "beats"
+    } else {
+        "off-resonance"
+    }
+}
+
+fn number(dom: &str, id: &str, what: &str) -> f64 {
+    let text = text_of(dom, id).unwrap_or_else(|| panic!("{what}: no #{id}"));
+    text.trim()
+        .parse()
+        .unwrap_or_else(|_| panic!("{what}: #{id} is not a number: {text:?}"))
+}
+
+/// Checks what every dumped page must show: the scripts ran, and no error was reported.
+fn check_ran(dom: &str, what: &str) {
+    let html_tag = &dom[dom.find("<html").expect("an <html> tag")..];
+    let html_tag = &html_tag[..html_tag.find('>').expect("end of the <html> tag")];
+    assert!(
+        html_tag.contains("data-ready=\"true\""),
+        "{what}: the page's script did not finish"
+    );
+    let errors = text_of(dom, "errors").unwrap_or_default();
+    assert!(errors.trim().is_empty(), "{what}: script errors: {errors}");
+}
+
+/// One state of a page: the query, the value the slider should hold, the expected peak and
+/// regime.
+struct Case {
+    query: String,
+    omega: f64,
+    peak: f64,
+    regime: &'static str,
+}
+
+fn check_case(dom: &str, name: &str, c: &Case) {
+    let what = format!("{name}{}", c.query);
+    check_ran(dom, &what);
+    let got = number(dom, "peak", &what);
+    assert!(
+        (got - c.peak).abs() <= 1e-6 * c.peak.abs().max(1e-12),
+        "{what}: #peak {got} but evaluate gives {}",
+        c.peak
+    );
+    let omega = number(dom, "omega", &what);
+    assert!(
+        (omega - c.omega).abs() <= 1e-9 * c.omega.abs(),
+        "{what}: #omega {omega}, expected {}",
+        c.omega
+    );
+    let regime = text_of(dom, "regime").unwrap_or_default();
+    assert_eq!(regime, c.regime, "{what}: #regime");
+}
+
+/// The page of every derivation, rendered once for all the tests of this file (in parallel)
+/// into `target/tmp/browser-pages/NAME/`.
+fn page(name: &str) -> PathBuf {
+    static PAGES: OnceLock<PathBuf> = OnceLock::new();
+    let root = PAGES.get_or_init(|| {
+        let root = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser-pages");
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).expect("page folder");
+        std::thread::scope(|scope| {
+            for name in derivation_names() {
+                let root = &root;
+                scope.spawn(move || {
+                    let (path, text) = source(&name);
+                    harmonic::emit::write_all(&derive(&path, &text), root)
+                        .unwrap_or_else(|e| panic!("{name}: {e}"));
+                });
+            }
+        });
+        root
+    });
+    root.join(name).join("index.html")
+}
+
+fn shortest(x: f64) -> String {
+    format!("{x}")
+}
+
+/// The cases of one page: the file's own value, then off resonance, two in the beats range
+/// (below and above), and exact resonance where `omega_n` is a decimal (so that the
+/// derivation, too, decides resonance).
+fn cases(name: &str) -> Vec<Case> {
+    let (path, text) = source(name);
+    let d = derive(&path, &text);
+    let wn = omega_n(&d);
+    let file_omega = d
+        .model
+        .parameters
+        .iter()
+        .find(|p| p.name == "omega")
+        .and_then(|p| p.value.as_ref())
+        .and_then(|v| v.eval_f64(&Default::default()).ok())
+        .expect("omega has a value");
+    let mut out = vec![Case {
+        query: String::new(),
+        omega: file_omega,
+        peak: peak(&d),
+        regime: regime(file_omega, wn),
+    }];
+    let mut candidates = vec![
+        shortest((0.6 * wn * 1000.0).round() / 1000.0),
+        shortest((0.95 * wn * 1000.0).round() / 1000.0),
+        shortest((1.04 * wn * 1000.0).round() / 1000.0),
+    ];
+    let exact = shortest(wn);
+    candidates.push(exact.clone());
+    for v in candidates {
+        let dv = derive(&path, &with_omega(&text, &v));
+        let w: f64 = v.parse().expect("a number");
+        let expected = regime(w, wn);
+        if v == exact {
+            // Only where omega_n is a decimal number, so that the derivation sees the same
+            // frequency (and, undamped, decides resonance exactly).
+            let same = format!("{}", omega_n(&dv)) == v;
+            let resonant = dv.numeric.as_ref().is_some_and(|c| c.resonant);
+            if !(same && (resonant || dv.damping.is_some())) {
+                continue;
+            }
+            assert_eq!(expected, "resonance", "{name} at omega = {v}");
+        }
+        // The word agrees with the derivation's own decisions where they apply.
+        let at_rest = dv
+            .initial
+            .as_ref()
+            .is_some_and(|(x0, v0)| x0.is_zero() && v0.is_zero());
+        let one_cosine = dv.numeric.as_ref().is_some_and(|c| {
+            c.forcing.terms().len() == 1 && harmonic::print::text(&c.forcing).contains("cos(")
+        });
+        let undamped = dv.damping.is_none();
+        if undamped && at_rest && one_cosine {
+            assert_eq!(
+                dv.beats.is_some(),
+                expected == "beats",
+                "{name} at omega = {v}: derive's beats and the page's rule differ"
+            );
+        }
+        if undamped {
+            assert_eq!(
+                dv.growth.is_some(),
+                expected == "resonance",
+                "{name} at omega = {v}: derive's resonance and the page's rule differ"
+            );
+        }
+        out.push(Case {
+            query: format!("?omega={v}"),
+            omega: w,
+            peak: peak(&dv),
+            regime: expected,
+        });
+    }
+    out
+}
+
+#[test]
+fn pages_match_eval_in_chromium() {
+    let Some(browser) = skip() else {
+        return;
+    };
+    let names = derivation_names();
+    let mut resonance_checked = Vec::new();
+    let results: Vec<(String, Vec<&'static str>)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = names
+            .iter()
+            .map(|name| {
+                scope.spawn(move || {
+                    let page = page(name);
+                    let mut regimes = Vec::new();
+                    for c in cases(name) {
+                        let dom = run_chromium(
+                            browser,
+                            &file_url(&page, &c.query),
+                            &["--dump-dom".to_string()],
+                        );
+                        check_case(&dom, name, &c);
+                        regimes.push(c.regime);
+                    }
+                    (name.clone(), regimes)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    for (name, regimes) in &results {
+        assert!(
+            regimes.contains(&"beats") && regimes.contains(&"off-resonance"),
+            "{name}: {regimes:?}"
+        );
+        if regimes.iter().filter(|r| **r == "resonance").count() > 0 {
+            resonance_checked.push(name.clone());
+        }
+    }
+    assert!(
+        resonance_checked.len() >= 3,
+        "exact resonance was checked on too few pages: {resonance_checked:?}"
+    );
+}
+
+#[test]
+fn query_is_clamped_and_invalid_values_are_ignored() {
+    let Some(browser) = skip() else {
+        return;
+    };
+    let (path, text) = source("spring_mass");
+    let page = page("spring_mass");
+    let html = std::fs::read_to_string(&page).expect("the page");
+    let max = attribute_of(&html, "omega-slider", "max").expect("the slider's max");
+    let max_v: f64 = max.parse().expect("a number");
+
+    let dom = run_chromium(
+        browser,
+        &file_url(&page, "?omega=1e6"),
+        &["--dump-dom".to_string()],
+    );
+    let d = derive(&path, &with_omega(&text, &max));
+    check_case(
+        &dom,
+        "spring_mass",
+        &Case {
+            query: "?omega=1e6".to_string(),
+            omega: max_v,
+            peak: peak(&d),
+            regime: regime(max_v, omega_n(&d)),
+        },
+    );
+    assert!(text_of(&dom, "status").is_some_and(|s| s.contains("outside")));
+
+    let dom = run_chromium(
+        browser,
+        &file_url(&page, "?omega=abc"),
+        &["--dump-dom".to_string()],
+    );
+    check_ran(&dom, "spring_mass?omega=abc");
+    assert!(text_of(&dom, "status").is_some_and(|s| s.starts_with("Ignored")));
+    assert_eq!(number(&dom, "omega", "?omega=abc"), 8.16);
+}
+
+#[test]
+fn screenshots_for_review() {
+    let Some(browser) = skip() else {
+        return;
+    };
+    let shots = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser-screenshots");
+    std::fs::create_dir_all(&shots).expect("screenshot folder");
+    std::thread::scope(|scope| {
+        for name in derivation_names() {
+            let shots = shots.clone();
+            scope.spawn(move || {
+                let page = page(&name);
+                let png = shots.join(format!("{name}.png"));
+                let _ = std::fs::remove_file(&png);
+                run_chromium(
+                    browser,
+                    &file_url(&page, ""),
+                    &[
+                        format!("--screenshot={}", png.display()),
+                        "--window-size=1200,1600".to_string(),
+                    ],
+                );
+                let bytes = std::fs::read(&png).unwrap_or_else(|e| panic!("{name}: {e}"));
+                assert!(
+                    bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000,
+                    "{name}: not a screenshot"
+                );
+            });
+        }
+    });
+    eprintln!("screenshots for review: {}", shots.display());
+}
+
+/// The page needs nothing from the network: no external resource of any kind, and a policy
+/// that forbids loading one.
+#[test]
+fn pages_are_self_contained() {
+    for name in derivation_names() {
+        let html = std::fs::read_to_string(page(&name)).expect("the page");
+        for needle in [
+            "http:", "https:", "//cdn", " src=", "<link", "url(", "@import", "<iframe",
+        ] {
+            assert!(
+                !html.contains(needle),
+                "{name}: the page contains {needle:?}"
+            );
+        }
+        assert!(
+            html.contains("content=\"default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'\""),
+            "{name}: no content security policy"
+        );
+        // Every script is inline, and MathML is there for the browser to render.
+        assert_eq!(
+            html.matches("<script>").count(),
+            html.matches("</script>").count()
+        );
+        assert!(
+            html.contains("<math display=\"block\">"),
+            "{name}: no MathML"
+        );
+    }
+}
+
+/// The JavaScript printer against the tree's own `f64` evaluation, in the browser's engine.
+#[test]
+fn js_printer_agrees_with_eval() {
+    let Some(browser) = skip() else {
+        return;
+    };
+    use harmonic::print::{js, js_ident};
+    use harmonic::Symbol;
+    let es = support::exprs(0x15_c0de, 300, 4);
+    let mut script = String::from("\"use strict\";\n(function () {\n");
+    for (name, primes, v) in support::VARS {
+        let ident = js_ident(&Symbol::with_primes(name, *primes));
+        script.push_str(&format!("  const {ident} = {v:?};\n"));
+    }
+    script.push_str("  const out = [];\n");
+    for e in &es {
+        script.push_str(&format!("  out.push(String({}));\n", js(e)));
+    }
+    script.push_str("  document.getElementById(\"out\").textContent = out.join(\" \");\n");
+    script.push_str("  document.documentElement.setAttribute(\"data-ready\", \"true\");\n})();\n");
+    let page = format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"></head><body><pre id=\"errors\"></pre><pre id=\"out\"></pre>\n<script>window.onerror = function (m) {{ document.getElementById(\"errors\").textContent += m; }};</script>\n<script>\n{script}</script></body></html>\n"
+    );
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let file = tmp.path().join("printed.html");
+    std::fs::write(&file, page).expect("write the page");
+    let dom = run_chromium(browser, &file_url(&file, ""), &["--dump-dom".to_string()]);
+    check_ran(&dom, "printed.html");
+    let out = text_of(&dom, "out").expect("#out");
+    let values: Vec<&str> = out.split(' ').collect();
+    assert_eq!(values.len(), es.len());
+    let env = support::env();
+    let mut checked = 0;
+    for (e, got) in es.iter().zip(values) {
+        let Ok(want) = e.eval_f64(&env) else {
+            continue;
+        };
+        let got: f64 = got
+            .parse()
+            .unwrap_or_else(|_| panic!("{}: {got}", harmonic::print::text(e)));
+        let scale = 1.0 + support::magnitude(e, &support::value).max(want.abs());
+        assert!(
+            (got - want).abs() <= 1e-9 * scale,
+            "{}\n  js {}\n  got {got}, eval_f64 gives {want}",
+            harmonic::print::text(e),
+            js(e)
+        );
+        checked += 1;
+    }
+    assert!(checked >= 150, "only {checked} finite cases were compared");
+}
