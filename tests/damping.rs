@@ -9,10 +9,7 @@ use harmonic::solve::Regime;
 use harmonic::steps::Rule;
 
 fn damped(name: &str) -> Derivation {
-    let path = format!(
-        "{}/tests/fixtures/damped/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let path = format!("{}/derivations/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     let src = std::fs::read_to_string(&path).expect("fixture");
     derive_source(&path, &src).unwrap_or_else(|f| panic!("{f}"))
 }

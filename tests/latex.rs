@@ -260,6 +260,157 @@ fn beats_and_resonance_sections() {
     );
 }
 
+// ----- viscous damping -----------------------------------------------------------------------
+
+/// The number after `\approx` in the line of `doc` that contains `needle`.
+fn number_after(doc: &str, needle: &str) -> f64 {
+    let line = doc
+        .lines()
+        .find(|l| l.contains(needle))
+        .unwrap_or_else(|| panic!("no line with {needle:?}"));
+    let tail = &line[line.find(needle).expect("found") + needle.len()..];
+    let tail = &tail[tail
+        .find("\\approx")
+        .unwrap_or_else(|| panic!("no \\approx in {line:?}"))
+        + "\\approx".len()..];
+    let number: String = tail
+        .trim_start()
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | '-'))
+        .collect();
+    number
+        .parse()
+        .unwrap_or_else(|_| panic!("no number in {line:?}"))
+}
+
+#[test]
+fn damped_worked_examples() {
+    for (name, zeta, regime, heading) in [
+        (
+            "damped_light",
+            "0.05",
+            "underdamped",
+            "Case $\\zeta < 1$: underdamped",
+        ),
+        (
+            "damped_critical",
+            "1",
+            "critically damped",
+            "Case $\\zeta = 1$: critically damped",
+        ),
+        (
+            "damped_over",
+            "1.5",
+            "overdamped",
+            "Case $\\zeta > 1$: overdamped",
+        ),
+        (
+            "damped_resonance",
+            "0.1",
+            "underdamped",
+            "Case $\\zeta < 1$: underdamped",
+        ),
+    ] {
+        let d = example(name);
+        let doc = tex(&d);
+        let zeta_row = format!(r"\zeta &= \frac{{c}}{{2 \sqrt{{k m}}}} = {zeta}.");
+        let regime_sentence =
+            format!(", so the system is {regime}, and the homogeneous solution is");
+        assert_contains_all(
+            &doc,
+            name,
+            &[
+                "Worked example: a damped single-degree-of-freedom system",
+                "so its equation numbers are not cited here",
+                &zeta_row,
+                r"m \ddot{x} + c \dot{x} + k x = F_{0} \cos\left(\omega t\right)",
+                r"Comparing it with $\ddot{x} + 2 \zeta \omega_{n} \dot{x} + \omega_{n}^{2} x = f(t)$",
+                // The three general cases, each with its homogeneous form.
+                "\\subsection*{Case $\\zeta < 1$: underdamped}",
+                "\\subsection*{Case $\\zeta = 1$: critically damped}",
+                "\\subsection*{Case $\\zeta > 1$: overdamped}",
+                heading,
+                r"x = \left(A_{1} \sin\left(\omega_{d} t\right) + A_{2} \cos\left(\omega_{d} t\right)\right) e^{-\zeta \omega_{n} t}",
+                r"x = \left(A_{1} + A_{2} t\right) e^{-\omega_{n} t}",
+                r"x_{p} = X_{1} \cos\left(\omega t\right) + X_{2} \sin\left(\omega t\right)",
+                &regime_sentence,
+                // The split, the steady state, amplitude and phase, the magnification.
+                r"\subsection*{Transient and steady state}",
+                r"x_{\mathrm{transient}} &=",
+                r"x_{\mathrm{steady}} &=",
+                r"\section*{Steady-state amplitude and phase}",
+                r"~\mathrm{rad} = ",
+                r"\frac{X \omega_{n}^{2}}{f_{0}} = \frac{1}{\sqrt{\left(1 - r^{2}\right)^{2} + \left(2 \zeta r\right)^{2}}} \approx",
+                r"table[x=r, y=m]{\magnificationtable}",
+                r"table[x=t, y=steady]{\responsetable}",
+                r"\S\,2.1 and \S\,2.2.",
+                r"the closed form is verified",
+            ],
+        );
+        // No prose of the undamped module, and none of its equation numbers.
+        for absent in [
+            r"r = \pm i\,\omega_{n}",
+            r"\tag*{(",
+            "Numbers in the right margin",
+            "differs from the natural frequency",
+            "As long as the driving and natural frequencies are not equal",
+        ] {
+            assert!(!doc.contains(absent), "{name}: {absent:?} in the document");
+        }
+        // The magnification X k / F0 = 10 X (k = 1000, F0 = 100), X the exact steady amplitude.
+        let x = d.steady[0]
+            .amplitude
+            .eval_f64(&Default::default())
+            .expect("X");
+        let shown = number_after(&doc, "\\frac{X \\omega_{n}^{2}}{f_{0}} =");
+        assert!(
+            (shown - 10.0 * x).abs() <= 1e-5 * 10.0 * x,
+            "{name}: magnification {shown} vs X k/F0 = {}",
+            10.0 * x
+        );
+        // The phase in degrees is the phase in radians.
+        let degrees = d.steady[0].phase.to_degrees();
+        let line = doc
+            .lines()
+            .find(|l| l.contains("~\\mathrm{rad} = "))
+            .expect("phase line");
+        let shown: f64 = line
+            .split("~\\mathrm{rad} = ")
+            .nth(1)
+            .and_then(|t| t.split('^').next())
+            .and_then(|t| t.parse().ok())
+            .expect("degrees");
+        assert!(
+            (shown - degrees).abs() <= 1e-4 * degrees.abs().max(1.0),
+            "{name}: {line}"
+        );
+        // The step logs: the damping steps, no module equation numbers.
+        let md = steps_markdown(&d);
+        assert!(md.contains("treats undamped systems only"), "{name}");
+        assert!(
+            !md.contains("(Eq."),
+            "{name}: an equation number in steps.md"
+        );
+        for rule in ["damping-ratio", "damped-frequency", "steady-state"] {
+            assert!(md.contains(&format!("`{rule}`")), "{name}: {rule}");
+        }
+        let fragment = steps_latex(&d);
+        assert!(
+            !fragment.contains("(Eq.~"),
+            "{name}: an equation number in the fragment"
+        );
+        assert!(
+            fragment.contains(r"(case $\zeta > 1$)"),
+            "{name}: the conditions as math"
+        );
+    }
+    let resonance = tex(&example("damped_resonance"));
+    assert!(resonance.contains("The system is driven at its natural frequency, $r = 1$"));
+    assert!(resonance.contains(r"\phi &\approx 1.5708~\mathrm{rad} = 90^{\circ}."));
+    let pendulum = tex(&example("damped_pendulum"));
+    assert!(pendulum.contains("peak of the integrated original equation"));
+}
+
 // ----- every derivation file -----------------------------------------------------------------
 
 #[test]

@@ -2,7 +2,10 @@
 //! the axis mapping, and determinism.
 
 use harmonic::derive::Derivation;
-use harmonic::emit::{response_svg, EmitError};
+use harmonic::emit::{
+    frequency_response, frequency_response_svg, render_all, response_svg, EmitError, Templates,
+    FREQUENCY_RESPONSE_ZETAS,
+};
 use harmonic::report::derive_source;
 
 // ---------------------------------------------------------------- derivations
@@ -510,4 +513,297 @@ fn non_finite_samples_are_skipped() {
     s[4].0 = f64::INFINITY;
     let els = elements(&render(&d, Some(&s)));
     assert_eq!(of_tag(&els, "circle").len(), 48 + 1);
+}
+
+// ---------------------------------------------------------------- damping
+
+const DAMPED: [&str; 6] = [
+    "damped_light",
+    "damped_critical",
+    "damped_over",
+    "damped_resonance",
+    "damped_pendulum",
+    "damped_pendulum_energy",
+];
+
+fn value(e: &harmonic::Expr) -> f64 {
+    e.eval_f64(&Default::default()).expect("a number")
+}
+
+/// The damping ratio, the natural frequency and the forcing amplitude per unit inertia of a
+/// damped derivation with one forcing term.
+fn damped_numbers(d: &Derivation) -> (f64, f64, f64) {
+    let zeta = value(
+        d.damping
+            .as_ref()
+            .and_then(|z| z.zeta_value.as_ref())
+            .expect("zeta"),
+    );
+    let wn = value(d.standard.omega_n_value.as_ref().expect("omega_n"));
+    let values = d.model.values();
+    let f0 = value(&d.standard.amplitudes[0].rhs.subs(&values));
+    (zeta, wn, f0)
+}
+
+#[test]
+fn damped_response_shows_the_steady_state_dashed() {
+    let d = from_file("damped_light");
+    let els = elements(&render(&d, Some(&samples(&d, 2001))));
+    assert!(texts(&els).contains(&"steady state"), "{:?}", texts(&els));
+    let runs = dashed_runs(&els);
+    assert_eq!(runs.len(), 1, "one dashed curve: the steady state");
+    // It is the particular solution, read back through the axes.
+    let (tx, ty) = axes(&els);
+    let particular = &d.numeric.as_ref().expect("numeric").particular;
+    let t = harmonic::Symbol::new("t");
+    let tol = 1.5 / ty.b.abs();
+    for &(px, py) in runs[0].iter().step_by(7) {
+        let tv = tx.value(px);
+        let x = particular
+            .eval(&|s: &harmonic::Symbol| (s == &t).then_some(tv))
+            .expect("value");
+        // The dash ends are interpolated: compare within the slope over a pixel.
+        let slope = 0.3 * 8.16 / tx.b;
+        assert!(
+            (ty.value(py) - x).abs() <= tol + slope,
+            "steady state at t = {tv}: drawn {} vs {x}",
+            ty.value(py)
+        );
+    }
+    // No envelope and no steady state for an undamped system.
+    let undamped = elements(&render(&from_file("spring_mass"), None));
+    assert!(!texts(&undamped).contains(&"steady state"));
+}
+
+/// The elements of one panel of `frequency_response.svg`: the magnification above y = 500 px,
+/// the phase below.
+fn panel(els: &[Element], upper: bool) -> Vec<&Element> {
+    let y_of = |e: &Element| match e.tag.as_str() {
+        "text" => e.attr("y").and_then(|v| v.parse::<f64>().ok()),
+        "circle" => e.attr("cy").and_then(|v| v.parse::<f64>().ok()),
+        "polyline" => e.points().first().map(|p| p.1),
+        _ => None,
+    };
+    els.iter()
+        .filter(|e| y_of(e).is_some_and(|y| (y < 500.0) == upper))
+        .collect()
+}
+
+/// The axes of one panel from its tick labels.
+fn panel_axes(els: &[&Element]) -> (Axis, Axis) {
+    let numeric = |anchor: &str| -> Vec<(f64, &Element)> {
+        els.iter()
+            .filter(|e| e.tag == "text")
+            .filter(|e| e.attr("text-anchor") == Some(anchor) && e.attr("transform").is_none())
+            .filter_map(|e| e.text.parse::<f64>().ok().map(|v| (v, *e)))
+            .collect()
+    };
+    let y: Vec<(f64, f64)> = numeric("end")
+        .iter()
+        .map(|(v, e)| (*v, e.num("y")))
+        .collect();
+    let x: Vec<(f64, f64)> = numeric("middle")
+        .iter()
+        .map(|(v, e)| (*v, e.num("x")))
+        .collect();
+    (Axis::fit(&x), Axis::fit(&y))
+}
+
+/// The polylines of one stroke colour and width.
+fn strokes<'a>(els: &[&'a Element], color: &str, width: &str) -> Vec<&'a Element> {
+    els.iter()
+        .copied()
+        .filter(|e| {
+            e.tag == "polyline"
+                && e.attr("stroke") == Some(color)
+                && e.attr("stroke-width") == Some(width)
+                && e.points().len() > 20
+        })
+        .collect()
+}
+
+/// The system's own curve is red and 3 px wide.
+const SYSTEM: (&str, &str) = ("#D62728", "3");
+
+#[test]
+fn frequency_response_is_well_formed_with_labels_and_legend() {
+    for name in DAMPED {
+        let d = from_file(name);
+        let svg = frequency_response_svg(&d).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert_eq!(
+            svg,
+            frequency_response_svg(&d).expect("again"),
+            "{name}: deterministic"
+        );
+        let els = elements(&svg);
+        let texts = texts(&els);
+        let title = format!("{}: frequency response", d.model.title);
+        for want in [
+            title.as_str(),
+            "magnification X k/F₀",
+            "phase φ (°)",
+            "driving frequency",
+        ] {
+            assert!(texts.contains(&want), "{name}: no {want:?} in {texts:?}");
+        }
+        assert_eq!(
+            texts.iter().filter(|t| **t == "r = ω/ωₙ").count(),
+            2,
+            "{name}: the r axis of both panels"
+        );
+        // The system's damping ratio, and the standard ones that differ from it.
+        let (zeta, _, _) = damped_numbers(&d);
+        let own = texts
+            .iter()
+            .find(|t| t.ends_with("(this system)"))
+            .unwrap_or_else(|| panic!("{name}: no curve of the system in {texts:?}"));
+        let shown: f64 = own
+            .trim_start_matches("ζ = ")
+            .trim_end_matches(" (this system)")
+            .parse()
+            .expect("a number");
+        assert!((shown - zeta).abs() <= 5e-4 * zeta, "{name}: {own}");
+        let mut curves = 1;
+        for z in FREQUENCY_RESPONSE_ZETAS {
+            let label = format!("ζ = {z}");
+            let same = (z - zeta).abs() <= 1e-12;
+            assert_eq!(texts.contains(&label.as_str()), !same, "{name}: {label}");
+            curves += usize::from(!same);
+        }
+        for upper in [true, false] {
+            let p = panel(&els, upper);
+            let lines: Vec<&Element> = p
+                .iter()
+                .copied()
+                .filter(|e| e.tag == "polyline" && e.points().len() > 100)
+                .collect();
+            assert!(
+                lines.len() >= curves,
+                "{name}: {} curves in a panel, expected {curves}",
+                lines.len()
+            );
+        }
+    }
+}
+
+/// The curves read back through the axes of their panel agree with
+/// 1/sqrt((1 - r^2)^2 + (2 zeta r)^2) and atan2(2 zeta r, 1 - r^2), and the marked driving
+/// frequency sits at r = omega/omega_n and at the derivation's steady amplitude, X omega_n^2
+/// / f0.
+#[test]
+fn frequency_response_curves_and_operating_point() {
+    for name in DAMPED {
+        let d = from_file(name);
+        let (zeta, wn, f0) = damped_numbers(&d);
+        let els = elements(&frequency_response_svg(&d).expect("renders"));
+        for upper in [true, false] {
+            let p = panel(&els, upper);
+            let (tx, ty) = panel_axes(&p);
+            let f = |r: f64| {
+                let (m, phase) = frequency_response(r, zeta);
+                if upper {
+                    m
+                } else {
+                    phase
+                }
+            };
+            let own = strokes(&p, SYSTEM.0, SYSTEM.1);
+            assert!(!own.is_empty(), "{name}: the system's curve");
+            let mut checked = 0;
+            for &(px, py) in own
+                .iter()
+                .flat_map(|e| e.points())
+                .collect::<Vec<_>>()
+                .iter()
+            {
+                let r = tx.value(px);
+                let half = 0.5 / tx.b;
+                let slope = (ty.pixel(f(r + half)) - ty.pixel(f(r - half))).abs();
+                assert!(
+                    (ty.pixel(f(r)) - py).abs() <= 1.5 + slope,
+                    "{name}: at r = {r} drawn {} vs {}",
+                    ty.value(py),
+                    f(r)
+                );
+                checked += 1;
+            }
+            assert!(checked > 1000, "{name}: {checked} points");
+            // The marker.
+            // (The legend's glyph is the smaller circle.)
+            let marks: Vec<&&Element> = p
+                .iter()
+                .filter(|e| e.tag == "circle" && e.attr("r") == Some("6"))
+                .collect();
+            assert_eq!(marks.len(), 1, "{name}: one driving frequency");
+            let steady = &d.steady[0];
+            let r = value(&steady.frequency) / wn;
+            let expected = if upper {
+                // Independent of the plot's formula: the derivation's exact amplitude.
+                value(&steady.amplitude) * wn * wn / f0
+            } else {
+                f(r)
+            };
+            let (cx, cy) = (marks[0].num("cx"), marks[0].num("cy"));
+            assert!((tx.value(cx) - r).abs() <= 1.0 / tx.b, "{name}: r = {r}");
+            assert!(
+                (ty.value(cy) - expected).abs() <= 1.5 / ty.b.abs(),
+                "{name}: marker at {} vs {expected}",
+                ty.value(cy)
+            );
+        }
+    }
+}
+
+/// The magnification of the textbook is the derivation's exact steady amplitude, to rounding:
+/// X = (f0 / omega_n^2) / sqrt((1 - r^2)^2 + (2 zeta r)^2), and the phase is atan2(Bs, As).
+#[test]
+fn magnification_agrees_with_the_derivation() {
+    for name in DAMPED {
+        let d = from_file(name);
+        let (zeta, wn, f0) = damped_numbers(&d);
+        let steady = &d.steady[0];
+        let r = value(&steady.frequency) / wn;
+        let (m, phase) = frequency_response(r, zeta);
+        let x = value(&steady.amplitude);
+        assert!(
+            (f0 / (wn * wn) * m - x).abs() <= 1e-12 * x,
+            "{name}: {} vs {x}",
+            f0 / (wn * wn) * m
+        );
+        // A cosine force: the phase of X cos(omega t - phi) is the lag behind the force.
+        assert!(
+            (phase.to_radians() - steady.phase).abs() <= 1e-12,
+            "{name}: {phase} deg vs {} rad",
+            steady.phase
+        );
+    }
+    // The textbook values: 1 at r = 0, 1/(2 zeta) and 90 degrees at r = 1, 0 as r grows.
+    let (m, phase) = frequency_response(0.0, 0.3);
+    assert_eq!((m, phase), (1.0, 0.0));
+    let (m, phase) = frequency_response(1.0, 0.1);
+    assert!((m - 5.0).abs() <= 1e-15 && (phase - 90.0).abs() <= 1e-13);
+    assert!(frequency_response(1e3, 0.1).0 < 1.1e-6);
+}
+
+#[test]
+fn frequency_response_only_for_damped_systems() {
+    let templates = Templates::new().expect("templates");
+    for (name, damped) in [
+        ("spring_mass", false),
+        ("spring_pendulum", false),
+        ("damped_light", true),
+        ("damped_pendulum", true),
+    ] {
+        let d = from_file(name);
+        let files = render_all(&d, &templates).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let has = files.iter().any(|(n, _)| n == "frequency_response.svg");
+        assert_eq!(has, damped, "{name}");
+        if !damped {
+            match frequency_response_svg(&d) {
+                Err(EmitError::Plot(m)) => assert!(m.contains("damped"), "{m}"),
+                other => panic!("{name}: {:?}", other.map(|s| s.len())),
+            }
+        }
+    }
 }

@@ -73,6 +73,9 @@ fn probe_main(numeric: bool, scenarios: &[Scenario]) -> String {
     if numeric {
         s.push_str("    println!(\"natural_frequency 0.0 {NATURAL_FREQUENCY:?} 0.0 0.0 0.0\");\n");
         s.push_str("    let base = Parameters::default();\n");
+        // Every item is used (-D warnings); `sample` itself is checked in tests/sample.rs.
+        s.push_str("    let mut grid = [0.0; 3];\n    sample(0.0, 0.5, &mut grid);\n");
+        s.push_str("    println!(\"sample {grid:?}\");\n");
     }
     s.push_str("    let scenarios: Vec<(&str, Parameters)> = vec![\n");
     for sc in scenarios {
@@ -718,4 +721,300 @@ terms = [ { label = "spring", expr = "-k*y" } ]
     };
     compare(&probe, "numeric", 1e-12, &exact);
     compare(&probe, "default", 1e-12, &exact);
+}
+
+// ---------------------------------------------------------------------------------------
+// Viscous damping
+
+/// Every damped derivation of `derivations/`: the numeric functions and the parametric ones
+/// with the file's parameters against the derivation, and the velocity against a finite
+/// difference.
+#[test]
+fn damped_solutions_compile_and_agree() {
+    for name in [
+        "damped_light",
+        "damped_critical",
+        "damped_over",
+        "damped_resonance",
+        "damped_pendulum",
+        "damped_pendulum_energy",
+    ] {
+        let d = derive_file(&format!("derivations/{name}.toml"));
+        assert!(d.damping.is_some(), "{name}");
+        let solution = render(&d);
+        for needle in [
+            "fn transient(",
+            "fn steady_state(",
+            "const CRITICAL_TOLERANCE: f64 = 1e-9;",
+            "zeta = c/(2*sqrt(",
+        ] {
+            assert!(
+                solution.contains(needle),
+                "{name}: missing `{needle}` in\n{solution}"
+            );
+        }
+        let scenarios = [Scenario {
+            label: "default",
+            parameters: "base",
+        }];
+        let probe = compile_and_probe(&solution, true, &scenarios);
+        compare_with_evaluate(&probe, &d, "numeric", 1e-12);
+        compare_with_evaluate(&probe, &d, "default", 1e-12);
+        for label in ["numeric", "default"] {
+            check_finite_difference(&probe, label, 1e-6);
+        }
+    }
+}
+
+/// `derivations/damped_light.toml` with another damping coefficient and driving frequency.
+fn light_variant(c: &str, omega: &str) -> Derivation {
+    let text = std::fs::read_to_string("derivations/damped_light.toml").expect("damped_light");
+    let text = text
+        .replace(
+            "c     = { value = \"10\",",
+            &format!("c     = {{ value = \"{c}\","),
+        )
+        .replace(
+            "omega = { value = \"8.16\",",
+            &format!("omega = {{ value = \"{omega}\","),
+        );
+    derive_text("damped_light.toml", &text)
+}
+
+/// The parametric code of one damped file moved across the regimes at run time: zeta = 0.5,
+/// 1 and 2 (c = 100, 200, 400), just inside and just outside the critical band, damped
+/// resonance, and the damper removed (zeta = 0), each against the derivation of the edited
+/// file.
+#[test]
+fn damped_parameters_move_across_regimes() {
+    let d = derive_file("derivations/damped_light.toml");
+    let solution = render(&d);
+    let scenario = |label: &'static str, c: &str, omega: &str| {
+        (
+            label,
+            format!("Parameters {{ c: {c}, omega: {omega}, ..base }}"),
+        )
+    };
+    let cases = [
+        ("default", "base".to_string()),
+        scenario("under", "100.0", "8.16"),
+        scenario("critical", "200.0", "8.16"),
+        scenario("over", "400.0", "8.16"),
+        scenario("heavy", "20000.0", "8.16"),
+        scenario("inside_band", "200.0 * (1.0 + 1e-10)", "8.16"),
+        scenario("below_band", "200.0 * (1.0 - 1e-7)", "8.16"),
+        scenario("above_band", "200.0 * (1.0 + 1e-7)", "8.16"),
+        scenario("damped_resonance", "20.0", "10.0"),
+        scenario("undamped", "0.0", "8.16"),
+        scenario("undamped_resonance", "0.0", "10.0"),
+    ];
+    let scenarios: Vec<Scenario> = cases
+        .iter()
+        .map(|(label, parameters)| Scenario {
+            label,
+            parameters: parameters.as_str(),
+        })
+        .collect();
+    let probe = compile_and_probe(&solution, true, &scenarios);
+    compare_with_evaluate(&probe, &d, "default", 1e-12);
+
+    for (label, c, omega) in [
+        ("under", "100", "8.16"),
+        ("critical", "200", "8.16"),
+        ("over", "400", "8.16"),
+        ("heavy", "20000", "8.16"),
+        ("damped_resonance", "20", "10"),
+    ] {
+        let edited = light_variant(c, omega);
+        let regime = edited.damping.as_ref().and_then(|dd| dd.regime);
+        assert!(regime.is_some(), "{label}");
+        compare_with_evaluate(&probe, &edited, label, 1e-12);
+        if label != "heavy" {
+            // (zeta = 100 has a root near -2000: too stiff for a step of 1e-5.)
+            check_finite_difference(&probe, label, 1e-6);
+        }
+    }
+    // Near zeta = 1 the exact numeric response itself loses digits in f64 (it divides by
+    // omega_d or by the difference of the real roots), so it is a looser reference there.
+    for (label, c) in [
+        ("inside_band", "200.00000002"),
+        ("below_band", "199.99998"),
+        ("above_band", "200.00002"),
+    ] {
+        compare_with_evaluate(&probe, &light_variant(c, "8.16"), label, 1e-8);
+        check_finite_difference(&probe, label, 1e-6);
+        // And it is within about |zeta - 1| of the critical response.
+        compare(&probe, label, 1e-6, &|t| {
+            let r = get(&probe, "critical")[&t.to_bits()];
+            (r[0], r[1])
+        });
+    }
+    // The damper removed: the undamped spring-mass of PHYSICS.md §5, and Eq. (21) at
+    // resonance.
+    let spring_mass = derive_file("derivations/spring_mass.toml");
+    compare_with_evaluate(&probe, &spring_mass, "undamped", 1e-12);
+    compare(&probe, "undamped_resonance", 1e-12, &|t| {
+        resonance_21(10.0, 10.0, 0.01, 0.01, t)
+    });
+    // Damped resonance from rest would settle at the amplitude f0 / (2 zeta omega_n^2) = 0.5;
+    // from these initial conditions, too, after the transient (e^(-zeta omega_n t) = e^(-t)).
+    let last = get(&probe, "damped_resonance")[&10.0f64.to_bits()][0];
+    assert!(last.abs() <= 0.5 + 1e-3, "{last}");
+}
+
+/// Two forcing frequencies (a cosine and a sine) and a constant force with a damper: the
+/// steady states of each, also with a frequency moved to resonance.
+#[test]
+fn damped_several_frequencies() {
+    let damped = TWO_TONES
+        .replace(
+            "F1     =",
+            "c      = { value = \"C_VALUE\", unit = \"N*s/m\", about = \"damping\" }\nF1     =",
+        )
+        .replace(
+            "  { label = \"constant\", expr = \"F3\" },",
+            "  { label = \"constant\", expr = \"F3\" },\n  { label = \"damper\", expr = \"-c*x'\" },",
+        );
+    let damped = damped.replace("C_VALUE", "30");
+    let text = damped.replace("OMEGA1", "8.16").replace("OMEGA2", "3");
+    let d = derive_text("two_tones_damped.toml", &text);
+    assert!(d.damping.is_some());
+    let solution = render(&d);
+    let scenarios = [
+        Scenario {
+            label: "default",
+            parameters: "base",
+        },
+        Scenario {
+            label: "resonance",
+            parameters: "Parameters { omega1: 10.0, omega2: 10.0, ..base }",
+        },
+        Scenario {
+            label: "over",
+            parameters: "Parameters { c: 500.0, ..base }",
+        },
+    ];
+    let probe = compile_and_probe(&solution, true, &scenarios);
+    compare_with_evaluate(&probe, &d, "numeric", 1e-12);
+    compare_with_evaluate(&probe, &d, "default", 1e-12);
+    let resonance = derive_text(
+        "two_tones_damped.toml",
+        &damped.replace("OMEGA1", "10").replace("OMEGA2", "10"),
+    );
+    compare_with_evaluate(&probe, &resonance, "resonance", 1e-12);
+    let over = derive_text(
+        "two_tones_damped.toml",
+        &text.replace(
+            "value = \"30\", unit = \"N*s/m\"",
+            "value = \"500\", unit = \"N*s/m\"",
+        ),
+    );
+    compare_with_evaluate(&probe, &over, "over", 1e-12);
+    for label in ["numeric", "default", "resonance", "over"] {
+        check_finite_difference(&probe, label, 1e-6);
+    }
+}
+
+/// A ramp force with a damper is outside the family of the helpers: the general cases of the
+/// three regimes are chosen at run time from zeta.
+#[test]
+fn damped_other_forcing_chooses_the_regime_at_run_time() {
+    let damped = RAMP
+        .replace(
+            "G     =",
+            "c     = { value = \"CVALUE\", unit = \"N*s/m\", about = \"damping\" }\nG     =",
+        )
+        .replace(
+            "  { label = \"ramp\", expr = \"G*t\" },",
+            "  { label = \"ramp\", expr = \"G*t\" },\n  { label = \"damper\", expr = \"-c*x'\" },",
+        );
+    let d = derive_text("ramp_damped.toml", &damped.replace("CVALUE", "20"));
+    let solution = render(&d);
+    assert!(solution.contains("CRITICAL_TOLERANCE"), "{solution}");
+    assert!(solution.contains("let omega_d = "), "{solution}");
+    assert!(!solution.contains("fn transient("), "{solution}");
+    let scenarios = [
+        Scenario {
+            label: "default",
+            parameters: "base",
+        },
+        Scenario {
+            label: "critical",
+            parameters: "Parameters { c: 200.0, ..base }",
+        },
+        Scenario {
+            label: "over",
+            parameters: "Parameters { c: 400.0, ..base }",
+        },
+    ];
+    let probe = compile_and_probe(&solution, true, &scenarios);
+    compare_with_evaluate(&probe, &d, "numeric", 1e-12);
+    compare_with_evaluate(&probe, &d, "default", 1e-12);
+    for (label, c) in [("critical", "200"), ("over", "400")] {
+        let edited = derive_text("ramp_damped.toml", &damped.replace("CVALUE", c));
+        compare_with_evaluate(&probe, &edited, label, 1e-12);
+    }
+    for label in ["numeric", "default", "critical", "over"] {
+        check_finite_difference(&probe, label, 1e-6);
+    }
+}
+
+/// Free vibration with a damper: the transient alone, in each regime.
+#[test]
+fn damped_free_vibration() {
+    let text = r#"
+name = "free_damped"
+title = "Damped free vibration"
+
+[coordinate]
+symbol = "y"
+unit = "m"
+motion = "translation"
+
+[parameters]
+k = { value = "4", unit = "N/m", about = "stiffness" }
+m = { value = "1", unit = "kg",  about = "mass" }
+c = { value = "CVALUE", unit = "N*s/m",  about = "damping" }
+
+[initial]
+position = "1"
+velocity = "0.5"
+
+[balance]
+inertia = "m"
+terms = [ { label = "spring", expr = "-k*y" }, { label = "damper", expr = "-c*y'" } ]
+"#;
+    let d = derive_text("free_damped.toml", &text.replace("CVALUE", "1"));
+    let solution = render(&d);
+    assert!(!solution.contains("fn forced("), "{solution}");
+    let scenarios = [
+        Scenario {
+            label: "default",
+            parameters: "base",
+        },
+        Scenario {
+            label: "critical",
+            parameters: "Parameters { c: 4.0, ..base }",
+        },
+        Scenario {
+            label: "over",
+            parameters: "Parameters { c: 5.0, ..base }",
+        },
+    ];
+    let probe = compile_and_probe(&solution, true, &scenarios);
+    compare_with_evaluate(&probe, &d, "numeric", 1e-12);
+    // zeta = 1: y = e^(-2 t) (1 + (0.5 + 2) t).
+    compare(&probe, "critical", 1e-12, &|t| {
+        let e = (-2.0 * t).exp();
+        (e * (1.0 + 2.5 * t), e * (2.5 - 2.0 * (1.0 + 2.5 * t)))
+    });
+    // zeta = 5/4: the roots -5/2 ± 2 sqrt(25/16 - 1) are -1 and -4; y = A e^(-t) + B e^(-4 t)
+    // with y(0) = 1, y'(0) = 0.5: A + B = 1, -A - 4 B = 0.5, so A = 3/2, B = -1/2.
+    compare(&probe, "over", 1e-12, &|t| {
+        let (e1, e4) = ((-t).exp(), (-4.0 * t).exp());
+        (1.5 * e1 - 0.5 * e4, -1.5 * e1 + 2.0 * e4)
+    });
+    for label in ["numeric", "default", "critical", "over"] {
+        check_finite_difference(&probe, label, 1e-6);
+    }
 }

@@ -56,6 +56,33 @@ pub fn velocity(t: f64) -> f64 {
     (1.0 / 100.0) * cos_2 - (12750.0 / 5221.0) * sin_1 + (151029.0 / 52210.0) * sin_2
 }
 
+/// The number of samples that [`sample`] advances by recurrence before it evaluates the sines
+/// and cosines directly again.
+const SAMPLE_BLOCK: usize = 64;
+
+/// Fills `out` with the positions x(t0 + i dt), in m, for i = 0, 1, …: the
+/// values of [`position`] on a uniform grid of times in s.
+///
+/// Each sine and cosine of a frequency w is advanced from one sample to the next by the
+/// rotation (cos(w dt), sin(w dt)) (angle addition) instead of being evaluated again, and is
+/// evaluated directly at the start of every block of `SAMPLE_BLOCK` samples, which keeps the
+/// rounding error that the recurrence accumulates far below 1e-12 of the amplitude.
+pub fn sample(t0: f64, dt: f64, out: &mut [f64]) {
+    let (rs_1, rc_1) = (10.0 * dt).sin_cos();
+    let (rs_2, rc_2) = ((204.0 / 25.0) * dt).sin_cos();
+    for (block, chunk) in out.chunks_mut(SAMPLE_BLOCK).enumerate() {
+        let start = block * SAMPLE_BLOCK;
+        let t = t0 + start as f64 * dt;
+        let (mut sin_1, mut cos_1) = (10.0 * t).sin_cos();
+        let (mut sin_2, mut cos_2) = ((204.0 / 25.0) * t).sin_cos();
+        for x in chunk.iter_mut() {
+            *x = -(151029.0 / 522100.0) * cos_1 + (3125.0 / 10442.0) * cos_2 + (1.0 / 1000.0) * sin_1;
+            (sin_1, cos_1) = (sin_1 * rc_1 + cos_1 * rs_1, cos_1 * rc_1 - sin_1 * rs_1);
+            (sin_2, cos_2) = (sin_2 * rc_2 + cos_2 * rs_2, cos_2 * rc_2 - sin_2 * rs_2);
+        }
+    }
+}
+
 /// The parameters of the model and the initial conditions.
 ///
 /// `Parameters::default()` holds the values of `derivations/spring_mass.toml`.

@@ -312,7 +312,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         Rule::EquationOfMotion,
         format!("Collecting the terms in {q}'', {q}' and {q} gives the equation of motion."),
         vec![linear.clone()],
-        Some("(2)"),
+        undamped_cite(&b, "(2)"),
     );
 
     // 4. Standard form and natural frequency.
@@ -331,7 +331,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
             ]),
             f_t.clone(),
         )],
-        Some("(3)"),
+        undamped_cite(&b, "(3)"),
     );
     let omega_n_sq_value = all_values.then(|| omega_n_squared.subs(&values).together());
     if let Some(w2) = &omega_n_sq_value {
@@ -361,7 +361,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
             "The natural frequency is the square root of the coefficient of the coordinate (assumed positive, since some parameters have no value)."
         },
         nf,
-        Some("(3)"),
+        undamped_cite(&b, "(3)"),
     );
 
     // 5. The forcing amplitudes per unit inertia: f(t) = sum of f_j g_j(t).
@@ -371,7 +371,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
             Rule::ForcingAmplitude,
             "Abbreviate the forcing per unit inertia.",
             amplitudes.clone(),
-            Some("(3)"),
+            undamped_cite(&b, "(3)"),
         );
     }
 
@@ -473,6 +473,11 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     })
 }
 
+/// The module's equation numbers describe the undamped system only.
+fn undamped_cite(damping: &Expr, eq: &'static str) -> Option<&'static str> {
+    damping.is_identically_zero().then_some(eq)
+}
+
 /// The labelled pieces of `lhs = rhs` from the balance or from Lagrange's equation,
 /// recording the step.
 fn equation_pieces(
@@ -506,7 +511,9 @@ fn equation_pieces(
             };
             let rhs = Expr::add(terms.iter().map(|t| t.expr.clone()).collect::<Vec<_>>());
             let eqs = vec![Equation::new(lhs[0].expr.clone(), rhs)];
-            log.push_cited(rule, text, eqs, Some("(2)"));
+            // The module's Eq. (2) is the undamped balance.
+            let damped = terms.iter().any(|t| t.expr.contains(&qs[1]));
+            log.push_cited(rule, text, eqs, (!damped).then_some("(2)"));
             Ok((lhs, terms.clone()))
         }
         System::Energy {

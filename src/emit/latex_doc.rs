@@ -11,12 +11,13 @@
 //! evaluated.
 
 use super::escape::{escape_latex, prose_latex};
+use super::plot::frequency_response;
 use super::{EmitError, Templates};
 use crate::derive::Derivation;
 use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
 use crate::model::{Approximation, Motion, System, Term};
 use crate::print::{latex, latex_equation};
-use crate::solve::{Case, FrequencyCase};
+use crate::solve::{Case, FrequencyCase, Regime};
 use crate::steps::{Equation, Rule, Stage, Step};
 use crate::verify::Report;
 use serde::Serialize;
@@ -507,11 +508,16 @@ pub(super) fn condition_latex(condition: &str) -> String {
     condition
         .split(" and ")
         .map(|part| {
-            let (op, tex) = if part.contains(" != ") {
-                (" != ", " \\neq ")
-            } else {
-                (" = ", " = ")
-            };
+            let (op, tex) = [
+                (" != ", " \\neq "),
+                (" <= ", " \\leq "),
+                (" >= ", " \\geq "),
+                (" < ", " < "),
+                (" > ", " > "),
+            ]
+            .into_iter()
+            .find(|(op, _)| part.contains(op))
+            .unwrap_or((" = ", " = "));
             let sides: Vec<&str> = part.splitn(2, op).collect();
             let parsed: Option<Vec<String>> = sides
                 .iter()
@@ -685,14 +691,48 @@ pub(super) fn sentence_latex(text: &str) -> String {
         if i % 2 == 1 {
             out.push('\'');
         }
-        let words: Vec<String> = part.split(' ').map(word_latex).collect();
+        let words: Vec<String> = phrases(part).iter().map(|w| word_latex(w)).collect();
         out.push_str(&words.join(" "));
+    }
+    out
+}
+
+/// The words of a sentence, where a bracket opened in one word and closed in a later one
+/// (`sqrt(zeta^2 - 1)`) joins them into one phrase when that phrase is math.
+fn phrases(text: &str) -> Vec<String> {
+    let words: Vec<&str> = text.split(' ').collect();
+    let depth = |s: &str| s.matches('(').count() as i64 - s.matches(')').count() as i64;
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < words.len() {
+        if depth(words[i]) > 0 {
+            let mut phrase = words[i].to_string();
+            let mut j = i;
+            while depth(&phrase) > 0 && j + 1 < words.len() {
+                j += 1;
+                phrase.push(' ');
+                phrase.push_str(words[j]);
+            }
+            if j > i && math_word(&phrase).is_some() {
+                out.push(phrase);
+                i = j + 1;
+                continue;
+            }
+        }
+        out.push(words[i].to_string());
+        i += 1;
     }
     out
 }
 
 /// One word of a sentence: math if it is an expression of the input language, else escaped.
 fn word_latex(word: &str) -> String {
+    math_word(word).unwrap_or_else(|| escape_latex(word))
+}
+
+/// A word (or phrase) of a sentence as math, with its punctuation outside, if it is an
+/// expression of the input language that reads as math.
+fn math_word(word: &str) -> Option<String> {
     let mut core = word;
     let mut suffix_len = 0;
     while let Some(c) = core.chars().last() {
@@ -713,6 +753,7 @@ fn word_latex(word: &str) -> String {
         && !core.is_empty()
         && (core.contains(['_', '^', '\'', '*'])
             || GREEK_NAMES.contains(&core)
+            || GREEK_NAMES.contains(&core.strip_prefix('-').unwrap_or(core))
             || ["sin(", "cos(", "tan(", "exp(", "sqrt("]
                 .iter()
                 .any(|f| core.starts_with(f)));
@@ -720,15 +761,15 @@ fn word_latex(word: &str) -> String {
         if let Ok(e) = crate::parse::parse_expr(core) {
             let prefix = &word[..prefix_len];
             let suffix = &word[word.len() - suffix_len..];
-            return format!(
+            return Some(format!(
                 "{}${}${}",
                 escape_latex(prefix),
                 latex(&e),
                 escape_latex(suffix)
-            );
+            ));
         }
     }
-    escape_latex(word)
+    None
 }
 
 /// One step, ready for a template.
@@ -746,14 +787,85 @@ pub(super) struct StepCtx {
     pub cites: Option<String>,
     /// The equations.
     pub rows: Vec<Row>,
+    /// The equations for the LaTeX step log of a damped system, in runs that fit the line
+    /// (empty otherwise).
+    pub blocks: Vec<Block>,
 }
 
-fn step_ctx(number: usize, s: &Step, target: Target) -> StepCtx {
+/// A run of the equations of a step for the LaTeX step log: aligned math whose lines are
+/// broken at their terms, or one equation in text form when its math is too wide for a line
+/// even so (a single term wider than the page).
+#[derive(Clone, Debug, Serialize)]
+pub(super) struct Block {
+    /// Aligned rows, each with `lines` when it is broken.
+    pub math: Vec<Row>,
+    /// The equation in the text form of `harmonic steps`, escaped, with break points.
+    pub text: Option<String>,
+}
+
+/// The equations of a step in runs that fit a line of the LaTeX step log.
+fn blocks(equations: &[Equation]) -> Vec<Block> {
+    let mut out: Vec<Block> = Vec::new();
+    for e in equations {
+        let r = row(e);
+        let lines = break_lines(&r.lhs, &r.rhs);
+        let widest = if lines.is_empty() {
+            visual_width(&r.lhs) + visual_width(&r.rhs)
+        } else {
+            lines
+                .iter()
+                .enumerate()
+                .map(|(i, l)| visual_width(l) + if i == 0 { visual_width(&r.lhs) } else { 6.0 })
+                .fold(0.0, f64::max)
+        };
+        if widest > LINE_WIDTH {
+            out.push(Block {
+                math: Vec::new(),
+                text: Some(breakable_text(&format!(
+                    "{} = {}",
+                    crate::print::text(&e.lhs),
+                    crate::print::text(&e.rhs)
+                ))),
+            });
+            continue;
+        }
+        let math = Row {
+            lines,
+            rhs_read: r.rhs.clone(),
+            ..r
+        };
+        match out.last_mut() {
+            Some(b) if b.text.is_none() => b.math.push(math),
+            _ => out.push(Block {
+                math: vec![math],
+                text: None,
+            }),
+        }
+    }
+    out
+}
+
+/// Text escaped for LaTeX with a break point after each operator and bracket.
+fn breakable_text(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() * 2);
+    for c in text.chars() {
+        out.push_str(&escape_latex(&c.to_string()));
+        if matches!(c, '*' | '/' | '(' | ',' | '^') {
+            out.push_str("\\allowbreak{}");
+        }
+    }
+    out
+}
+
+/// One step for a template; `cite` false drops the module's equation numbers (a damped
+/// system: the module is about undamped ones).
+fn step_ctx(number: usize, s: &Step, target: Target, cite: bool) -> StepCtx {
+    let cited = s.cites.filter(|_| cite);
     let (text, cites) = match target {
-        Target::Latex => (sentence_latex(&s.text), s.cites.map(escape_latex)),
+        Target::Latex => (sentence_latex(&s.text), cited.map(escape_latex)),
         Target::Markdown => (
             super::escape::escape_markdown(&s.text),
-            s.cites.map(super::escape::escape_markdown),
+            cited.map(super::escape::escape_markdown),
         ),
     };
     StepCtx {
@@ -762,7 +874,23 @@ fn step_ctx(number: usize, s: &Step, target: Target) -> StepCtx {
         text,
         condition: s.condition.as_deref().map(condition_latex),
         cites,
-        rows: rows(&s.equations, s.cites),
+        rows: rows(&s.equations, cited),
+        blocks: Vec::new(),
+    }
+}
+
+/// Whether the module's equation numbers apply: only to undamped systems.
+fn cites_module(d: &Derivation) -> bool {
+    d.damping.is_none()
+}
+
+/// The stable id of a damping regime, as the templates test it.
+fn regime_id(r: Regime) -> &'static str {
+    match r {
+        Regime::Undamped => "undamped",
+        Regime::Underdamped => "underdamped",
+        Regime::CriticallyDamped => "critically-damped",
+        Regime::Overdamped => "overdamped",
     }
 }
 
@@ -786,10 +914,13 @@ pub(super) struct StepLogCtx {
     pub file: String,
     /// The stages.
     pub stages: Vec<StageCtx>,
+    /// True for a damped system: the module's equation numbers are not cited.
+    pub damped: bool,
 }
 
 impl StepLogCtx {
     pub(super) fn new(d: &Derivation, target: Target) -> StepLogCtx {
+        let cite = cites_module(d);
         let mut stages: Vec<StageCtx> = Vec::new();
         let mut current = None;
         for (i, s) in d.steps.steps().iter().enumerate() {
@@ -802,7 +933,11 @@ impl StepLogCtx {
                 });
             }
             if let Some(last) = stages.last_mut() {
-                last.steps.push(step_ctx(i + 1, s, target));
+                let mut step = step_ctx(i + 1, s, target, cite);
+                if target == Target::Latex && !cite {
+                    step.blocks = blocks(&s.equations);
+                }
+                last.steps.push(step);
             }
         }
         let esc = |s: &str| match target {
@@ -813,6 +948,7 @@ impl StepLogCtx {
             title: esc(&d.model.title),
             file: esc(&d.model.file),
             stages,
+            damped: !cite,
         }
     }
 }
@@ -964,11 +1100,13 @@ struct StandardCtx {
     numeric: Option<Row>,
 }
 
-/// One case of the solution (a resonance outcome), with its steps.
+/// One case of the solution (a resonance outcome or a damping regime), with its steps.
 #[derive(Debug, Serialize)]
 struct CaseCtx {
     /// The condition, LaTeX math.
     condition: Option<String>,
+    /// The damping regime (`undamped`, `underdamped`, `critically-damped`, `overdamped`).
+    regime: &'static str,
     /// True at exact resonance.
     resonant: bool,
     /// The number of forcing frequencies (each gets its own guess).
@@ -989,18 +1127,80 @@ struct CaseStep {
     combined: bool,
 }
 
-fn case_ctx(steps: &[(usize, &Step)], case: Option<&Case>) -> CaseCtx {
+/// A constant too wide for its line (the exact form the core leaves unsimplified, often with
+/// `pi`) is shown by its decimal alone. In an aligned block the widest left side counts for every row.
+fn fit_constants(rows: &mut [Row], equations: &[Equation]) {
+    let lhs = rows
+        .iter()
+        .map(|r| visual_width(&r.lhs))
+        .fold(0.0, f64::max);
+    for (r, e) in rows.iter_mut().zip(equations) {
+        if !is_constant(&e.rhs) || lhs + visual_width(&r.rhs_read) <= CONSTANT_WIDTH {
+            continue;
+        }
+        if let Some(v) = value(&e.rhs) {
+            r.rel = "\\approx";
+            r.rhs_read = decimal(v);
+            r.lines = Vec::new();
+        }
+    }
+}
+
+/// The widest `lhs = constant` line shown exactly (in the units of [`visual_width`]).
+const CONSTANT_WIDTH: f64 = LINE_WIDTH - 10.0;
+
+/// `= exact \approx decimal` for a constant that fits [`CONSTANT_WIDTH`], else
+/// `\approx decimal`: the relation and the value of an aligned row.
+fn constant_relation(lhs: &str, e: &Expr) -> String {
+    let exact = constant_latex(e);
+    match value(e) {
+        Some(v) if visual_width(lhs) + visual_width(&exact) > CONSTANT_WIDTH => {
+            format!("\\approx {}", decimal(v))
+        }
+        _ => format!("= {exact}"),
+    }
+}
+
+/// How much of a case the worked example shows.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum CaseView {
+    /// Every step (undamped).
+    Full,
+    /// Damped, with the numbers: the substitution is folded into the matching of
+    /// coefficients (its left side is one long line).
+    DampedNumeric,
+    /// Damped, in symbols: also without the solved constants and the response, which the
+    /// core leaves unsimplified and far too long for a page (they are in the step log).
+    DampedGeneral,
+}
+
+fn case_ctx(steps: &[(usize, &Step)], case: Option<&Case>, view: CaseView) -> CaseCtx {
+    let cite = view == CaseView::Full;
     let mut freqs = case.map(|c| c.frequencies.iter()).into_iter().flatten();
     let groups = case.map_or(0, |c| c.frequencies.len());
     let mut seen_particular = 0;
+    let shown = |s: &Step| match view {
+        CaseView::Full => true,
+        CaseView::DampedNumeric => s.rule != Rule::Substitute,
+        CaseView::DampedGeneral => !matches!(s.rule, Rule::Substitute | Rule::Response),
+    };
     let steps = steps
         .iter()
+        .filter(|(_, s)| shown(s))
         .map(|(i, s)| {
             if s.rule == Rule::ParticularSolution {
                 seen_particular += 1;
             }
+            let mut step = step_ctx(*i, s, Target::Latex, cite);
+            if view != CaseView::Full {
+                fit_constants(&mut step.rows, &s.equations);
+            }
+            if view == CaseView::DampedGeneral && s.rule == Rule::InitialConditions {
+                // The two equations for A_1 and A_2, not their long solution.
+                step.rows.truncate(2);
+            }
             CaseStep {
-                step: step_ctx(*i, s, Target::Latex),
+                step,
                 frequency: if s.rule == Rule::ResonanceTest {
                     freqs.next().map(freq_ctx)
                 } else {
@@ -1017,6 +1217,7 @@ fn case_ctx(steps: &[(usize, &Step)], case: Option<&Case>) -> CaseCtx {
         condition: case
             .and_then(|c| c.condition.as_deref())
             .map(condition_latex),
+        regime: regime_id(case.map_or(Regime::Undamped, |c| c.regime)),
         resonant: case.is_some_and(|c| c.resonant),
         groups,
         steps,
@@ -1069,6 +1270,9 @@ struct PlotCtx {
     table: String,
     /// True when the table has the envelope columns `upper` and `lower` (drawn dashed).
     envelope: bool,
+    /// True when the table has the column `steady`, the steady state of a damped system
+    /// (drawn dashed).
+    steady: bool,
     /// The integrated original equation, for approximated models: `t x` rows.
     original: Option<String>,
 }
@@ -1132,9 +1336,185 @@ struct WorkedExample {
     numeric: Option<NumericCtx>,
     beats: Option<BeatsCtx>,
     growth: Option<GrowthCtx>,
+    /// The damping ratio, regime and damped frequency (damped systems).
+    damping: Option<DampingCtx>,
+    /// The regime of the numeric solution (`undamped` without damping or numbers).
+    numeric_regime: &'static str,
+    /// The damping ratio with the numbers, LaTeX math (empty without).
+    damping_zeta: String,
+    /// Transient, steady state, amplitude and phase (damped systems with numbers).
+    steady: Option<SteadyCtx>,
     plot: Option<PlotCtx>,
     verification: Option<VerifyCtx>,
     verify_error: Option<String>,
+}
+
+/// The damping ratio, the regime and the damped frequency of a damped system.
+#[derive(Debug, Serialize)]
+struct DampingCtx {
+    /// `\zeta` in the parameters, LaTeX math.
+    zeta: String,
+    /// `\zeta` with the numbers: exact, then decimal, as far as they differ.
+    zeta_value: Option<String>,
+    /// The regime with the numbers (`underdamped`, `critically-damped`, `overdamped`).
+    regime: Option<&'static str>,
+    /// `\omega_d` with the numbers, when underdamped.
+    omega_d_value: Option<String>,
+    /// The damped period `2 pi / omega_d`, in s.
+    damped_period: Option<String>,
+}
+
+fn damping_ctx(d: &Derivation) -> Option<DampingCtx> {
+    let damping = d.damping.as_ref()?;
+    let wd = damping.omega_d_value.as_ref();
+    Some(DampingCtx {
+        zeta: latex(&damping.zeta),
+        zeta_value: damping.zeta_value.as_ref().map(constant_latex),
+        regime: damping.regime.map(regime_id),
+        omega_d_value: wd.map(constant_latex),
+        damped_period: wd
+            .and_then(value)
+            .map(|w| decimal(2.0 * std::f64::consts::PI / w)),
+    })
+}
+
+/// The steady state of a damped system with numbers.
+#[derive(Debug, Serialize)]
+struct SteadyCtx {
+    /// The split of the response: `q_transient = …`, `q_steady = …`.
+    split: Vec<Row>,
+    /// One entry per forcing frequency.
+    frequencies: Vec<SteadyFreqCtx>,
+    /// The magnification and the phase (in degrees) against r for the file's damping ratio,
+    /// as pgfplots table rows `r m phase` (with the header).
+    curve: Option<String>,
+    /// The largest r plotted.
+    r_max: String,
+    /// The operating points (r, magnification, lag in degrees), as plot numbers.
+    points: Vec<[String; 3]>,
+}
+
+/// The amplitude and phase at one forcing frequency.
+#[derive(Debug, Serialize)]
+struct SteadyFreqCtx {
+    /// The frequency, LaTeX math (exact, then decimal).
+    frequency: String,
+    /// True for a constant force (frequency 0).
+    zero: bool,
+    /// The coefficient of the cosine in the steady state: relation and value (`= exact
+    /// \approx decimal`, or the decimal alone when the exact form is too wide).
+    cos_coefficient: String,
+    /// The coefficient of the sine, likewise.
+    sin_coefficient: String,
+    /// `X = sqrt(As^2 + Bs^2)`, likewise.
+    amplitude: String,
+    /// `phi = atan2(Bs, As)` in rad, decimal.
+    phase: String,
+    /// `phi` in degrees, decimal.
+    phase_degrees: String,
+    /// `r = omega / omega_n`, decimal.
+    ratio: String,
+    /// `1/sqrt((1 - r^2)^2 + (2 zeta r)^2)`, decimal.
+    magnification: String,
+    /// `atan2(2 zeta r, 1 - r^2)` in degrees, decimal.
+    lag_degrees: String,
+    /// True when the frequency is exactly the natural frequency.
+    resonance: bool,
+}
+
+/// Points of the magnification curve in the worked example.
+const CURVE_POINTS: usize = 301;
+
+fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
+    if d.steady.is_empty() {
+        return None;
+    }
+    let wn_expr = d.standard.omega_n_value.as_ref()?;
+    let wn = value(wn_expr)?;
+    let zeta = d
+        .damping
+        .as_ref()
+        .and_then(|z| z.zeta_value.as_ref())
+        .and_then(value)?;
+    // Each part exactly, then with decimal coefficients.
+    let split = first_step(d, Stage::Numeric, Rule::SteadyState)
+        .map(|(_, s)| {
+            let mut out = Vec::new();
+            for e in s.equations.iter().filter(|e| e.lhs != Expr::var("X")) {
+                out.push(row(e));
+                if let Some(dec) = decimal_response(&e.rhs) {
+                    out.push(Row::new(String::new(), "\\approx", dec, None));
+                }
+            }
+            out
+        })
+        .unwrap_or_default();
+    let frequencies: Vec<SteadyFreqCtx> = d
+        .steady
+        .iter()
+        .map(|st| {
+            let w = value(&st.frequency).unwrap_or(f64::NAN);
+            let r = w / wn;
+            let (m, lag) = frequency_response(r, zeta);
+            let zero = st.frequency.is_zero();
+            SteadyFreqCtx {
+                frequency: constant_latex(&st.frequency),
+                zero,
+                cos_coefficient: constant_relation("A_{s}", &st.cos_coefficient),
+                sin_coefficient: constant_relation("B_{s}", &st.sin_coefficient),
+                amplitude: constant_relation("X", &st.amplitude),
+                phase: decimal(st.phase),
+                phase_degrees: decimal(st.phase.to_degrees()),
+                ratio: decimal(r),
+                magnification: decimal(m),
+                lag_degrees: decimal(lag),
+                resonance: &st.frequency == wn_expr,
+            }
+        })
+        .collect();
+    let points = d
+        .steady
+        .iter()
+        .filter(|st| !st.frequency.is_zero())
+        .filter_map(|st| value(&st.frequency))
+        .map(|w| {
+            let r = w / wn;
+            let (m, lag) = frequency_response(r, zeta);
+            [plot_number(r), plot_number(m), plot_number(lag)]
+        })
+        .collect();
+    let r_top = d
+        .steady
+        .iter()
+        .filter_map(|st| value(&st.frequency))
+        .map(|w| w / wn)
+        .fold(0.0, f64::max);
+    let r_max = if r_top > 2.4 {
+        (1.25 * r_top).ceil()
+    } else {
+        3.0
+    };
+    let curve = (zeta.is_finite() && zeta > 0.0 && r_max.is_finite()).then(|| {
+        let mut table = String::from("r m phase \\\\\n");
+        for i in 0..CURVE_POINTS {
+            let r = r_max * i as f64 / (CURVE_POINTS - 1) as f64;
+            let (m, lag) = frequency_response(r, zeta);
+            table.push_str(&format!(
+                "{} {} {} \\\\\n",
+                plot_number(r),
+                plot_number(m),
+                plot_number(lag)
+            ));
+        }
+        table
+    });
+    Some(SteadyCtx {
+        split,
+        frequencies,
+        curve,
+        r_max: plot_number(r_max),
+        points,
+    })
 }
 
 fn first_step(d: &Derivation, stage: Stage, rule: Rule) -> Option<(usize, &Step)> {
@@ -1219,10 +1599,18 @@ impl WorkedExample {
             .filter(|(_, s)| s.stage == Stage::General)
             .map(|(i, s)| (i + 1, s))
             .collect();
+        let cite = cites_module(d);
+        // A damped system shows each regime's homogeneous solution in its case.
         let homogeneous = general_steps
             .iter()
             .find(|(_, s)| s.rule == Rule::Homogeneous)
-            .map(|(i, s)| step_ctx(*i, s, Target::Latex));
+            .filter(|_| cite)
+            .map(|(i, s)| step_ctx(*i, s, Target::Latex, cite));
+        let (general_view, numeric_view) = if cite {
+            (CaseView::Full, CaseView::Full)
+        } else {
+            (CaseView::DampedGeneral, CaseView::DampedNumeric)
+        };
         let general = d
             .general
             .iter()
@@ -1232,7 +1620,7 @@ impl WorkedExample {
                     .filter(|(_, s)| s.condition.is_some() && s.condition == c.condition)
                     .copied()
                     .collect();
-                case_ctx(&steps, Some(c))
+                case_ctx(&steps, Some(c), general_view)
             })
             .collect::<Vec<_>>();
         // With a single unconditional case, its steps carry no condition.
@@ -1242,13 +1630,13 @@ impl WorkedExample {
                 .filter(|(_, s)| !matches!(s.rule, Rule::Homogeneous | Rule::Check))
                 .copied()
                 .collect();
-            vec![case_ctx(&steps, d.general.first())]
+            vec![case_ctx(&steps, d.general.first(), general_view)]
         } else {
             general
         };
 
         let numeric_values = first_step(d, Stage::Numeric, Rule::Numeric)
-            .map(|(i, s)| step_ctx(i, s, Target::Latex));
+            .map(|(i, s)| step_ctx(i, s, Target::Latex, cite));
         let numeric = d.numeric.as_ref().map(|case| {
             let steps: Vec<(usize, &Step)> = d
                 .steps
@@ -1264,6 +1652,7 @@ impl WorkedExample {
                                 | Rule::Beats
                                 | Rule::Resonance
                                 | Rule::Response
+                                | Rule::SteadyState
                         )
                 })
                 .map(|(i, s)| (i + 1, s))
@@ -1277,12 +1666,15 @@ impl WorkedExample {
                 None => (None, None),
             };
             NumericCtx {
-                case: case_ctx(&steps, Some(case)),
+                case: case_ctx(&steps, Some(case), numeric_view),
                 response: Row::new(
                     format!("{}(t)", sym_latex(q, 0)),
                     "=",
                     latex(&case.response),
-                    response_step.and_then(|(_, s)| s.cites).map(escape_latex),
+                    response_step
+                        .and_then(|(_, s)| s.cites)
+                        .filter(|_| cite)
+                        .map(escape_latex),
                 ),
                 response_decimal: decimal_response(&case.response)
                     .map(|dec| Row::new(format!("{}(t)", sym_latex(q, 0)), "\\approx", dec, None)),
@@ -1361,6 +1753,15 @@ impl WorkedExample {
             numeric,
             beats,
             growth,
+            damping: damping_ctx(d),
+            damping_zeta: d
+                .damping
+                .as_ref()
+                .and_then(|z| z.zeta_value.as_ref())
+                .map(constant_latex)
+                .unwrap_or_default(),
+            numeric_regime: regime_id(d.numeric.as_ref().map_or(Regime::Undamped, |c| c.regime)),
+            steady: steady_ctx(d),
             plot,
             verification,
             verify_error: verify_error.map(|e| prose_latex(&e)),
@@ -1435,8 +1836,9 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
             }
         }
     }
-    let linear_cite =
-        first_step(d, Stage::Model, Rule::EquationOfMotion).and_then(|(_, s)| s.cites);
+    let linear_cite = first_step(d, Stage::Model, Rule::EquationOfMotion)
+        .and_then(|(_, s)| s.cites)
+        .filter(|_| cites_module(d));
     EomCtx {
         acceleration: sym_latex(q, 2),
         inertia,
@@ -1464,7 +1866,7 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
 fn standard_ctx(d: &Derivation, values: &BTreeMap<Symbol, f64>) -> StandardCtx {
     let s = &d.standard;
     let equation = first_step(d, Stage::Model, Rule::StandardForm)
-        .map(|(_, st)| rows(&st.equations, st.cites))
+        .map(|(_, st)| rows(&st.equations, st.cites.filter(|_| cites_module(d))))
         .unwrap_or_default();
     let numeric = first_step(d, Stage::Numeric, Rule::Check)
         .map(|(_, st)| rows(&st.equations, None))
@@ -1511,19 +1913,28 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
         .map(|b| &b.envelope)
         .or(d.growth.as_ref().map(|g| &g.envelope));
     let t = crate::solve::time();
-    let mut table = String::from(if envelope.is_some() {
-        "t x upper lower \\\\\n"
-    } else {
-        "t x \\\\\n"
+    // The steady state of a damped system, drawn under the response.
+    let steady = d
+        .numeric
+        .as_ref()
+        .filter(|_| !d.steady.is_empty())
+        .map(|c| &c.particular);
+    let mut table = String::from(match (envelope.is_some(), steady.is_some()) {
+        (true, _) => "t x upper lower \\\\\n",
+        (false, true) => "t x steady \\\\\n",
+        (false, false) => "t x \\\\\n",
     });
     for (tv, x, _) in &samples {
         if !x.is_finite() {
             return None;
         }
         table.push_str(&format!("{} {}", plot_number(*tv), plot_number(*x)));
+        let at = |s: &Symbol| (s == &t).then_some(*tv);
         if let Some(env) = envelope {
-            let e = env.eval(&|s: &Symbol| (s == &t).then_some(*tv)).ok()?;
+            let e = env.eval(&at).ok()?;
             table.push_str(&format!(" {} {}", plot_number(e), plot_number(-e)));
+        } else if let Some(p) = steady {
+            table.push_str(&format!(" {}", plot_number(p.eval(&at).ok()?)));
         }
         table.push_str(" \\\\\n");
     }
@@ -1548,6 +1959,7 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
         duration: plot_number(duration),
         table,
         envelope: envelope.is_some(),
+        steady: envelope.is_none() && steady.is_some(),
         original,
     })
 }

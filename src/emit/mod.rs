@@ -1,12 +1,14 @@
 //! From a [`Derivation`] to the artifacts users take away: `solution.rs`, `worked_example.tex`,
-//! `steps.md`, `derivation.json` and `response.svg`, rendered from tera templates with small
-//! serialisable context structs, and written atomically.
+//! `steps.md`, `derivation.json` and `response.svg` (and `frequency_response.svg` for a damped
+//! system), rendered from tera templates with small serialisable context structs, and written
+//! atomically.
 //!
 //! **Invariant:** emit does no algebra. Equations reach the templates already printed by the
 //! printers; numbers reach them already formatted; free text is already escaped for LaTeX.
 
 mod escape;
 mod files;
+mod html;
 mod latex_doc;
 mod markdown;
 mod plot;
@@ -17,7 +19,9 @@ pub use escape::{escape_latex, escape_markdown, prose_latex};
 pub use files::{collect_inputs, write_atomic};
 pub use latex_doc::{steps_fragment, worked_example, worked_example_checked, PLOT_SAMPLES};
 pub use markdown::steps_document;
-pub use plot::response_svg;
+pub use plot::{
+    frequency_response, frequency_response_svg, response_svg, FREQUENCY_RESPONSE_ZETAS,
+};
 pub use rust_code::solution_rs;
 pub use steps_text::steps_text;
 
@@ -73,6 +77,10 @@ const TEMPLATE_FILES: &[(&str, &str)] = &[
     (
         rust_code::TEMPLATE,
         include_str!("../../templates/rust/solution.rs.tera"),
+    ),
+    (
+        html::TEMPLATE,
+        include_str!("../../templates/html/index.html.tera"),
     ),
 ];
 
@@ -132,7 +140,7 @@ pub fn render_all(
     d: &Derivation,
     templates: &Templates,
 ) -> Result<Vec<(String, Vec<u8>)>, EmitError> {
-    Ok(vec![
+    let mut artifacts = vec![
         ("derivation.json".to_string(), json(d).into_bytes()),
         (
             "solution.rs".to_string(),
@@ -147,7 +155,18 @@ pub fn render_all(
             steps_document(d, templates)?.into_bytes(),
         ),
         ("response.svg".to_string(), plot::response_artifact(d)?),
-    ])
+        (
+            "index.html".to_string(),
+            html::index_html(d, templates)?.into_bytes(),
+        ),
+    ];
+    if d.damping.is_some() {
+        artifacts.push((
+            "frequency_response.svg".to_string(),
+            frequency_response_svg(d)?.into_bytes(),
+        ));
+    }
+    Ok(artifacts)
 }
 
 /// Renders every artifact and writes them to `out/NAME/`, each atomically. Returns the folder.

@@ -15,6 +15,12 @@
 //! A derivation without numbers (some parameter has no value) has nothing to plot: it gets a
 //! small SVG with the title and a sentence saying so, not an error, so that the other
 //! artifacts of a symbolic derivation are still written.
+//!
+//! A damped system also shows its steady state, dashed, in `response.svg`, and gets a second
+//! picture, `frequency_response.svg`: the magnification factor `X k / F0 =
+//! 1/sqrt((1 - r^2)^2 + (2 zeta r)^2)` against `r = omega/omega_n` for its damping ratio and
+//! for [`FREQUENCY_RESPONSE_ZETAS`], with the phase `atan2(2 zeta r, 1 - r^2)` in a second
+//! panel below and the driving frequency marked on both.
 
 use super::EmitError;
 use crate::derive::Derivation;
@@ -38,6 +44,7 @@ const FONT: &str = "sans-serif";
 const RESPONSE_COLOR: RGBColor = RGBColor(31, 119, 180);
 const SAMPLE_COLOR: RGBColor = RGBColor(214, 39, 40);
 const ENVELOPE_COLOR: RGBColor = RGBColor(80, 80, 80);
+const STEADY_COLOR: RGBColor = RGBColor(255, 127, 14);
 
 /// Tick labels requested on each axis (plotters picks round values, at most this many).
 const X_LABELS: usize = 11;
@@ -94,6 +101,8 @@ struct Curves {
     response: Vec<(f64, f64)>,
     /// `+e(t)` on the grid, when an envelope applies.
     envelope: Option<Vec<(f64, f64)>>,
+    /// The steady state of a damped system on the grid.
+    steady: Option<Vec<(f64, f64)>>,
     markers: Vec<(f64, f64)>,
 }
 
@@ -121,10 +130,18 @@ impl Curves {
             .map(|b| &b.envelope)
             .or(d.growth.as_ref().map(|g| &g.envelope));
         let envelope = envelope_expr.map(|e| sample_expr(e, &times)).transpose()?;
+        let steady = d
+            .numeric
+            .as_ref()
+            .filter(|_| !d.steady.is_empty())
+            .map(|c| sample_expr(&c.particular, &times))
+            .transpose()?
+            .filter(|s| s.iter().all(|(_, x)| x.is_finite()));
         let markers = samples.map(thin).unwrap_or_default();
         Ok(Curves {
             response,
             envelope,
+            steady,
             markers,
         })
     }
@@ -136,6 +153,7 @@ impl Curves {
             .response
             .iter()
             .chain(&self.markers)
+            .chain(self.steady.iter().flatten())
             .map(|&(_, x)| x)
             .chain(envelope);
         let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -189,7 +207,7 @@ fn tick_label(v: f64, decimals: usize) -> String {
     }
 }
 
-/// `e(t)` at each time.
+/// `e(t)` at each time (an envelope or a steady state).
 fn sample_expr(e: &Expr, times: &[f64]) -> Result<Vec<(f64, f64)>, EmitError> {
     let t = Symbol::new("t");
     times
@@ -198,7 +216,7 @@ fn sample_expr(e: &Expr, times: &[f64]) -> Result<Vec<(f64, f64)>, EmitError> {
             let env = |s: &Symbol| (s == &t).then_some(tv);
             e.eval(&env)
                 .map(|v| (tv, v))
-                .map_err(|err| EmitError::Plot(format!("the envelope at t = {tv}: {err}")))
+                .map_err(|err| EmitError::Plot(format!("the curve at t = {tv}: {err}")))
         })
         .collect()
 }
@@ -227,6 +245,8 @@ enum Glyph {
     Line,
     Dashed,
     Marker,
+    /// The dashed steady state of a damped system.
+    Steady,
 }
 
 fn draw_response<DB: DrawingBackend>(
@@ -267,6 +287,9 @@ where
             "resonance envelope"
         };
         legend.push((Glyph::Dashed, format!("± {what}")));
+    }
+    if curves.steady.is_some() {
+        legend.push((Glyph::Steady, "steady state".to_string()));
     }
     draw_legend(&header, &legend)?;
 
@@ -319,6 +342,16 @@ where
                 ))
                 .map_err(plot_error)?;
         }
+    }
+    if let Some(steady) = &curves.steady {
+        chart
+            .draw_series(DashedLineSeries::new(
+                steady.iter().copied(),
+                DASH.0,
+                DASH.1,
+                STEADY_COLOR.stroke_width(2),
+            ))
+            .map_err(plot_error)?;
     }
     chart
         .draw_series(LineSeries::new(
@@ -375,6 +408,12 @@ where
                 4,
                 SAMPLE_COLOR.stroke_width(2),
             )),
+            Glyph::Steady => area.draw(&DashedPathElement::new(
+                [a, b],
+                DASH.0,
+                DASH.1,
+                STEADY_COLOR.stroke_width(2),
+            )),
         }
         .map_err(plot_error)?;
         area.draw(&Text::new(label.as_str(), (x + GLYPH + GAP, y), &style))
@@ -409,6 +448,338 @@ where
     body.draw(&Text::new(message, (w as i32 / 2, h as i32 / 2), &style))
         .map_err(plot_error)?;
     Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// frequency_response.svg
+
+/// The damping ratios of `frequency_response.svg` besides the system's own.
+pub const FREQUENCY_RESPONSE_ZETAS: [f64; 5] = [0.05, 0.1, 0.25, 0.5, 1.0];
+
+/// The picture's size in pixels: the magnification above, the phase below.
+const FR_SIZE: (u32, u32) = (960, 860);
+/// The height of the upper panel (below the title).
+const FR_UPPER: u32 = 470;
+/// Points of each curve (uniform in r; the resonance peak of each damping ratio is added).
+const FR_GRID: usize = 1201;
+/// The magnification axis ends at most at this many times the highest peak of the standard
+/// damping ratios (a very lightly damped system is cut off at the top, not squeezing the
+/// others flat).
+const FR_PEAK_CAP: f64 = 4.0;
+
+/// The colours of [`FREQUENCY_RESPONSE_ZETAS`], in order; the system's own curve is drawn
+/// thicker in [`SYSTEM_COLOR`].
+const ZETA_COLORS: [RGBColor; 5] = [
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(127, 127, 127),
+];
+const SYSTEM_COLOR: RGBColor = RGBColor(214, 39, 40);
+
+/// The magnification factor `1/sqrt((1 - r^2)^2 + (2 zeta r)^2)` and the phase
+/// `atan2(2 zeta r, 1 - r^2)` in degrees.
+pub fn frequency_response(r: f64, zeta: f64) -> (f64, f64) {
+    let detuning = (1.0 - r) * (1.0 + r);
+    let damping = 2.0 * zeta * r;
+    (
+        1.0 / detuning.hypot(damping),
+        damping.atan2(detuning).to_degrees(),
+    )
+}
+
+/// One curve of the frequency response.
+struct ZetaCurve {
+    label: String,
+    color: RGBColor,
+    width: u32,
+    /// `(r, magnification, phase in degrees)`.
+    points: Vec<(f64, f64, f64)>,
+}
+
+/// The system's damping ratio and the driving frequencies as ratios `r`, when the
+/// derivation has numbers.
+fn operating(d: &Derivation) -> (Option<f64>, Vec<f64>) {
+    let value = |e: &Expr| {
+        e.eval_f64(&std::collections::BTreeMap::new())
+            .ok()
+            .filter(|v| v.is_finite())
+    };
+    let zeta = d
+        .damping
+        .as_ref()
+        .and_then(|z| z.zeta_value.as_ref())
+        .and_then(value);
+    let wn = d.standard.omega_n_value.as_ref().and_then(value);
+    let ratios = match wn {
+        Some(wn) if wn > 0.0 => d
+            .steady
+            .iter()
+            .filter(|s| !s.frequency.is_zero())
+            .filter_map(|s| value(&s.frequency))
+            .map(|w| (w / wn).abs())
+            .collect(),
+        _ => Vec::new(),
+    };
+    (zeta, ratios)
+}
+
+/// A number for a label: its shortest form when that is short (`0.05`, `1.5`), else 4
+/// significant digits without trailing zeros.
+fn short_number(v: f64) -> String {
+    let shortest = format!("{v}");
+    if shortest.len() <= 6 {
+        return shortest;
+    }
+    let magnitude = v.abs().log10().floor();
+    let decimals = if magnitude.is_finite() {
+        (3.0 - magnitude).clamp(0.0, 12.0) as usize
+    } else {
+        3
+    };
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+fn zeta_curves(system: Option<f64>, r_max: f64) -> Vec<ZetaCurve> {
+    let mut zetas: Vec<(f64, bool)> = FREQUENCY_RESPONSE_ZETAS
+        .iter()
+        .filter(|z| system.is_none_or(|s| (s - **z).abs() > 1e-12 * z.abs()))
+        .map(|&z| (z, false))
+        .collect();
+    if let Some(s) = system.filter(|s| s.is_finite() && *s > 0.0) {
+        zetas.push((s, true));
+    }
+    let mut rs: Vec<f64> = (0..FR_GRID)
+        .map(|i| r_max * i as f64 / (FR_GRID - 1) as f64)
+        .collect();
+    // The peaks, at r = sqrt(1 - 2 zeta^2), so that a sharp one is drawn at its height.
+    for &(z, _) in &zetas {
+        let peak = 1.0 - 2.0 * z * z;
+        if peak > 0.0 && peak.sqrt() < r_max {
+            rs.push(peak.sqrt());
+        }
+    }
+    rs.sort_by(f64::total_cmp);
+    rs.dedup();
+    let mut standard = 0;
+    zetas
+        .into_iter()
+        .map(|(zeta, own)| {
+            let color = if own {
+                SYSTEM_COLOR
+            } else {
+                let c = ZETA_COLORS[standard % ZETA_COLORS.len()];
+                standard += 1;
+                c
+            };
+            ZetaCurve {
+                label: if own {
+                    format!("ζ = {} (this system)", short_number(zeta))
+                } else {
+                    format!("ζ = {}", short_number(zeta))
+                },
+                color,
+                width: if own { 3 } else { 2 },
+                points: rs
+                    .iter()
+                    .map(|&r| {
+                        let (m, phase) = frequency_response(r, zeta);
+                        (r, m, phase)
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// The runs of a curve inside `y <= y_max`, each ending where it crosses `y_max`.
+fn clip_above(points: &[(f64, f64)], y_max: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut runs = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for (i, &(x, y)) in points.iter().enumerate() {
+        let inside = y <= y_max;
+        if i > 0 {
+            let (x0, y0) = points[i - 1];
+            if (y0 <= y_max) != inside && y != y0 {
+                let crossing = (x0 + (x - x0) * (y_max - y0) / (y - y0), y_max);
+                current.push(crossing);
+                if !inside {
+                    runs.push(std::mem::take(&mut current));
+                }
+            }
+        }
+        if inside {
+            current.push((x, y));
+        }
+    }
+    if !current.is_empty() {
+        runs.push(current);
+    }
+    runs.into_iter().filter(|r| r.len() >= 2).collect()
+}
+
+/// Renders `frequency_response.svg` for a damped derivation: the magnification factor
+/// `X k / F0 = 1/sqrt((1 - r^2)^2 + (2 zeta r)^2)` against `r = omega/omega_n` for the
+/// system's damping ratio (thick, red) and for [`FREQUENCY_RESPONSE_ZETAS`], with the phase
+/// `atan2(2 zeta r, 1 - r^2)` in degrees in a second panel below; the driving frequencies
+/// are marked on the system's curves. Without numbers only the standard curves are drawn.
+///
+/// Errors: a derivation without damping, or a drawing failure.
+pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
+    if d.damping.is_none() {
+        return Err(EmitError::Plot(
+            "the frequency response is drawn for damped systems only".to_string(),
+        ));
+    }
+    let (zeta, ratios) = operating(d);
+    let r_top = ratios.iter().copied().fold(0.0, f64::max);
+    let r_max = if r_top > 2.4 {
+        (1.25 * r_top).ceil()
+    } else {
+        3.0
+    };
+    let curves = zeta_curves(zeta, r_max);
+    let standard_peak = curves
+        .iter()
+        .filter(|c| c.color != SYSTEM_COLOR)
+        .flat_map(|c| c.points.iter().map(|p| p.1))
+        .fold(1.0, f64::max);
+    let peak = curves
+        .iter()
+        .flat_map(|c| c.points.iter().map(|p| p.1))
+        .fold(1.0, f64::max);
+    let m_max = 1.06 * peak.min(FR_PEAK_CAP * standard_peak);
+    let points: Vec<(f64, f64, f64)> = match zeta {
+        Some(z) => ratios
+            .iter()
+            .map(|&r| {
+                let (m, phase) = frequency_response(r, z);
+                (r, m, phase)
+            })
+            .filter(|p| p.1 <= m_max)
+            .collect(),
+        None => Vec::new(),
+    };
+
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, FR_SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let body = root
+            .titled(
+                &format!("{}: frequency response", d.model.title),
+                (FONT, 24).into_font(),
+            )
+            .map_err(plot_error)?;
+        let (upper, lower) = body.split_vertically(FR_UPPER);
+        let r_decimals = decimals(&RangedCoordf64::from(0.0..r_max).key_points(X_LABELS));
+
+        // The magnification.
+        let m_decimals = decimals(&RangedCoordf64::from(0.0..m_max).key_points(Y_LABELS));
+        let mut chart = ChartBuilder::on(&upper)
+            .margin_left(10)
+            .margin_right(30)
+            .margin_top(10)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0.0..r_max, 0.0..m_max)
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .x_desc("r = ω/ωₙ")
+            .y_desc("magnification X k/F₀")
+            .x_labels(X_LABELS)
+            .y_labels(Y_LABELS)
+            .x_label_formatter(&|v| tick_label(*v, r_decimals))
+            .y_label_formatter(&|v| tick_label(*v, m_decimals))
+            .label_style((FONT, 17).into_font())
+            .axis_desc_style((FONT, 19).into_font())
+            .light_line_style(TRANSPARENT)
+            .bold_line_style(RGBColor(220, 220, 220))
+            .draw()
+            .map_err(plot_error)?;
+        for c in &curves {
+            let style = c.color.stroke_width(c.width);
+            let xy: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.1)).collect();
+            chart
+                .draw_series(
+                    clip_above(&xy, m_max)
+                        .into_iter()
+                        .map(move |run| PathElement::new(run, style)),
+                )
+                .map_err(plot_error)?
+                .label(c.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+        }
+        if !points.is_empty() {
+            chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|p| Circle::new((p.0, p.1), 6, BLACK.filled())),
+                )
+                .map_err(plot_error)?
+                .label("driving frequency")
+                .legend(|(x, y)| Circle::new((x + 12, y), 5, BLACK.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .margin(12)
+            .label_font((FONT, 16).into_font())
+            .background_style(WHITE)
+            .border_style(RGBColor(180, 180, 180))
+            .draw()
+            .map_err(plot_error)?;
+
+        // The phase.
+        let mut chart = ChartBuilder::on(&lower)
+            .margin_left(10)
+            .margin_right(30)
+            .margin_top(20)
+            .margin_bottom(10)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0.0..r_max, 0.0..180.0)
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .x_desc("r = ω/ωₙ")
+            .y_desc("phase φ (°)")
+            .x_labels(X_LABELS)
+            .y_labels(10)
+            .x_label_formatter(&|v| tick_label(*v, r_decimals))
+            .y_label_formatter(&|v| tick_label(*v, 0))
+            .label_style((FONT, 17).into_font())
+            .axis_desc_style((FONT, 19).into_font())
+            .light_line_style(TRANSPARENT)
+            .bold_line_style(RGBColor(220, 220, 220))
+            .draw()
+            .map_err(plot_error)?;
+        for c in &curves {
+            chart
+                .draw_series(LineSeries::new(
+                    c.points.iter().map(|p| (p.0, p.2)),
+                    c.color.stroke_width(c.width),
+                ))
+                .map_err(plot_error)?;
+        }
+        chart
+            .draw_series(
+                points
+                    .iter()
+                    .map(|p| Circle::new((p.0, p.2), 6, BLACK.filled())),
+            )
+            .map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
 }
 
 /// Greek letters spelled out, and their Unicode letters.

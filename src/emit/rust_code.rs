@@ -7,6 +7,9 @@
 //!   `position(t)` and `velocity(t)`, printed from the exact numeric response. Each distinct
 //!   trigonometric argument is evaluated once (`sin_cos` when both are needed), and the
 //!   exact rational coefficients print as `(a.0 / b.0)`, which is correctly rounded.
+//!   `sample(t0, dt, out)` gives `position` on a uniform grid, advancing each `sin(w t)` and
+//!   `cos(w t)` by the rotation `(cos(w dt), sin(w dt))` and re-anchoring every
+//!   `SAMPLE_BLOCK` samples.
 //! - Parametric: `Parameters` (one field per model parameter plus the initial position and
 //!   velocity) and `position_with` / `velocity_with`, which compute `omega_n` and the forcing
 //!   amplitudes from the parameters at run time, so that they stay right when the parameters
@@ -14,6 +17,13 @@
 //!   is assembled from the free vibration and a fixed helper `forced(omega_n, w, t)` of the
 //!   template that is smooth through `w = omega_n`; any other forcing falls back to the
 //!   derivation's general cases, chosen at run time by a relative tolerance.
+//! - Damped, the damping ratio `zeta` is computed from the parameters too. For the same
+//!   forcing family the response is the sum of the steady states of the forcing terms (the
+//!   helper `steady_state`, finite at resonance) and the free response that makes up the
+//!   initial conditions (the helper `transient`, which chooses the regime from `zeta` at run
+//!   time and is smooth through `zeta = 1`); with `zeta = 0` (the damper removed) the undamped
+//!   path takes over. Any other forcing falls back to the three general cases, chosen by
+//!   `zeta` with `CRITICAL_TOLERANCE` around 1 (`omega_d` is computed in its arm).
 //!
 //! **Invariant:** no algebra. Expressions reach the template printed by [`print::rust`] and
 //! [`print::text`]; the only new expressions are products and sums rebuilt from existing terms
@@ -23,7 +33,7 @@ use super::{EmitError, Templates};
 use crate::derive::Derivation;
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use crate::print::{self, rust_ident};
-use crate::solve::{time, Case};
+use crate::solve::{time, Case, Regime};
 use num_traits::One;
 use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
@@ -35,16 +45,26 @@ pub(super) const TEMPLATE: &str = "rust/solution.rs.tera";
 /// resonance case (as printed into the generated file).
 const RESONANCE_TOLERANCE: &str = "1e-9";
 
+/// `|zeta - 1|` at or below which the damping counts as critical (as printed into the
+/// generated file). The helper `transient` of the template stays accurate inside the band: it
+/// keeps the first two terms of the Taylor series in `omega_d^2 t^2` there.
+const CRITICAL_TOLERANCE: &str = "1e-9";
+
 /// The items of the generated file, which no local variable may shadow.
 const ITEM_NAMES: &[&str] = &[
+    "CRITICAL_TOLERANCE",
     "NATURAL_FREQUENCY",
     "Parameters",
     "RESONANCE_TOLERANCE",
+    "SAMPLE_BLOCK",
     "forced",
     "position",
     "position_with",
     "response_with",
+    "sample",
     "sinc",
+    "steady_state",
+    "transient",
     "velocity",
     "velocity_with",
 ];
@@ -99,6 +119,26 @@ struct NumericContext {
     position: FnContext,
     /// `velocity(t)`.
     velocity: FnContext,
+    /// `sample(t0, dt, out)`.
+    sample: SampleContext,
+}
+
+/// The body of `sample`: the position on a uniform grid by angle-addition recurrences.
+#[derive(Debug, Serialize)]
+struct SampleContext {
+    /// False when some trigonometric argument is not a constant frequency times `t`: then
+    /// `sample` calls `position` for every time.
+    recurrence: bool,
+    /// `let (rs_1, rc_1) = (10.0 * dt).sin_cos();`: the rotation of each frequency.
+    rotations: Vec<String>,
+    /// `let (mut sin_1, mut cos_1) = (10.0 * t).sin_cos();`: the anchors of a block.
+    anchors: Vec<String>,
+    /// `(sin_1, cos_1) = (..);`: one rotation step per frequency.
+    updates: Vec<String>,
+    /// The position in terms of the sines and cosines.
+    value: String,
+    /// True when the position also depends on `t` outside the sines and cosines.
+    uses_time: bool,
 }
 
 /// The body of a function of `t`.
@@ -142,6 +182,14 @@ struct ParametricContext {
     branches: Vec<BranchContext>,
     /// True when the smooth helper `forced` is used.
     smooth: bool,
+    /// True when the damped helper `transient` is used.
+    damped: bool,
+    /// True when the damped helper `steady_state` is used.
+    steady: bool,
+    /// True when `CRITICAL_TOLERANCE` is used.
+    uses_critical: bool,
+    /// The critical tolerance, as printed.
+    critical_tolerance: String,
     /// True when a branch compares with `RESONANCE_TOLERANCE`.
     uses_tolerance: bool,
     /// The tolerance, as printed.
@@ -283,8 +331,19 @@ fn model_lines(d: &Derivation, base: &Case) -> Vec<String> {
         print::text(&d.eom.linear.rhs)
     )];
     let omega_n = Expr::var("omega_n");
+    let zeta = Expr::var("zeta");
+    let damping = match d.damping {
+        Some(_) => Expr::mul([
+            Expr::int(2),
+            zeta.clone(),
+            omega_n.clone(),
+            Expr::sym(q.symbol_with(1)),
+        ]),
+        None => Expr::zero(),
+    };
     let standard = Expr::add([
         Expr::sym(q.symbol_with(2)),
+        damping,
         Expr::mul([Expr::powi(&omega_n, 2), Expr::sym(q.symbol_with(0))]),
     ]);
     lines.push(format!(
@@ -293,6 +352,17 @@ fn model_lines(d: &Derivation, base: &Case) -> Vec<String> {
         print::text(&base.forcing)
     ));
     lines.push(format!("omega_n = {}", print::text(&d.standard.omega_n)));
+    if let Some(damping) = &d.damping {
+        lines.push(format!("zeta = {}", print::text(&damping.zeta)));
+        let omega_d = Expr::mul([
+            omega_n.clone(),
+            Expr::sqrt(Expr::sub(&Expr::one(), &Expr::powi(&zeta, 2))),
+        ]);
+        lines.push(format!(
+            "omega_d = {} (when zeta < 1)",
+            print::text(&omega_d)
+        ));
+    }
     for a in &d.standard.amplitudes {
         lines.push(format!("{} = {}", print::text(&a.lhs), print::text(&a.rhs)));
     }
@@ -384,6 +454,70 @@ fn numeric_context(case: &Case, omega_n: &Expr) -> Result<NumericContext, EmitEr
         omega_n_allow_approx_constant,
         position: time_function(&case.response)?,
         velocity: time_function(&case.velocity)?,
+        sample: sample_function(&case.response)?,
+    })
+}
+
+/// The body of `sample`: each distinct `sin(w t)` / `cos(w t)` of the position becomes a pair
+/// of locals advanced by the rotation `(cos(w dt), sin(w dt))` from one sample to the next.
+fn sample_function(e: &Expr) -> Result<SampleContext, EmitError> {
+    let t = time();
+    let mut names = Names::default();
+    for n in ["t", "t0", "dt", "out", "block", "chunk", "start", "k", "x"] {
+        names.take(n);
+    }
+    let hoisted = hoist_trig(&[e], &mut names)?;
+    let fallback = SampleContext {
+        recurrence: false,
+        rotations: Vec::new(),
+        anchors: Vec::new(),
+        updates: Vec::new(),
+        value: String::new(),
+        uses_time: false,
+    };
+    if hoisted.args.is_empty() {
+        return Ok(fallback);
+    }
+    let dt = Expr::var("dt");
+    let (mut rotations, mut anchors, mut updates) = (Vec::new(), Vec::new(), Vec::new());
+    for (n, a) in hoisted.args.iter().enumerate() {
+        let n = n + 1;
+        let frequency = match a.arg.polynomial_in(&t) {
+            Ok(p) if p.degree() == 1 && p.coeff(0).is_zero() && !p.coeff(1).contains(&t) => {
+                p.coeff(1)
+            }
+            _ => return Ok(fallback),
+        };
+        let s = a
+            .sin
+            .clone()
+            .unwrap_or_else(|| names.fresh(&format!("sin_{n}")));
+        let c = a
+            .cos
+            .clone()
+            .unwrap_or_else(|| names.fresh(&format!("cos_{n}")));
+        let (rs, rc) = (
+            names.fresh(&format!("rs_{n}")),
+            names.fresh(&format!("rc_{n}")),
+        );
+        let step = receiver(&Expr::sin(Expr::mul([frequency, dt.clone()])))?;
+        rotations.push(format!("let ({rs}, {rc}) = {step}.sin_cos();"));
+        anchors.push(format!(
+            "let (mut {s}, mut {c}) = {}.sin_cos();",
+            a.receiver
+        ));
+        updates.push(format!(
+            "({s}, {c}) = ({s} * {rc} + {c} * {rs}, {c} * {rc} - {s} * {rs});"
+        ));
+    }
+    let value = hoisted.values.first().cloned().unwrap_or_else(Expr::zero);
+    Ok(SampleContext {
+        recurrence: true,
+        rotations,
+        anchors,
+        updates,
+        uses_time: value.contains(&t),
+        value: print::rust(&value),
     })
 }
 
@@ -484,6 +618,20 @@ struct Hoisted {
     arg_symbols: BTreeSet<Symbol>,
     /// The expressions in terms of the locals, in the order given.
     values: Vec<Expr>,
+    /// The distinct trigonometric arguments, in the order of the lets.
+    args: Vec<HoistedArg>,
+}
+
+/// One distinct argument `u` of the hoisted `sin(u)` and `cos(u)`.
+struct HoistedArg {
+    /// `u`.
+    arg: Expr,
+    /// The printed receiver of `u.sin()`, e.g. `(10.0 * t)`.
+    receiver: String,
+    /// The local bound to `sin(u)`, if the expressions use it.
+    sin: Option<String>,
+    /// The local bound to `cos(u)`, if the expressions use it.
+    cos: Option<String>,
 }
 
 /// The rest of each term, keyed by (index of the trigonometric argument, is sine).
@@ -554,6 +702,7 @@ fn hoist_trig(exprs: &[&Expr], names: &mut Names) -> Result<Hoisted, EmitError> 
     let mut locals = Vec::new();
     let mut arg_symbols = BTreeSet::new();
     let mut local_of: BTreeMap<(usize, bool), Symbol> = BTreeMap::new();
+    let mut hoisted_args = Vec::new();
     for (index, a) in args.iter().enumerate() {
         arg_symbols.extend(a.arg.symbols());
         let n = index + 1;
@@ -566,6 +715,12 @@ fn hoist_trig(exprs: &[&Expr], names: &mut Names) -> Result<Hoisted, EmitError> 
             (None, Some(c)) => lets.push(format!("let {c} = {r}.cos();")),
             (None, None) => {}
         }
+        hoisted_args.push(HoistedArg {
+            arg: a.arg.clone(),
+            receiver: a.receiver.clone(),
+            sin: s_name.clone(),
+            cos: c_name.clone(),
+        });
         for (is_sin, name) in [(true, s_name), (false, c_name)] {
             if let Some(name) = name {
                 let sym = Symbol::new(&name);
@@ -591,6 +746,7 @@ fn hoist_trig(exprs: &[&Expr], names: &mut Names) -> Result<Hoisted, EmitError> 
         locals,
         arg_symbols,
         values,
+        args: hoisted_args,
     })
 }
 
@@ -677,6 +833,199 @@ struct Def {
     value: Expr,
 }
 
+/// One arm of the parametric body before its sines and cosines are hoisted.
+struct Arm {
+    /// The Rust condition (`None` for the last arm).
+    condition: Option<String>,
+    /// The case's condition as text.
+    comment: String,
+    /// `let` statements that come first in the arm.
+    lets: Vec<String>,
+    position: Expr,
+    velocity: Expr,
+}
+
+/// The symbols of the general solution that the helper paths use.
+struct GenericSymbols<'a> {
+    omega_n: &'a Symbol,
+    zeta: &'a Symbol,
+    x0: &'a Symbol,
+    v0: &'a Symbol,
+    t: &'a Symbol,
+}
+
+/// The `let` statements and the position and velocity of a helper path.
+struct HelperBody {
+    lets: Vec<String>,
+    position: Expr,
+    velocity: Expr,
+}
+
+/// The undamped response from the free vibration and the helper `forced`, smooth through
+/// resonance: `x0 cos(omega_n t) + (v0/omega_n) sin(omega_n t) + sum of a c(t) + b s(t)`.
+fn undamped_smooth(
+    groups: &[(Expr, Expr, Expr)],
+    g: &GenericSymbols,
+    names: &mut Names,
+    helper_locals: &mut Vec<Symbol>,
+    extra_symbols: &mut BTreeSet<Symbol>,
+) -> Result<HelperBody, EmitError> {
+    let wn = Expr::sym(g.omega_n.clone());
+    let x0 = Expr::sym(g.x0.clone());
+    let v0 = Expr::sym(g.v0.clone());
+    let mut lets = Vec::new();
+    let (sin_n, cos_n) = (names.fresh("sin_n"), names.fresh("cos_n"));
+    let wnt = Expr::sin(Expr::mul([wn.clone(), Expr::time()]));
+    lets.push(format!(
+        "let ({sin_n}, {cos_n}) = {}.sin_cos();",
+        receiver(&wnt)?
+    ));
+    extra_symbols.insert(g.omega_n.clone());
+    extra_symbols.insert(g.t.clone());
+    let (sn, cn) = (Expr::var(&sin_n), Expr::var(&cos_n));
+    helper_locals.extend([Symbol::new(&sin_n), Symbol::new(&cos_n)]);
+    let mut position = vec![
+        Expr::mul([x0.clone(), cn.clone()]),
+        Expr::mul([v0.clone(), sn.clone(), Expr::powi(&wn, -1)]),
+    ];
+    let mut velocity = vec![
+        Expr::mul([v0.clone(), cn.clone()]),
+        Expr::neg(&Expr::mul([wn.clone(), x0.clone(), sn.clone()])),
+    ];
+    for (j, (w, a, b)) in groups.iter().enumerate() {
+        let n = j + 1;
+        let mut bind = |base: &str, used: bool| {
+            if used {
+                let name = names.fresh(&format!("{base}_{n}"));
+                helper_locals.push(Symbol::new(&name));
+                name
+            } else {
+                "_".to_string()
+            }
+        };
+        let has_cos = !a.is_zero();
+        let has_sin = !b.is_zero();
+        let (xc, vc, xs, vs) = (
+            bind("xc", has_cos),
+            bind("vc", has_cos),
+            bind("xs", has_sin),
+            bind("vs", has_sin),
+        );
+        extra_symbols.extend(w.symbols());
+        lets.push(format!(
+            "let ({xc}, {vc}, {xs}, {vs}) = forced({}, {}, {});",
+            rust_ident(g.omega_n),
+            print::rust(w),
+            rust_ident(g.t)
+        ));
+        if has_cos {
+            position.push(Expr::mul([a.clone(), Expr::var(&xc)]));
+            velocity.push(Expr::mul([a.clone(), Expr::var(&vc)]));
+        }
+        if has_sin {
+            position.push(Expr::mul([b.clone(), Expr::var(&xs)]));
+            velocity.push(Expr::mul([b.clone(), Expr::var(&vs)]));
+        }
+    }
+    Ok(HelperBody {
+        lets,
+        position: Expr::add(position),
+        velocity: Expr::add(velocity),
+    })
+}
+
+fn undamped_method_lines(q: &str) -> Vec<String> {
+    vec![
+        format!("{q}(t) = {q}0 cos(omega_n t) + (v0/omega_n) sin(omega_n t)"),
+        "       + sum over the forcing terms a cos(w t) + b sin(w t) of a c(t) + b s(t)"
+            .to_string(),
+        "c, s: the responses from rest to cos(w t) and sin(w t), see `forced`;".to_string(),
+        "they are smooth through w = omega_n, so no case is chosen and no digits are lost."
+            .to_string(),
+    ]
+}
+
+/// The damped response from the helpers of the template: the steady state of each forcing
+/// frequency (`steady_state`) plus the free response (`transient`) that makes up the initial
+/// conditions.
+fn damped_smooth(
+    groups: &[(Expr, Expr, Expr)],
+    g: &GenericSymbols,
+    names: &mut Names,
+    helper_locals: &mut Vec<Symbol>,
+    extra_symbols: &mut BTreeSet<Symbol>,
+) -> Arm {
+    let (wn, zeta, t) = (rust_ident(g.omega_n), rust_ident(g.zeta), rust_ident(g.t));
+    extra_symbols.extend([g.omega_n.clone(), g.zeta.clone(), g.t.clone()]);
+    extra_symbols.extend([g.x0.clone(), g.v0.clone()]);
+    let mut lets = Vec::new();
+    let mut position = Vec::new();
+    let mut velocity = Vec::new();
+    let mut start_x = vec![Expr::sym(g.x0.clone())];
+    let mut start_v = vec![Expr::sym(g.v0.clone())];
+    for (j, (w, a, b)) in groups.iter().enumerate() {
+        let n = j + 1;
+        let [xp, vp, xp0, vp0] = ["xp", "vp", "xp0", "vp0"].map(|base| {
+            let name = names.fresh(&format!("{base}_{n}"));
+            helper_locals.push(Symbol::new(&name));
+            name
+        });
+        for e in [w, a, b] {
+            extra_symbols.extend(e.symbols());
+        }
+        lets.push(format!(
+            "let ({xp}, {vp}, {xp0}, {vp0}) = steady_state({wn}, {zeta}, {}, {}, {}, {t});",
+            print::rust(w),
+            print::rust(a),
+            print::rust(b),
+        ));
+        position.push(Expr::var(&xp));
+        velocity.push(Expr::var(&vp));
+        start_x.push(Expr::neg(&Expr::var(&xp0)));
+        start_v.push(Expr::neg(&Expr::var(&vp0)));
+    }
+    let (xh, vh) = (names.fresh("x_h"), names.fresh("v_h"));
+    helper_locals.extend([Symbol::new(&xh), Symbol::new(&vh)]);
+    lets.push(format!(
+        "let ({xh}, {vh}) = transient({wn}, {zeta}, {}, {}, {t});",
+        print::rust(&Expr::add(start_x)),
+        print::rust(&Expr::add(start_v)),
+    ));
+    position.insert(0, Expr::var(&xh));
+    velocity.insert(0, Expr::var(&vh));
+    Arm {
+        condition: None,
+        comment: "Damped: the free response plus the steady state.".to_string(),
+        lets,
+        position: Expr::add(position),
+        velocity: Expr::add(velocity),
+    }
+}
+
+fn damped_method_lines(q: &str, undamped_arm: bool) -> Vec<String> {
+    let mut lines = vec![
+        format!("{q}(t) = x_h(t) + sum over the forcing terms a cos(w t) + b sin(w t) of x_p(t)"),
+        "x_p: the steady state of the term, see `steady_state`; finite also at w = omega_n,"
+            .to_string(),
+        "since zeta > 0. x_h: the free response, see `transient`, from".to_string(),
+        format!("x_h(0) = {q}0 - sum of x_p(0) and x_h'(0) = v0 - sum of x_p'(0); it chooses"),
+        "the regime at run time: underdamped, critically damped (|zeta - 1| <= CRITICAL_TOLERANCE)"
+            .to_string(),
+        "or overdamped, and is accurate through zeta = 1.".to_string(),
+    ];
+    if undamped_arm {
+        lines.extend(
+            [
+                "With zeta = 0 (the damper removed) the undamped response is used instead, which is",
+                "smooth through w = omega_n (see `forced`). For 0 < zeta << 1 near resonance x_h",
+                "and x_p nearly cancel at first: about a relative 1e-16 / (zeta omega_n t) is lost.",
+            ]
+            .map(String::from),
+        );
+    }
+    lines
+}
+
 fn parametric_context(
     d: &Derivation,
     base: &Case,
@@ -691,10 +1040,14 @@ fn parametric_context(
         .iter()
         .filter_map(|a| a.lhs.as_sym().cloned())
         .collect();
+    let zeta_sym = Symbol::new("zeta");
     let mut generic: Vec<Symbol> = vec![omega_n_sym.clone()];
     generic.extend(amplitude_syms.iter().cloned());
     generic.push(x0_sym.clone());
     generic.push(v0_sym.clone());
+    if d.damping.is_some() {
+        generic.extend([zeta_sym.clone(), Symbol::new("omega_d")]);
+    }
 
     // The locals of the model parameters: their own identifiers unless that is taken by a
     // symbol of the general solution or an item of the generated file. A parameter named like
@@ -743,6 +1096,12 @@ fn parametric_context(
         sym: omega_n_sym.clone(),
         value: renamed(&d.standard.omega_n, &rename_defs),
     }];
+    if let Some(damping) = &d.damping {
+        defs.push(Def {
+            sym: zeta_sym.clone(),
+            value: renamed(&damping.zeta, &rename_defs),
+        });
+    }
     for a in &d.standard.amplitudes {
         if let Some(sym) = a.lhs.as_sym() {
             defs.push(Def {
@@ -757,150 +1116,189 @@ fn parametric_context(
     let mut lets_after_defs = Vec::new();
     let mut helper_locals: Vec<Symbol> = Vec::new();
     let mut extra_symbols: BTreeSet<Symbol> = BTreeSet::new();
-    let groups = if d.eom.damping.is_zero() {
-        harmonic_groups(&body(&base.forcing))
-    } else {
-        None
-    };
-    let smooth = groups.as_ref().is_some_and(|g| !g.is_empty());
+    let groups = harmonic_groups(&body(&base.forcing));
+    let has_forcing = groups.as_ref().is_some_and(|g| !g.is_empty());
+    let damped = !d.eom.damping.is_zero();
+    let mut smooth = false;
     let mut uses_tolerance = false;
+    let mut uses_critical = false;
+    let mut damped_helpers = false;
     let mut method_lines = Vec::new();
-    let branches = if let Some(groups) = groups {
-        let wn = Expr::sym(omega_n_sym.clone());
-        let x0 = Expr::sym(x0_sym.clone());
-        let v0 = Expr::sym(v0_sym.clone());
-        let (sin_n, cos_n) = (names.fresh("sin_n"), names.fresh("cos_n"));
-        let wnt = Expr::sin(Expr::mul([wn.clone(), Expr::time()]));
-        lets_after_defs.push(format!(
-            "let ({sin_n}, {cos_n}) = {}.sin_cos();",
-            receiver(&wnt)?
-        ));
-        extra_symbols.insert(omega_n_sym.clone());
-        extra_symbols.insert(t.clone());
-        let (sn, cn) = (Expr::var(&sin_n), Expr::var(&cos_n));
-        helper_locals.extend([Symbol::new(&sin_n), Symbol::new(&cos_n)]);
-        let mut position = vec![
-            Expr::mul([x0.clone(), cn.clone()]),
-            Expr::mul([v0.clone(), sn.clone(), Expr::powi(&wn, -1)]),
-        ];
-        let mut velocity = vec![
-            Expr::mul([v0.clone(), cn.clone()]),
-            Expr::neg(&Expr::mul([wn.clone(), x0.clone(), sn.clone()])),
-        ];
-        let q = &d.model.coordinate.symbol;
-        method_lines.extend([
-            format!("{q}(t) = {q}0 cos(omega_n t) + (v0/omega_n) sin(omega_n t)"),
-            "       + sum over the forcing terms a cos(w t) + b sin(w t) of a c(t) + b s(t)"
-                .to_string(),
-            "c, s: the responses from rest to cos(w t) and sin(w t), see `forced`;".to_string(),
-            "they are smooth through w = omega_n, so no case is chosen and no digits are lost."
-                .to_string(),
-        ]);
-        for (j, (w, a, b)) in groups.iter().enumerate() {
-            let n = j + 1;
-            let mut bind = |base: &str, used: bool| {
-                if used {
-                    let name = names.fresh(&format!("{base}_{n}"));
-                    helper_locals.push(Symbol::new(&name));
-                    name
-                } else {
-                    "_".to_string()
-                }
-            };
-            let has_cos = !a.is_zero();
-            let has_sin = !b.is_zero();
-            let (xc, vc, xs, vs) = (
-                bind("xc", has_cos),
-                bind("vc", has_cos),
-                bind("xs", has_sin),
-                bind("vs", has_sin),
-            );
-            extra_symbols.extend(w.symbols());
-            lets_after_defs.push(format!(
-                "let ({xc}, {vc}, {xs}, {vs}) = forced({}, {}, {});",
-                rust_ident(&omega_n_sym),
-                print::rust(w),
-                rust_ident(&t)
-            ));
-            if has_cos {
-                position.push(Expr::mul([a.clone(), Expr::var(&xc)]));
-                velocity.push(Expr::mul([a.clone(), Expr::var(&vc)]));
-            }
-            if has_sin {
-                position.push(Expr::mul([b.clone(), Expr::var(&xs)]));
-                velocity.push(Expr::mul([b.clone(), Expr::var(&vs)]));
-            }
+    let q = &d.model.coordinate.symbol;
+    let symbols = GenericSymbols {
+        omega_n: &omega_n_sym,
+        zeta: &zeta_sym,
+        x0: &x0_sym,
+        v0: &v0_sym,
+        t: &t,
+    };
+    let branches: Vec<Arm> = match (groups, damped) {
+        (Some(groups), false) => {
+            let free = undamped_smooth(
+                &groups,
+                &symbols,
+                &mut names,
+                &mut helper_locals,
+                &mut extra_symbols,
+            )?;
+            smooth = !groups.is_empty();
+            lets_after_defs.extend(free.lets);
+            method_lines.extend(undamped_method_lines(q));
+            vec![Arm {
+                condition: None,
+                comment: String::new(),
+                lets: Vec::new(),
+                position: free.position,
+                velocity: free.velocity,
+            }]
         }
-        vec![(
-            None,
-            String::new(),
-            Expr::add(position),
-            Expr::add(velocity),
-        )]
-    } else {
-        let mut arms = Vec::new();
-        for case in d.general.iter().filter(|c| !std::ptr::eq(*c, base)) {
-            if case.frequencies.len() != base.frequencies.len() {
-                return Err(unsupported(
-                    "internal: the general cases have different forcing groups",
-                ));
+        (Some(groups), true) => {
+            uses_critical = true;
+            damped_helpers = true;
+            let mut arms = Vec::new();
+            if groups.iter().any(|(w, _, _)| !w.is_zero()) {
+                // With the damper removed at run time the steady state is singular at
+                // resonance: the undamped response, smooth through it, takes over.
+                let free = undamped_smooth(
+                    &groups,
+                    &symbols,
+                    &mut names,
+                    &mut helper_locals,
+                    &mut extra_symbols,
+                )?;
+                smooth = true;
+                arms.push(Arm {
+                    condition: Some(format!("{} == 0.0", rust_ident(&zeta_sym))),
+                    comment: "No damping: the undamped response, smooth through resonance."
+                        .to_string(),
+                    lets: free.lets,
+                    position: free.position,
+                    velocity: free.velocity,
+                });
             }
-            let mut tests = Vec::new();
-            for (f, fb) in case.frequencies.iter().zip(&base.frequencies) {
-                if f.multiplicity != fb.multiplicity {
-                    let w = body(&fb.frequency);
-                    extra_symbols.extend(w.symbols());
-                    let detuning = Expr::sub(&w, &Expr::sym(omega_n_sym.clone()));
-                    tests.push(format!(
-                        "f64::abs({}) <= RESONANCE_TOLERANCE * {}",
-                        print::rust(&detuning),
-                        rust_ident(&omega_n_sym)
+            arms.push(damped_smooth(
+                &groups,
+                &symbols,
+                &mut names,
+                &mut helper_locals,
+                &mut extra_symbols,
+            ));
+            method_lines.extend(damped_method_lines(q, arms.len() > 1));
+            arms
+        }
+        (_, damped) => {
+            let mut arms = Vec::new();
+            for case in d.general.iter().filter(|c| !std::ptr::eq(*c, base)) {
+                if case.frequencies.len() != base.frequencies.len() {
+                    return Err(unsupported(
+                        "internal: the general cases have different forcing groups",
+                    ));
+                }
+                let mut tests = Vec::new();
+                if case.regime != base.regime {
+                    let zeta = rust_ident(&zeta_sym);
+                    extra_symbols.insert(zeta_sym.clone());
+                    tests.push(match case.regime {
+                        Regime::CriticallyDamped => {
+                            uses_critical = true;
+                            format!("f64::abs({zeta} - 1.0) <= CRITICAL_TOLERANCE")
+                        }
+                        Regime::Overdamped => format!("{zeta} > 1.0"),
+                        Regime::Underdamped => format!("{zeta} < 1.0"),
+                        Regime::Undamped => {
+                            return Err(unsupported(
+                                "internal: an undamped case among the damped ones",
+                            ))
+                        }
+                    });
+                }
+                for (f, fb) in case.frequencies.iter().zip(&base.frequencies) {
+                    if f.multiplicity != fb.multiplicity {
+                        let w = body(&fb.frequency);
+                        extra_symbols.extend(w.symbols());
+                        let detuning = Expr::sub(&w, &Expr::sym(omega_n_sym.clone()));
+                        tests.push(format!(
+                            "f64::abs({}) <= RESONANCE_TOLERANCE * {}",
+                            print::rust(&detuning),
+                            rust_ident(&omega_n_sym)
+                        ));
+                        extra_symbols.insert(omega_n_sym.clone());
+                        uses_tolerance = true;
+                    }
+                }
+                if tests.is_empty() {
+                    return Err(unsupported(
+                        "internal: a general case differs from the others in no frequency and no damping regime",
+                    ));
+                }
+                arms.push(Arm {
+                    condition: Some(tests.join(" && ")),
+                    comment: case.condition.clone().unwrap_or_default(),
+                    lets: Vec::new(),
+                    position: body(&case.response),
+                    velocity: body(&case.velocity),
+                });
+            }
+            arms.push(Arm {
+                condition: None,
+                comment: base.condition.clone().unwrap_or_default(),
+                lets: Vec::new(),
+                position: body(&base.response),
+                velocity: body(&base.velocity),
+            });
+            // The underdamped case is written with omega_d, computed in its arm.
+            let omega_d_sym = Symbol::new("omega_d");
+            for arm in &mut arms {
+                if arm.position.contains(&omega_d_sym) || arm.velocity.contains(&omega_d_sym) {
+                    let omega_d = Expr::mul([
+                        Expr::sym(omega_n_sym.clone()),
+                        Expr::sqrt(Expr::sub(
+                            &Expr::one(),
+                            &Expr::powi(&Expr::sym(zeta_sym.clone()), 2),
+                        )),
+                    ]);
+                    extra_symbols.extend(omega_d.symbols());
+                    helper_locals.push(omega_d_sym.clone());
+                    arm.lets.push(format!(
+                        "let {} = {};",
+                        rust_ident(&omega_d_sym),
+                        print::rust(&omega_d)
                     ));
                 }
             }
-            if tests.is_empty() {
-                return Err(unsupported(
-                    "internal: a general case differs from the others in no frequency",
+            if damped && arms.len() > 1 {
+                method_lines.push(
+                    "The damping regime is chosen at run time from zeta: |zeta - 1| <= CRITICAL_TOLERANCE counts as critically damped.".to_string(),
+                );
+                method_lines.push(
+                    "The general formulas divide by omega_n^2 - omega^2 as the derivation leaves them: they are not finite at omega = omega_n.".to_string(),
+                );
+            } else if arms.len() > 1 {
+                method_lines.push(format!(
+                    "The case is chosen at run time: a frequency within a relative {RESONANCE_TOLERANCE} of omega_n counts as resonance."
                 ));
+                method_lines.push(
+                    "Close to (but outside) that band the general formula loses digits to cancellation, roughly a relative 1e-16 / detuning.".to_string(),
+                );
+            } else {
+                method_lines.push("The general response, with the parameters' values.".to_string());
             }
-            extra_symbols.insert(omega_n_sym.clone());
-            uses_tolerance = true;
-            arms.push((
-                Some(tests.join(" && ")),
-                case.condition.clone().unwrap_or_default(),
-                body(&case.response),
-                body(&case.velocity),
-            ));
+            arms
         }
-        arms.push((
-            None,
-            base.condition.clone().unwrap_or_default(),
-            body(&base.response),
-            body(&base.velocity),
-        ));
-        if arms.len() > 1 {
-            method_lines.push(format!(
-                "The case is chosen at run time: a frequency within a relative {RESONANCE_TOLERANCE} of omega_n counts as resonance."
-            ));
-            method_lines.push(
-                "Close to (but outside) that band the general formula loses digits to cancellation, roughly a relative 1e-16 / detuning.".to_string(),
-            );
-        } else {
-            method_lines.push("The general response, with the parameters' values.".to_string());
-        }
-        arms
     };
 
     // Each arm evaluates its sines and cosines once.
     let mut arms = Vec::new();
-    for (condition, comment, x, v) in branches {
+    for arm in branches {
         let mut arm_names = names.clone();
-        let hoisted = hoist_trig(&[&x, &v], &mut arm_names)?;
+        let hoisted = hoist_trig(&[&arm.position, &arm.velocity], &mut arm_names)?;
         helper_locals.extend(hoisted.locals.iter().cloned());
         extra_symbols.extend(hoisted.arg_symbols.iter().cloned());
         let [x, v] = <[Expr; 2]>::try_from(hoisted.values)
             .map_err(|_| unsupported("internal: hoisting lost an expression"))?;
-        arms.push((condition, comment, hoisted.lets, x, v));
+        let mut lets = arm.lets;
+        lets.extend(hoisted.lets);
+        arms.push((arm.condition, arm.comment, lets, x, v));
     }
     // Which definitions and fields the body uses, and a check that every name is bound.
     let mut used: BTreeSet<Symbol> = extra_symbols;
@@ -986,8 +1384,12 @@ fn parametric_context(
         lets,
         branches,
         smooth,
+        damped: damped_helpers,
+        steady: damped_helpers && has_forcing,
         uses_tolerance,
         tolerance: RESONANCE_TOLERANCE.to_string(),
+        uses_critical,
+        critical_tolerance: CRITICAL_TOLERANCE.to_string(),
         method_lines,
     })
 }

@@ -18,7 +18,8 @@ pub fn steps_text(d: &Derivation) -> String {
             });
         }
         out.push_str(&format!("\n{:>2}. [{}] {}", i + 1, s.rule.id(), s.text));
-        if let Some(c) = s.cites {
+        // The module's equation numbers are for undamped systems only.
+        if let Some(c) = s.cites.filter(|_| d.damping.is_none()) {
             out.push_str(&format!(" {c}"));
         }
         out.push('\n');

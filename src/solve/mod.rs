@@ -256,6 +256,8 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                     format!("The forcing frequency {original_freq} equals the natural frequency {} ({reason}).", p.omega_n)
                 } else if g.freq.is_zero() {
                     format!("The forcing has frequency 0 ({reason}).")
+                } else if regime != Regime::Undamped {
+                    format!("The forcing frequency is {}; {reason}.", g.freq)
                 } else {
                     format!("The forcing frequency {} differs from the natural frequency {} ({reason}).", g.freq, p.omega_n)
                 },
