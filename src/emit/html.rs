@@ -46,6 +46,7 @@
 //! expressions are sums and products rebuilt from the derivation's terms with local names.
 //! Free text is escaped for HTML here (tera's autoescape is off in this crate).
 
+use super::rust_code::Names;
 use super::{EmitError, Templates};
 use crate::derive::{Derivation, BEATS_RELATIVE_DETUNING};
 use crate::expr::{Expr, Func, Node, Symbol};
@@ -925,27 +926,6 @@ struct JsFunction {
     lines: Vec<String>,
     /// The returned expression.
     value: String,
-}
-
-/// Identifiers handed out so far; a name already taken gets trailing `_`.
-#[derive(Default)]
-struct Names {
-    taken: BTreeSet<String>,
-}
-
-impl Names {
-    fn take(&mut self, name: &str) {
-        self.taken.insert(name.to_string());
-    }
-
-    fn fresh(&mut self, base: &str) -> String {
-        let mut name = base.to_string();
-        while self.taken.contains(&name) {
-            name.push('_');
-        }
-        self.taken.insert(name.clone());
-        name
-    }
 }
 
 /// The bindings a generated function can draw on, and a builder of function bodies.

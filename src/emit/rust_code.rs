@@ -390,16 +390,18 @@ fn general_lines(d: &Derivation, q: &str) -> Vec<String> {
 
 /// Identifiers handed out so far in one scope; a name already taken gets trailing `_`.
 #[derive(Clone, Default)]
-struct Names {
+pub(super) struct Names {
     taken: BTreeSet<String>,
 }
 
 impl Names {
-    fn take(&mut self, name: &str) {
+    /// Marks `name` as taken.
+    pub(super) fn take(&mut self, name: &str) {
         self.taken.insert(name.to_string());
     }
 
-    fn fresh(&mut self, base: &str) -> String {
+    /// `base`, or `base` with trailing `_` until it is free; marks it taken.
+    pub(super) fn fresh(&mut self, base: &str) -> String {
         let mut name = base.to_string();
         while self.taken.contains(&name) {
             name.push('_');
