@@ -34,12 +34,17 @@ pub const PLOT_SAMPLES: usize = 601;
 
 /// The worked example, with the numerical check run here.
 pub fn worked_example_checked(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
-    let report = if d.numeric.is_some() {
-        Some(crate::verify::verify(d).map_err(|e| e.to_string()))
-    } else {
-        None
-    };
-    match &report {
+    worked_example_with_check(d, templates, super::numerical_check(d).as_ref())
+}
+
+/// The worked example with the outcome of the numerical check (absent without numbers): a
+/// failed check is explained in the document instead of the verification table.
+pub(crate) fn worked_example_with_check(
+    d: &Derivation,
+    templates: &Templates,
+    check: Option<&Result<Report, String>>,
+) -> Result<String, EmitError> {
+    match check {
         Some(Ok(r)) => worked_example(d, templates, Some(r)),
         Some(Err(e)) => render_worked(d, templates, None, Some(e.clone())),
         None => worked_example(d, templates, None),

@@ -135,11 +135,21 @@ pub fn steps_latex(d: &Derivation) -> String {
     latex_doc::steps_latex(d)
 }
 
+/// The numerical check of a derivation with numbers (`None` without them); its failure is
+/// kept as a message, since the artifacts are still written and `harmonic verify` reports it.
+fn numerical_check(d: &Derivation) -> Option<Result<crate::verify::Report, String>> {
+    d.numeric
+        .is_some()
+        .then(|| crate::verify::verify(d).map_err(|e| e.to_string()))
+}
+
 /// All artifacts of one derivation: (file name, contents), in a fixed order.
 pub fn render_all(
     d: &Derivation,
     templates: &Templates,
 ) -> Result<Vec<(String, Vec<u8>)>, EmitError> {
+    // One numerical check serves the worked example's table and the plot's markers.
+    let check = numerical_check(d);
     let mut artifacts = vec![
         ("derivation.json".to_string(), json(d).into_bytes()),
         (
@@ -148,13 +158,16 @@ pub fn render_all(
         ),
         (
             "worked_example.tex".to_string(),
-            worked_example_checked(d, templates)?.into_bytes(),
+            latex_doc::worked_example_with_check(d, templates, check.as_ref())?.into_bytes(),
         ),
         (
             "steps.md".to_string(),
             steps_document(d, templates)?.into_bytes(),
         ),
-        ("response.svg".to_string(), plot::response_artifact(d)?),
+        (
+            "response.svg".to_string(),
+            plot::response_artifact(d, check.as_ref())?,
+        ),
         (
             "index.html".to_string(),
             html::index_html(d, templates)?.into_bytes(),

@@ -77,17 +77,18 @@ pub fn response_svg(d: &Derivation, samples: Option<&[(f64, f64)]>) -> Result<St
 
 /// `response.svg` as [`render_all`](super::render_all) writes it: with numbers, the markers
 /// are the numerical integration of the original (un-approximated) equation of motion from
-/// [`verify`](crate::verify::verify); without numbers, the "nothing to plot" picture.
+/// the check `render_all` ran once ([`verify`](crate::verify::verify)); without numbers, the "nothing to plot" picture.
 ///
 /// If the integration fails, the plot is drawn without markers (and without their legend
 /// entry) rather than withholding every artifact: the failure itself is the business of
 /// `harmonic verify`, which reports it and exits non-zero.
-pub(crate) fn response_artifact(d: &Derivation) -> Result<Vec<u8>, EmitError> {
-    let samples: Option<Vec<(f64, f64)>> = match d.numeric {
-        Some(_) => crate::verify::verify(d)
-            .ok()
-            .map(|report| report.samples.iter().map(|s| (s.t, s.original)).collect()),
-        None => None,
+pub(crate) fn response_artifact(
+    d: &Derivation,
+    check: Option<&Result<crate::verify::Report, String>>,
+) -> Result<Vec<u8>, EmitError> {
+    let samples: Option<Vec<(f64, f64)>> = match check {
+        Some(Ok(report)) => Some(report.samples.iter().map(|s| (s.t, s.original)).collect()),
+        _ => None,
     };
     Ok(response_svg(d, samples.as_deref())?.into_bytes())
 }
