@@ -46,10 +46,10 @@
 //! expressions are sums and products rebuilt from the derivation's terms with local names.
 //! Free text is escaped for HTML here (tera's autoescape is off in this crate).
 
-use super::rust_code::Names;
+use super::rust_code::{harmonic_groups, Names};
 use super::{EmitError, Templates};
 use crate::derive::{Derivation, BEATS_RELATIVE_DETUNING};
-use crate::expr::{Expr, Func, Node, Symbol};
+use crate::expr::{Expr, Symbol};
 use crate::model::{Approximation, Motion, Parameter, System, Term};
 use crate::print::{self, js_ident};
 use crate::solve::{time, Case, Regime};
@@ -1006,57 +1006,6 @@ impl Scope {
         }
         Ok(JsFunction { lines, value })
     }
-}
-
-/// The forcing of a case as `(frequency, cosine coefficient, sine coefficient)` per
-/// frequency, in order of first appearance, when every term is a constant or a constant times
-/// `cos(w t)` or `sin(w t)` (a constant is a cosine of frequency 0). `None` otherwise.
-fn harmonic_groups(forcing: &Expr) -> Option<Vec<(Expr, Expr, Expr)>> {
-    let t = time();
-    let mut groups: Vec<(Expr, Vec<Expr>, Vec<Expr>)> = Vec::new();
-    for term in forcing.terms() {
-        if term.is_zero() {
-            continue;
-        }
-        let mut trig = None;
-        let mut coeff = Vec::new();
-        for f in term.factors() {
-            if !f.contains(&t) {
-                coeff.push(f.clone());
-                continue;
-            }
-            let (is_sin, u) = match f.node() {
-                Node::Func(Func::Sin, u) => (true, u),
-                Node::Func(Func::Cos, u) => (false, u),
-                _ => return None,
-            };
-            let poly = u.polynomial_in(&t).ok()?;
-            if trig.is_some() || poly.degree() != 1 || !poly.coeff(0).is_zero() {
-                return None;
-            }
-            trig = Some((is_sin, poly.coeff(1)));
-        }
-        let (is_sin, freq) = trig.unwrap_or((false, Expr::zero()));
-        let index = match groups.iter().position(|(w, _, _)| *w == freq) {
-            Some(i) => i,
-            None => {
-                groups.push((freq, Vec::new(), Vec::new()));
-                groups.len() - 1
-            }
-        };
-        let group = &mut groups[index];
-        if is_sin {
-            group.2.push(Expr::mul(coeff));
-        } else {
-            group.1.push(Expr::mul(coeff));
-        }
-    }
-    Some(
-        groups
-            .into_iter()
-            .map(|(w, c, s)| (w, Expr::add(c), Expr::add(s)))
-            .collect(),
-    )
 }
 
 /// The general case with the forcing frequencies as written: the one with the fewest

@@ -781,7 +781,7 @@ fn receiver(factor: &Expr) -> Result<String, EmitError> {
 /// The forcing of the base case as `(frequency, cosine coefficient, sine coefficient)` per
 /// frequency, in order of first appearance, when every term is a constant or a constant times
 /// `cos(w t)` or `sin(w t)` (a constant is a cosine of frequency 0). `None` otherwise.
-fn harmonic_groups(forcing: &Expr) -> Option<Vec<(Expr, Expr, Expr)>> {
+pub(super) fn harmonic_groups(forcing: &Expr) -> Option<Vec<(Expr, Expr, Expr)>> {
     let t = time();
     let mut groups: Vec<(Expr, Vec<Expr>, Vec<Expr>)> = Vec::new();
     for term in forcing.terms() {
