@@ -7,7 +7,7 @@
 //!   JSON); the templates are compiled once, outside the measured loop, and so is the
 //!   numerical verification whose report the worked example quotes.
 //! - `scale/forcing_terms/N`: derivation of a spring-mass system driven by N cosines of
-//!   distinct frequencies, N = 1, 4, 16, and 64 when `HARMONIC_BENCH_SCALE_64` is set.
+//!   distinct frequencies, N = 1, 4, 16, 64.
 //! - `eval/position`: the generated `position(t)` of `generated/spring_mass/solution.rs`,
 //!   with `eval/position_hand` the hand-written closed form it is compared with.
 //! - `eval/sample`: the generated batch `sample` over the same grid, per sample.
@@ -91,12 +91,7 @@ fn scale(c: &mut Criterion) {
     g.warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3))
         .sample_size(20);
-    // N = 64 takes over a minute per derivation for now (the general solution has N + 1
-    // cases of N groups each); it runs only when HARMONIC_BENCH_SCALE_64 is set.
-    let mut sizes = vec![1usize, 4, 16];
-    if std::env::var_os("HARMONIC_BENCH_SCALE_64").is_some() {
-        sizes.push(64);
-    }
+    let sizes = [1usize, 4, 16, 64];
     for n in sizes {
         let text = forcing_terms_source(n);
         harmonic::report::derive_source("forcing_terms.toml", &text)

@@ -351,3 +351,69 @@ fn unsupported_forcing_is_refused() {
         .to_string();
     assert!(msg.contains("undetermined coefficients"), "{msg}");
 }
+
+/// More forcing frequencies than `MAX_RESONANCE_CASES` that cannot be compared with
+/// omega_n: one general case (each group's term is (12)'s f_j/(omega_n^2 - omega_j^2)
+/// cos(omega_j t)), and for each frequency its own resonant particular solution, (21)'s
+/// f_j t sin(omega_n t)/(2 omega_n), under the condition omega_j = omega_n.
+#[test]
+fn many_symbolic_frequencies_give_one_case_and_a_resonant_particular_each() {
+    let n = harmonic::solve::MAX_RESONANCE_CASES + 2;
+    let mut terms = String::from("  { label = \"spring\", expr = \"-k*x\" },\n");
+    for j in 1..=n {
+        terms.push_str(&format!(
+            "  {{ label = \"drive {j}\", expr = \"F*cos({j}*w*t)\" }},\n"
+        ));
+    }
+    let src = format!(
+        "name = \"many\"\ntitle = \"many\"\n[coordinate]\nsymbol = \"x\"\nunit = \"m\"\n\
+         motion = \"translation\"\n[parameters]\nk = {{ value = \"1000\", unit = \"N/m\" }}\n\
+         m = {{ value = \"10\", unit = \"kg\" }}\nF = {{ value = \"1\", unit = \"N\" }}\n\
+         w = {{ value = \"1/7\", unit = \"rad/s\" }}\n[initial]\nposition = \"0\"\n\
+         velocity = \"0\"\n[balance]\ninertia = \"m\"\nterms = [\n{terms}]\n"
+    );
+    let d = derive_source("many.toml", &src).unwrap_or_else(|f| panic!("{f}"));
+    assert_eq!(d.general.len(), 1, "only the general case is written out");
+    let general = &d.general[0];
+    let conditions: Vec<String> = (1..=n).map(|j| format!("{j}*w != omega_n")).collect();
+    let conditions: Vec<String> = conditions.iter().map(|c| c.replace("1*w", "w")).collect();
+    assert_eq!(
+        general.condition.as_deref(),
+        Some(conditions.join(" and ").as_str())
+    );
+    // Every drive has the amplitude F, so every f_j is F/m, however the groups are numbered.
+    let amplitudes: std::collections::BTreeMap<Symbol, Expr> = d
+        .standard
+        .amplitudes
+        .iter()
+        .map(|a| (a.lhs.as_sym().expect("f_j").clone(), a.rhs.clone()))
+        .collect();
+    assert_eq!(amplitudes.len(), n);
+    assert!(amplitudes.values().all(|f| *f == e("F/m")));
+    // By linearity the particular solution is the sum of (12)'s terms.
+    let steady: Vec<Expr> = (1..=n)
+        .map(|j| e(&format!("F/m/(omega_n^2 - ({j}*w)^2)*cos({j}*w*t)")))
+        .collect();
+    same_value(&general.particular.subs(&amplitudes), &Expr::add(steady));
+    for j in 1..=n {
+        let freq = if j == 1 {
+            "w".to_string()
+        } else {
+            format!("{j}*w")
+        };
+        let condition = format!("{freq} = omega_n");
+        let particular = d
+            .steps
+            .steps()
+            .iter()
+            .filter(|s| s.rule == Rule::ParticularSolution)
+            .find(|s| s.condition.as_deref() == Some(condition.as_str()))
+            .unwrap_or_else(|| panic!("no resonant particular for {condition}"));
+        same_value(
+            &particular.equations[0].rhs.subs(&amplitudes),
+            &e("F/m*t*sin(omega_n*t)/(2*omega_n)"),
+        );
+    }
+    // The numbers still give one exact, checked case.
+    assert!(d.numeric.is_some());
+}

@@ -55,8 +55,16 @@ pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>
 
 /// The shortest (in print) of the value as it stands, expanded, and over a common
 /// denominator; ties keep the earlier candidate, so the choice is deterministic.
+///
+/// The common denominator is not tried for a sum over more than
+/// [`MAX_COMBINED_DENOMINATORS`] distinct symbolic denominators: its numerator would have a
+/// term for every product of one term of each other denominator, so it grows exponentially
+/// and cannot be the shortest.
 pub fn simplest(e: &Expr) -> Expr {
-    let candidates = [e.clone(), e.expand(), e.together()];
+    let mut candidates = vec![e.clone(), e.expand()];
+    if symbolic_denominators(e) <= MAX_COMBINED_DENOMINATORS {
+        candidates.push(e.together());
+    }
     let mut best = candidates[0].clone();
     let mut best_len = crate::print::text(&best).len();
     for (i, c) in candidates.iter().enumerate().skip(1) {
@@ -71,4 +79,22 @@ pub fn simplest(e: &Expr) -> Expr {
         }
     }
     best
+}
+
+/// See [`simplest`].
+const MAX_COMBINED_DENOMINATORS: usize = 3;
+
+/// The number of distinct sums raised to a negative power among the factors of the terms
+/// of `e`: the symbolic denominators that bringing `e` over one denominator would multiply.
+fn symbolic_denominators(e: &Expr) -> usize {
+    let mut bases = std::collections::BTreeSet::new();
+    for t in e.terms() {
+        for f in t.factors() {
+            let (b, x) = f.split_pow();
+            if b.terms().len() > 1 && x.as_num().is_some_and(num_traits::Signed::is_negative) {
+                bases.insert(b);
+            }
+        }
+    }
+    bases.len()
 }

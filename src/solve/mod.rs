@@ -34,6 +34,9 @@ pub enum SolveError {
     /// The linear system for the coefficients was singular.
     #[error("the equations for the undetermined coefficients are singular")]
     Singular,
+    /// A resonant particular solution derived on its own failed its check (a bug).
+    #[error("internal error: the particular solution {0} does not satisfy its equation")]
+    ParticularCheck(String),
     /// An operation of the symbolic core failed.
     #[error("{0}")]
     Op(#[from] crate::expr::OpError),
@@ -221,7 +224,10 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             .collect::<Vec<_>>()
             .join(" and ");
         scenarios.push((Some(general), base.clone()));
-        for &i in &undecided {
+        for &i in undecided
+            .iter()
+            .take_while(|_| undecided.len() <= MAX_RESONANCE_CASES)
+        {
             let mut s = base.clone();
             s[i] = true;
             scenarios.push((Some(format!("{} = {}", groups[i].freq, p.omega_n)), s));
@@ -339,9 +345,50 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             velocity,
         });
     }
+    if undecided.len() > MAX_RESONANCE_CASES {
+        // Too many frequencies for a case each: by linearity, resonance of one of them changes
+        // only its own particular solution, so give that once per frequency.
+        for &i in &undecided {
+            let g = retune(&groups[i], &p.omega_n);
+            let condition = format!("{} = {}", groups[i].freq, p.omega_n);
+            let condition = match &p.condition {
+                Some(a) => format!("{a} and {condition}"),
+                None => condition,
+            };
+            log.set_condition(Some(condition));
+            log.push(
+                Rule::ResonanceTest,
+                format!(
+                    "If the forcing frequency {} equals the natural frequency {}, only the particular solution for this forcing changes (the equation is linear); the constants A_1 and A_2 then follow from the initial conditions as in the general case.",
+                    groups[i].freq, p.omega_n
+                ),
+                vec![],
+            );
+            let xp = particular_for_group(p, &g, 1, groups.len(), i, log)?;
+            // No case check covers it: check it here.
+            let d1 = xp.diff(&time())?;
+            let residual = Expr::add([
+                d1.diff(&time())?,
+                Expr::mul([p.damping.clone(), d1]),
+                Expr::mul([Expr::powi(&p.omega_n, 2), xp.clone()]),
+                Expr::neg(&group_expr(&g)),
+            ]);
+            if !residual.is_identically_zero() {
+                return Err(SolveError::ParticularCheck(xp.to_string()));
+            }
+        }
+    }
     log.set_condition(None);
     Ok(cases)
 }
+
+/// The largest number of forcing frequencies that cannot be compared with `omega_n` for
+/// which the general solution is written out once per resonance case (the general case and
+/// one case per frequency equal to `omega_n`). With more, the general solution has the
+/// general case only, and each frequency's resonant particular solution is derived on its
+/// own: the number of cases times their length would grow with the square of the number of
+/// frequencies.
+pub const MAX_RESONANCE_CASES: usize = 3;
 
 /// Decides the damping regime from the sign of `b^2 - 4 omega_n^2`.
 pub fn regime_of(damping: &Expr, omega_n: &Expr) -> Result<Regime, SolveError> {
