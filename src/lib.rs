@@ -45,14 +45,15 @@ pub fn evaluate(d: &derive::Derivation, times: &[f64]) -> Result<Vec<(f64, f64, 
                 .collect());
         }
     }
-    let t = Symbol::new("t");
+    let t = [Symbol::new("t")];
+    let x = case.response.compile(&t).map_err(|e| e.to_string())?;
+    let v = case.velocity.compile(&t).map_err(|e| e.to_string())?;
     times
         .iter()
         .map(|&tv| {
-            let env = |s: &Symbol| (s == &t).then_some(tv);
-            let x = case.response.eval(&env).map_err(|e| e.to_string())?;
-            let v = case.velocity.eval(&env).map_err(|e| e.to_string())?;
-            Ok((tv, x, v))
+            let xv = x.eval(&[tv]).map_err(|e| e.to_string())?;
+            let vv = v.eval(&[tv]).map_err(|e| e.to_string())?;
+            Ok((tv, xv, vv))
         })
         .collect()
 }

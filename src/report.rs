@@ -6,7 +6,7 @@ use crate::model::{load, Model};
 use crate::parse::render_diagnostic;
 
 /// A rendered failure: one or more messages, each naming the file (and line and column where
-/// there is a position).
+/// there is a position) and ending in a newline; they are shown one blank line apart.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Failure {
     /// The rendered messages.
@@ -22,8 +22,9 @@ impl std::fmt::Display for Failure {
 impl Failure {
     /// A failure with a single message that has no position.
     pub fn plain(file: &str, message: impl std::fmt::Display) -> Failure {
+        let message = message.to_string();
         Failure {
-            messages: vec![format!("error: {message}\n --> {file}\n")],
+            messages: vec![render_diagnostic(file, "", None, &message, None, None)],
         }
     }
 }
@@ -39,18 +40,14 @@ pub fn check_source(file: &str, source: &str) -> Result<Model, Failure> {
 pub fn derive_source(file: &str, source: &str) -> Result<Derivation, Failure> {
     let model = check_source(file, source)?;
     derive(&model).map_err(|e| {
-        let message = e.to_string();
-        let help = e.help();
-        let rendered = match e.span() {
-            Some(span) => render_diagnostic(file, source, span, &message, help.as_deref()),
-            None => {
-                let mut s = format!("error: {message}\n --> {file}\n");
-                if let Some(h) = help {
-                    s.push_str(&format!("  = help: {h}\n"));
-                }
-                s
-            }
-        };
+        let rendered = render_diagnostic(
+            file,
+            source,
+            e.span(),
+            &e.to_string(),
+            e.label().as_deref(),
+            e.help().as_deref(),
+        );
         Failure {
             messages: vec![rendered],
         }

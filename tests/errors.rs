@@ -46,6 +46,20 @@ fn error_reports_are_pinned() {
         if stderr.contains("panicked") {
             failures.push(format!("{name}: panicked\n{stderr}"));
         }
+        // Every underline carries a label, and the report is plain ASCII around the source.
+        for line in stderr.lines() {
+            let Some(marks) = line.split_once(" | ").map(|(_, m)| m.trim_start()) else {
+                continue;
+            };
+            if marks.starts_with('^') && marks.trim_start_matches('^').trim().is_empty() {
+                failures.push(format!("{name}: carets without a label\n{stderr}"));
+            }
+        }
+        if stderr.contains(['│', '┌', '─', '\u{1b}']) {
+            failures.push(format!(
+                "{name}: box-drawing characters or colour\n{stderr}"
+            ));
+        }
         let expected_path = input.with_extension("stderr");
         if update {
             std::fs::write(&expected_path, &stderr).expect("write the expected report");

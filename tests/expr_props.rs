@@ -123,6 +123,20 @@ proptest! {
         }
     }
 
+    /// A compiled expression gives the tree walk's result bit for bit, and the same error.
+    #[test]
+    fn compiled_eval_is_bitwise_the_tree_walk(r in raw(), p in point()) {
+        let vars: Vec<Symbol> = VARS.iter().map(|n| Symbol::new(n)).collect();
+        for e in [r.build(), r.build().expand(), r.build().together()] {
+            let tree = e.eval_f64(&env(&p));
+            let compiled = e.compile(&vars).expect("every symbol has a slot").eval(&p);
+            match (&tree, &compiled) {
+                (Ok(a), Ok(b)) => prop_assert_eq!(a.to_bits(), b.to_bits(), "{}", e),
+                _ => prop_assert_eq!(&tree, &compiled, "{}", e),
+            }
+        }
+    }
+
     /// The text printer re-parses to the same expression.
     #[test]
     fn text_round_trips(r in raw()) {

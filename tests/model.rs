@@ -445,8 +445,16 @@ fn the_help_lines_say_how_to_fix_it() {
             "\"-q*x\"",
             "parameters are k, m, F0, omega; the coordinate is x (x', x'')",
         ),
-        ("\"-k*x\"", "\"-k\"", "did you mean `-k*x`?"),
-        ("\"-k*x\"", "\"-k - k\"", "did you mean `(-k - k)*x`?"),
+        (
+            "\"-k*x\"",
+            "\"-k\"",
+            "`k` is N/m, so the term `-k` is N/m where N is needed: did you mean `-k*x`?",
+        ),
+        (
+            "\"-k*x\"",
+            "\"-k - k*m/m\"",
+            "the term `-k - k*m/m` is N/m where N is needed: did you mean `(-k - k*m/m)*x`?",
+        ),
         (
             "\"-k*x\"",
             "\"-k*omga*x/omega\"",
@@ -561,6 +569,144 @@ fn energy_form_checks() {
         let messages: Vec<&str> = found.iter().map(|(m, _, _)| m.as_str()).collect();
         assert_eq!(messages, [*message], "{to}");
     }
+}
+
+#[test]
+fn limits_on_the_size_of_the_system() {
+    use harmonic::parse::{MAX_EXPANDED_TERMS, MAX_EXPRESSION_TERMS, MAX_SYSTEM_TERMS};
+    let started = std::time::Instant::now();
+    // Terms of the balance: 256 load, 258 do not; the error points at the 257th, `spring`.
+    let list = |n: usize| {
+        let terms: Vec<String> = (0..n)
+            .map(|i| format!("  {{ label = \"s{i}\", expr = \"-k*x/{n}\" }},\n"))
+            .collect();
+        format!("{}  {{ label = \"spring\"", terms.concat())
+    };
+    ok(
+        "t.toml",
+        &contract_with("  { label = \"spring\"", &list(MAX_SYSTEM_TERMS - 2)),
+    );
+    let src = contract_with("  { label = \"spring\"", &list(MAX_SYSTEM_TERMS));
+    let line = src
+        .lines()
+        .position(|l| l.contains("label = \"spring\""))
+        .expect("spring")
+        + 1;
+    check(
+        "balance terms",
+        &src,
+        &[(
+            "[balance] lists 258 terms; at most 256 are allowed",
+            &format!("{line}:3"),
+        )],
+    );
+    // Generalised forces of the energy form.
+    let forces: Vec<String> = (0..=MAX_SYSTEM_TERMS)
+        .map(|i| format!("{{ label = \"m{i}\", expr = \"M0*cos(omega*t)\" }}, "))
+        .collect();
+    let src = PENDULUM_ENERGY.replacen(
+        "forces    = [",
+        &format!("forces = [{}", forces.concat()),
+        1,
+    );
+    let found = rendered(&src);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(
+        found[0]
+            .0
+            .starts_with("[energy] lists 258 generalised forces"),
+        "{found:?}"
+    );
+
+    // Written terms of one expression: 1000 load, 1001 do not (also in a parameter's value).
+    let sum = |n: usize| vec!["x"; n].join("+");
+    let src = contract_with(
+        "\"-k*x\"",
+        &format!(
+            "\"-k*({})/{MAX_EXPRESSION_TERMS}\"",
+            sum(MAX_EXPRESSION_TERMS)
+        ),
+    );
+    ok("t.toml", &src);
+    let src = contract_with(
+        "\"-k*x\"",
+        &format!("\"-k*({})\"", sum(MAX_EXPRESSION_TERMS + 1)),
+    );
+    let (line, text) = src
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.contains("-k*(x+x"))
+        .expect("the long sum");
+    // The 1001st term is the `x` after the 1000th `+`.
+    let plus = text
+        .match_indices('+')
+        .nth(MAX_EXPRESSION_TERMS - 1)
+        .expect("+")
+        .0;
+    check(
+        "expression terms",
+        &src,
+        &[(
+            "the expression has 1001 terms; an expression may have at most 1000",
+            &format!("{}:{}", line + 1, plus + 2),
+        )],
+    );
+    let value = format!(
+        "value = \"{}\"",
+        vec!["1"; MAX_EXPRESSION_TERMS + 1].join("+")
+    );
+    let found = rendered(&contract_with("value = \"1000\"", &value));
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(
+        found[0].0.starts_with("the expression has 1001 terms"),
+        "{found:?}"
+    );
+    // 100000 terms (the parser takes them) are refused at once.
+    let src = contract_with("\"-k*x\"", &format!("\"-k*({})\"", sum(100_000)));
+    assert!(rendered(&src)[0]
+        .0
+        .starts_with("the expression has 100000 terms"));
+
+    // Expansion: refused before anything multiplies out, pointing at the power.
+    let ratios = |expr: &str| {
+        let params = "a = { unit = \"1\" }\nb = { unit = \"1\" }\nc = { unit = \"1\" }\n\
+                      d = { value = \"1/7\", unit = \"1\" }\n\n[initial]";
+        contract_with("F0*cos(omega*t)", expr).replacen("[initial]", params, 1)
+    };
+    let cases = [
+        ("F0*(a+b+c+d)^60*cos(omega*t)", "(a+b+c+d)^60", 39_711),
+        ("F0*(a+b)^40*(c+d)^40", "F0*(a+b)^40*(c+d)^40", 1681),
+        ("F0*cos(omega*t + (a+b+c)^2000)", "(a+b+c)^2000", 2_003_001),
+        // The first part too large on its own is underlined.
+        ("F0*(a+b)^10000*(c+d)^10000", "(a+b)^10000", 10001),
+    ];
+    for (expr, part, bound) in cases {
+        let src = ratios(expr);
+        let found = errors(&src);
+        assert_eq!(found.len(), 1, "{expr}: {found:?}");
+        assert!(bound > MAX_EXPANDED_TERMS);
+        let span = found[0].span.expect("a span");
+        assert_eq!(&src[span.start..span.end], part, "{expr}");
+        assert_eq!(
+            found[0].label.as_deref(),
+            Some(format!("multiplies out to up to {bound} terms").as_str()),
+            "{expr}"
+        );
+    }
+    // At the limit it loads: C(16 + 3, 3) = 969 terms.
+    ok("t.toml", &ratios("F0*(a+b+c+d)^16*cos(omega*t)"));
+    let value = "value = \"(1+pi+sqrt(2)+sqrt(3))^20\"";
+    let found = rendered(&contract_with("value = \"1000\"", value));
+    assert!(
+        found[0]
+            .0
+            .starts_with("the expression is too large to multiply out"),
+        "{found:?}"
+    );
+    assert!(
+        started.elapsed().as_secs() < 20,
+        "the limits are checked quickly"
+    );
 }
 
 #[test]

@@ -227,7 +227,7 @@ fn errors_point_at_the_fault() {
         ),
         (
             "1e99999",
-            "exponent too large (at most 1000 in absolute value)",
+            "decimal exponent too large in `1e99999` (at most 1000 in absolute value)",
             1,
             7,
         ),
@@ -401,33 +401,42 @@ fn positions_count_chars() {
 fn renders_implicit_multiplication_on_line_two() {
     let src = "m = 10\nk = 2x\n";
     let e = err("2x");
+    assert_eq!(e.label, "a number followed by a symbol");
     let shown = render_diagnostic(
         "spring.toml",
         src,
-        e.span.shifted(11),
+        Some(e.span.shifted(11)),
         &e.message,
+        Some(&e.label),
         e.help.as_deref(),
     );
     let want = "\
 error: implicit multiplication is not supported
- --> spring.toml:2:5
+  --> spring.toml:2:5
   |
 2 | k = 2x
-  |     ^^
-  = help: write `2*x`";
+  |     ^^ a number followed by a symbol
+  |
+  = help: write `2*x`
+";
     assert_eq!(shown, want);
 }
 
 #[test]
 fn renders_an_error_at_the_end_of_a_line() {
     let src = "x'' +\nk";
-    let e = ParseError::new("expected an expression after `+`", Span::new(5, 5));
+    let e = ParseError::new(
+        "expected an expression after `+`",
+        Span::new(5, 5),
+        "nothing follows this",
+    );
     let want = "\
 error: expected an expression after `+`
- --> in.txt:1:6
+  --> in.txt:1:6
   |
 1 | x'' +
-  |      ^";
+  |      ^ nothing follows this
+";
     assert_eq!(e.render("in.txt", src), want);
 }
 
@@ -437,22 +446,60 @@ fn renders_with_non_ascii_tabs_and_wide_line_numbers() {
     let e = err("ω");
     assert_eq!(e.span, Span::new(0, 2));
     let at = src.find('@').expect("has @");
-    let shown = render_diagnostic("f", &src, Span::new(at, at + 1), "bad", None);
+    let shown = render_diagnostic("f", &src, Some(Span::new(at, at + 1)), "bad", None, None);
+    // The column counts chars (the tab is one); the tab is drawn as four spaces, above and
+    // below, so the caret stays under the `@`.
     let want = "\
 error: bad
-  --> f:12:8
+   --> f:12:8
    |
-12 | \tω = 2 @ x
-   | \t      ^";
+12 |     ω = 2 @ x
+   |           ^
+";
     assert_eq!(shown, want);
+    // A double-width char counts one column but takes two cells.
+    let src = "k = 中 @";
+    let at = src.find('@').expect("has @");
+    let shown = render_diagnostic(
+        "f",
+        src,
+        Some(Span::new(at, at + 1)),
+        "bad",
+        Some("l"),
+        None,
+    );
+    assert!(shown.contains(" --> f:1:7\n"), "{shown}");
+    assert!(shown.contains("1 | k = 中 @\n  |        ^ l\n"), "{shown}");
+}
+
+#[test]
+fn renders_an_error_without_a_span() {
+    let shown = render_diagnostic("f.toml", "a = 1\n", None, "missing", None, Some("add it"));
+    assert_eq!(shown, "error: missing\n --> f.toml\n = help: add it\n");
+    let shown = render_diagnostic("f.toml", "", None, "missing", None, None);
+    assert_eq!(shown, "error: missing\n --> f.toml\n");
 }
 
 #[test]
 fn rendering_never_panics_on_odd_spans() {
     let src = "ωω\nx";
-    for (a, b) in [(1, 1), (3, 1), (0, 99), (99, 99), (4, 5)] {
-        let shown = render_diagnostic("f", src, Span::new(a, b), "m", Some("h"));
+    for (a, b) in [(1, 1), (3, 1), (0, 99), (99, 99), (4, 5), (0, 6)] {
+        let shown = render_diagnostic("f", src, Some(Span::new(a, b)), "m", Some("l"), Some("h"));
         assert!(shown.contains('^'), "{shown}");
+        // The carets stay on the span's first line.
+        let caret_lines = shown.lines().filter(|l| l.contains('^')).count();
+        assert_eq!(caret_lines, 1, "{shown}");
+        assert!(shown.is_ascii() || shown.contains('ω'), "{shown}");
+    }
+    for src in ["", "\n", "\r\n", "a\r\nb", "\t\t"] {
+        for at in 0..=src.len() {
+            let shown = render_diagnostic("f", src, Some(Span::new(at, at)), "m", None, None);
+            assert!(
+                shown.contains('^') && shown.ends_with('\n'),
+                "{src:?} {at}: {shown}"
+            );
+            assert!(!shown.contains('\r'), "{src:?} {at}: {shown}");
+        }
     }
 }
 

@@ -80,6 +80,22 @@ impl DeriveError {
         }
     }
 
+    /// A few words on the text at [`span`](Self::span), shown after the carets of the report;
+    /// `None` for the errors that have no span.
+    pub fn label(&self) -> Option<String> {
+        match self {
+            DeriveError::Nonlinear {
+                coordinate,
+                span: Some(_),
+                ..
+            } => Some(format!("not linear in {coordinate}")),
+            DeriveError::UnsupportedForcing { span: Some(_), .. } => {
+                Some("not a constant, polynomial or sinusoidal forcing".into())
+            }
+            _ => None,
+        }
+    }
+
     /// A suggestion for the user, if one is known.
     pub fn help(&self) -> Option<String> {
         match self {

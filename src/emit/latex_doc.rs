@@ -119,8 +119,22 @@ fn decimal_parts_sig(x: f64, sig: usize) -> (String, Option<i32>) {
     let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
     let exp: i32 = exp.parse().unwrap_or(0);
     if (-4..6).contains(&exp) {
-        let decimals = usize::try_from(sig as i32 - 1 - exp).unwrap_or(0);
-        (trim_zeros(&format!("{x:.decimals$}")), None)
+        // Rounded at the same decimal place as the mantissa (or one place coarser after a
+        // carry to a power of ten, which rounds the same), so the fixed-point digits are the
+        // mantissa's: no second formatting.
+        let (sign, digits) = match mantissa.strip_prefix('-') {
+            Some(m) => ("-", m.replace('.', "")),
+            None => ("", mantissa.replace('.', "")),
+        };
+        let fixed = match usize::try_from(exp) {
+            Ok(e) if e < digits.len() => format!("{sign}{}.{}", &digits[..=e], &digits[e + 1..]),
+            Ok(_) => {
+                let decimals = usize::try_from(sig as i32 - 1 - exp).unwrap_or(0);
+                format!("{x:.decimals$}")
+            }
+            Err(_) => format!("{sign}0.{}{digits}", "0".repeat((-exp - 1) as usize)),
+        };
+        (trim_zeros(&fixed), None)
     } else {
         (trim_zeros(mantissa), Some(exp))
     }
@@ -1917,13 +1931,23 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
         .as_ref()
         .map(|b| &b.envelope)
         .or(d.growth.as_ref().map(|g| &g.envelope));
-    let t = crate::solve::time();
+    let t = [crate::solve::time()];
+    let envelope = match envelope.map(|e| e.compile(&t)) {
+        Some(Ok(c)) => Some(c),
+        Some(Err(_)) => return None,
+        None => None,
+    };
     // The steady state of a damped system, drawn under the response.
-    let steady = d
+    let steady = match d
         .numeric
         .as_ref()
         .filter(|_| !d.steady.is_empty())
-        .map(|c| &c.particular);
+        .map(|c| c.particular.compile(&t))
+    {
+        Some(Ok(c)) => Some(c),
+        Some(Err(_)) => return None,
+        None => None,
+    };
     let mut table = String::from(match (envelope.is_some(), steady.is_some()) {
         (true, _) => "t x upper lower \\\\\n",
         (false, true) => "t x steady \\\\\n",
@@ -1934,12 +1958,11 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
             return None;
         }
         table.push_str(&format!("{} {}", plot_number(*tv), plot_number(*x)));
-        let at = |s: &Symbol| (s == &t).then_some(*tv);
-        if let Some(env) = envelope {
-            let e = env.eval(&at).ok()?;
+        if let Some(env) = &envelope {
+            let e = env.eval(&[*tv]).ok()?;
             table.push_str(&format!(" {} {}", plot_number(e), plot_number(-e)));
-        } else if let Some(p) = steady {
-            table.push_str(&format!(" {}", plot_number(p.eval(&at).ok()?)));
+        } else if let Some(p) = &steady {
+            table.push_str(&format!(" {}", plot_number(p.eval(&[*tv]).ok()?)));
         }
         table.push_str(" \\\\\n");
     }
@@ -2087,6 +2110,48 @@ mod tests {
         ];
         for (input, want) in cases {
             assert_eq!(sentence_latex(input), *want, "{input:?}");
+        }
+    }
+
+    /// The fixed-point digits taken from the mantissa are those of a second formatting.
+    #[test]
+    fn decimal_parts_sig_matches_fixed_formatting() {
+        fn reference(x: f64, sig: usize) -> (String, Option<i32>) {
+            let sci = format!("{:.*e}", sig - 1, x);
+            let (mantissa, exp) = sci.split_once('e').unwrap();
+            let exp: i32 = exp.parse().unwrap();
+            if (-4..6).contains(&exp) {
+                let decimals = usize::try_from(sig as i32 - 1 - exp).unwrap_or(0);
+                (trim_zeros(&format!("{x:.decimals$}")), None)
+            } else {
+                (trim_zeros(mantissa), Some(exp))
+            }
+        }
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut xs = vec![
+            9.9999996,
+            0.99999996,
+            99999.996,
+            0.000099999996,
+            1.0,
+            -1.0,
+            0.5,
+        ];
+        for _ in 0..20_000 {
+            let m = (next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+            let e = (next() % 14) as i32 - 7;
+            xs.push(m * 10f64.powi(e));
+        }
+        for x in xs {
+            for sig in [1, 2, 4, 6, 7, 12] {
+                assert_eq!(decimal_parts_sig(x, sig), reference(x, sig), "{x} at {sig}");
+            }
         }
     }
 

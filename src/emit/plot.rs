@@ -210,12 +210,14 @@ fn tick_label(v: f64, decimals: usize) -> String {
 
 /// `e(t)` at each time (an envelope or a steady state).
 fn sample_expr(e: &Expr, times: &[f64]) -> Result<Vec<(f64, f64)>, EmitError> {
-    let t = Symbol::new("t");
+    let compiled = e
+        .compile(&[Symbol::new("t")])
+        .map_err(|err| EmitError::Plot(format!("the curve: {err}")))?;
     times
         .iter()
         .map(|&tv| {
-            let env = |s: &Symbol| (s == &t).then_some(tv);
-            e.eval(&env)
+            compiled
+                .eval(&[tv])
                 .map(|v| (tv, v))
                 .map_err(|err| EmitError::Plot(format!("the curve at t = {tv}: {err}")))
         })

@@ -174,3 +174,175 @@ impl Expr {
         self.eval(&|s: &Symbol| env.get(s).copied())
     }
 }
+
+/// One instruction of a [`Compiled`] expression: a stack machine in postfix order.
+#[derive(Clone, Copy, Debug)]
+enum Op {
+    /// Push a constant.
+    Const(f64),
+    /// Push the value of the variable in this slot.
+    Var(usize),
+    /// Replace the top `n` values by their sum, added left to right.
+    Add(usize),
+    /// Replace the top `n` values by their product, multiplied left to right.
+    Mul(usize),
+    /// Raise the top value to a constant power; `negative` when a zero base is a division
+    /// by zero.
+    Pow { power: Power, negative: bool },
+    /// Replace the top two values `b, e` by `b^e`.
+    PowDyn,
+    /// Apply a function to the top value.
+    Func(Func),
+}
+
+/// A constant exponent, decided once as [`Scalar::pow_rational`] for `f64` decides it.
+#[derive(Clone, Copy, Debug)]
+enum Power {
+    Int(i32),
+    Sqrt,
+    InvSqrt,
+    Float(f64),
+}
+
+/// An expression compiled for repeated evaluation in `f64` with its symbols in fixed slots.
+///
+/// Evaluation performs the same floating-point operations in the same order as
+/// [`Expr::eval`], so the results are bit for bit the same; what is saved is the walk over
+/// the tree, the conversion of exact constants and the lookup of symbols by name.
+#[derive(Clone, Debug)]
+pub struct Compiled {
+    ops: Vec<Op>,
+    depth: usize,
+    /// The source, for the message of a result that is not finite.
+    source: Expr,
+}
+
+impl Expr {
+    /// Compiles the expression for [`Compiled::eval`] with `vars[i]` in slot `i`. Fails with
+    /// [`EvalError::UnknownSymbol`] if the expression has a symbol that is not in `vars`.
+    pub fn compile(&self, vars: &[Symbol]) -> Result<Compiled, EvalError> {
+        let mut ops = Vec::new();
+        let mut depth = 0;
+        let mut max_depth = 0;
+        // Postfix order without recursion: (node, children done).
+        let mut stack: Vec<(&Expr, bool)> = vec![(self, false)];
+        while let Some((e, done)) = stack.pop() {
+            if !done {
+                match e.node() {
+                    Node::Num(_) | Node::Pi | Node::Sym(_) => {}
+                    _ => {
+                        stack.push((e, true));
+                        let children: Vec<&Expr> = match e.node() {
+                            Node::Add(cs) | Node::Mul(cs) => cs.iter().collect(),
+                            Node::Pow(b, x) if x.as_num().is_some() => vec![b],
+                            Node::Pow(b, x) => vec![b, x],
+                            Node::Func(_, u) => vec![u],
+                            _ => Vec::new(),
+                        };
+                        stack.extend(children.into_iter().rev().map(|c| (c, false)));
+                        continue;
+                    }
+                }
+            }
+            let (op, pops) = match e.node() {
+                Node::Num(q) => (Op::Const(rational_to_f64(q)), 0),
+                Node::Pi => (Op::Const(std::f64::consts::PI), 0),
+                Node::Sym(s) => match vars.iter().position(|v| v == s) {
+                    Some(i) => (Op::Var(i), 0),
+                    None => return Err(EvalError::UnknownSymbol(s.to_string())),
+                },
+                Node::Add(cs) => (Op::Add(cs.len()), cs.len()),
+                Node::Mul(cs) => (Op::Mul(cs.len()), cs.len()),
+                Node::Pow(_, x) => match x.as_num() {
+                    Some(q) => (
+                        Op::Pow {
+                            power: power_of(q),
+                            negative: q.is_negative(),
+                        },
+                        1,
+                    ),
+                    None => (Op::PowDyn, 2),
+                },
+                Node::Func(f, _) => (Op::Func(*f), 1),
+            };
+            depth = depth + 1 - pops;
+            max_depth = max_depth.max(depth);
+            ops.push(op);
+        }
+        Ok(Compiled {
+            ops,
+            depth: max_depth,
+            source: self.clone(),
+        })
+    }
+}
+
+fn power_of(e: &Rational) -> Power {
+    if e.is_integer() {
+        if let Some(n) = e.to_integer().to_i32() {
+            return Power::Int(n);
+        }
+    }
+    if *e == Rational::new(1.into(), 2.into()) {
+        return Power::Sqrt;
+    }
+    if *e == Rational::new((-1).into(), 2.into()) {
+        return Power::InvSqrt;
+    }
+    Power::Float(rational_to_f64(e))
+}
+
+impl Compiled {
+    /// Evaluates with `values[i]` for the symbol in slot `i` (missing slots read as NaN).
+    pub fn eval(&self, values: &[f64]) -> Result<f64, EvalError> {
+        let mut stack: smallvec::SmallVec<[f64; 16]> =
+            smallvec::SmallVec::with_capacity(self.depth);
+        for op in &self.ops {
+            match *op {
+                Op::Const(c) => stack.push(c),
+                Op::Var(i) => stack.push(values.get(i).copied().unwrap_or(f64::NAN)),
+                Op::Add(n) | Op::Mul(n) => {
+                    let base = stack.len() - n;
+                    let mut acc = stack[base];
+                    for &v in &stack[base + 1..] {
+                        acc = if matches!(op, Op::Add(_)) {
+                            acc + v
+                        } else {
+                            acc * v
+                        };
+                    }
+                    stack.truncate(base);
+                    stack.push(acc);
+                }
+                Op::Pow { power, negative } => {
+                    let top = stack.len() - 1;
+                    let b = stack[top];
+                    if negative && b == 0.0 {
+                        return Err(EvalError::DivisionByZero);
+                    }
+                    stack[top] = match power {
+                        Power::Int(n) => b.powi(n),
+                        Power::Sqrt => b.sqrt(),
+                        Power::InvSqrt => 1.0 / b.sqrt(),
+                        Power::Float(x) => b.powf(x),
+                    };
+                }
+                Op::PowDyn => {
+                    let e = stack.pop().unwrap_or(f64::NAN);
+                    let top = stack.len() - 1;
+                    stack[top] = stack[top].powf(e);
+                }
+                Op::Func(f) => {
+                    let top = stack.len() - 1;
+                    stack[top] = stack[top].apply(f);
+                }
+            }
+        }
+        let v = stack.pop().unwrap_or(f64::NAN);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(EvalError::NotFinite(self.source.to_string()))
+        }
+    }
+}

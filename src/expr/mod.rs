@@ -18,6 +18,7 @@
 //!
 //! The core knows nothing about mechanics, parsing, units or templates.
 
+mod bound;
 mod calculus;
 mod eval;
 mod fraction;
@@ -25,7 +26,7 @@ mod number;
 mod ops;
 mod small;
 
-pub use eval::{EvalError, Scalar};
+pub use eval::{Compiled, EvalError, Scalar};
 pub use number::{parse_decimal, NumberError};
 pub use ops::{OpError, Polynomial};
 

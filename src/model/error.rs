@@ -3,7 +3,7 @@
 use crate::parse::{render_diagnostic, Span};
 
 /// An error in a derivation file: what is wrong, where (a byte span into the whole file, when
-/// there is a place to point at) and how to fix it.
+/// there is a place to point at, with a label on the underlined text) and how to fix it.
 #[derive(Clone, PartialEq, Eq, Debug, thiserror::Error)]
 #[error("{message}")]
 pub struct ModelError {
@@ -11,16 +11,24 @@ pub struct ModelError {
     pub message: String,
     /// Where, as byte offsets into the whole file; `None` for something missing.
     pub span: Option<Span>,
+    /// A few words shown after the carets, saying what the underlined text is (`None` only
+    /// without a span).
+    pub label: Option<String>,
     /// How to fix it, if there is an obvious fix.
     pub help: Option<String>,
 }
 
 impl ModelError {
-    /// An error at `span`.
-    pub(super) fn at(span: Span, message: impl Into<String>) -> ModelError {
+    /// An error at `span`, whose text `label` describes in a few words.
+    pub(super) fn at(
+        span: Span,
+        message: impl Into<String>,
+        label: impl Into<String>,
+    ) -> ModelError {
         ModelError {
             message: message.into(),
             span: Some(span),
+            label: Some(label.into()),
             help: None,
         }
     }
@@ -30,6 +38,7 @@ impl ModelError {
         ModelError {
             message: message.into(),
             span: None,
+            label: None,
             help: None,
         }
     }
@@ -40,22 +49,18 @@ impl ModelError {
         self
     }
 
-    /// Renders the error in the style of rustc: with the line and a caret under the offending
-    /// text when there is a span (see [`render_diagnostic`]), else `error: …` and ` --> file`.
-    /// `source` is the whole file, `file` the path shown.
+    /// Renders the error with [`render_diagnostic`]: with the line, carets under the offending
+    /// text and the label when there is a span, else `error: …` and ` --> file`. `source` is
+    /// the whole file, `file` the path shown.
     pub fn render(&self, file: &str, source: &str) -> String {
-        match self.span {
-            Some(span) => {
-                render_diagnostic(file, source, span, &self.message, self.help.as_deref())
-            }
-            None => {
-                let mut out = format!("error: {}\n --> {file}", self.message);
-                if let Some(help) = &self.help {
-                    out.push_str(&format!("\n  = help: {help}"));
-                }
-                out
-            }
-        }
+        render_diagnostic(
+            file,
+            source,
+            self.span,
+            &self.message,
+            self.label.as_deref(),
+            self.help.as_deref(),
+        )
     }
 }
 
@@ -81,10 +86,70 @@ pub(super) fn from_toml(e: &toml::de::Error) -> ModelError {
     };
     let help = toml_help(raw, data);
     let error = match e.span() {
-        Some(r) => ModelError::at(Span::new(r.start, r.end), message),
+        Some(r) => ModelError::at(Span::new(r.start, r.end), message, toml_label(raw)),
         None => ModelError::nowhere(message),
     };
     error.with_help(help)
+}
+
+/// The label of an error of `toml`, from its message.
+fn toml_label(message: &str) -> String {
+    if message.starts_with("unknown field") {
+        return "unknown key".to_string();
+    }
+    if message.starts_with("duplicate") {
+        return "given a second time here".to_string();
+    }
+    if message.starts_with("unknown variant") {
+        return "not one of the accepted values".to_string();
+    }
+    if let Some(rest) = message.strip_prefix("invalid type: ") {
+        // `string "ten seconds", expected f64`
+        if let Some((found, expected)) = rest.split_once(", expected ") {
+            let found = found.split([' ', ':']).next().unwrap_or(found);
+            return format!(
+                "{} here, {} expected",
+                toml_kind(found),
+                toml_kind(expected.trim())
+            );
+        }
+        return "a value of the wrong type".to_string();
+    }
+    if message.starts_with("missing field") {
+        return "a key is missing in this table".to_string();
+    }
+    if message.starts_with("invalid") {
+        return "not accepted here".to_string();
+    }
+    if message.contains("overflow") {
+        return "too large for a floating-point number".to_string();
+    }
+    // A syntax error, e.g. `key with no value, expected `=``.
+    match message.rsplit_once("expected ") {
+        Some((_, expected)) if !expected.is_empty() && !expected.contains('\n') => {
+            format!("expected {expected}")
+        }
+        _ => "not valid TOML".to_string(),
+    }
+}
+
+/// A kind of value in a message of `toml`, in words: `f64` is a number, `a string` a string.
+fn toml_kind(kind: &str) -> String {
+    match kind {
+        "f64" | "f32" | "float" | "floating point" | "integer" | "i64" | "u64" | "u32" => {
+            "a number".to_string()
+        }
+        "string" | "a string" => "a string".to_string(),
+        "map" | "a map" | "table" => "a table".to_string(),
+        "sequence" | "a sequence" | "array" => "a list".to_string(),
+        "boolean" | "a boolean" => "true or false".to_string(),
+        other if other.starts_with("a ") || other.starts_with("an ") => other
+            .split_once(" such as ")
+            .map_or(other, |(kind, _)| kind)
+            .to_string(),
+        other if other.starts_with("struct ") => "a table".to_string(),
+        other => format!("`{other}`"),
+    }
 }
 
 const PARAMETER_HELP: &str = "write a parameter as \

@@ -10,7 +10,10 @@ use super::error::{closest, from_toml, ModelError};
 use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawTerm, Text};
 use super::{Approximation, Coordinate, Model, Motion, Parameter, System, Term};
 use crate::expr::{EvalError, Expr, Symbol};
-use crate::parse::{self, AstKind, AstNode, ParseError, Span, FUNCTIONS};
+use crate::parse::{
+    self, AstKind, AstNode, ParseError, Span, FUNCTIONS, MAX_EXPANDED_TERMS, MAX_EXPRESSION_TERMS,
+    MAX_SYSTEM_TERMS,
+};
 use crate::units::{self, DimError, Dimension};
 use std::collections::{BTreeMap, BTreeSet};
 use toml::Spanned;
@@ -46,6 +49,69 @@ pub fn load(file: &str, source: &str) -> Result<Model, Vec<ModelError>> {
 
 // ----- small helpers ----------------------------------------------------------------------------
 
+/// The number of terms written in `ast` (one, plus one per binary `+` or `-` at any depth), and
+/// the span of term [`MAX_EXPRESSION_TERMS`] + 1 in source order, if there is one.
+fn written_terms(ast: &AstNode) -> (usize, Option<Span>) {
+    let mut count = 1usize;
+    let mut beyond = None;
+    // Pre-order, left to right; `true` marks an operand after a binary `+` or `-`.
+    let mut todo = vec![(ast, false)];
+    while let Some((node, starts_term)) = todo.pop() {
+        if starts_term {
+            count += 1;
+            if count == MAX_EXPRESSION_TERMS + 1 {
+                beyond = Some(node.span);
+            }
+        }
+        match &node.kind {
+            AstKind::Chain { first, rest } => {
+                for (op, operand) in rest.iter().rev() {
+                    todo.push((operand, op.is_additive()));
+                }
+                todo.push((first, false));
+            }
+            _ => todo.extend(node.children().into_iter().rev().map(|c| (c, false))),
+        }
+    }
+    (count, beyond)
+}
+
+/// The smallest part of `ast` whose expression is still too large to multiply out, found by
+/// descending into the first child that is, and its bound. The descent translates subtrees
+/// again, so it stops once it has translated about four times the text (it only runs on an
+/// expression about to be refused, but that may be long).
+fn too_large_part(ast: &AstNode, bound: u64) -> (&AstNode, u64) {
+    let (mut node, mut bound) = (ast, bound);
+    let mut budget = 4 * (ast.span.end - ast.span.start) + 1024;
+    'descend: loop {
+        for child in node.children() {
+            let size = child.span.end.saturating_sub(child.span.start) + 1;
+            if size > budget {
+                break 'descend;
+            }
+            budget -= size;
+            if let Ok(e) = parse::translate(child) {
+                let b = e.expanded_terms_bound();
+                if b > MAX_EXPANDED_TERMS {
+                    (node, bound) = (child, b);
+                    continue 'descend;
+                }
+            }
+        }
+        break;
+    }
+    (node, bound)
+}
+
+/// A term count for messages; a saturated bound is "more than 10^19".
+fn count_text(n: u64) -> String {
+    if n == u64::MAX {
+        "more than 10^19".to_string()
+    } else {
+        n.to_string()
+    }
+}
+
 fn span_of<T>(s: &Spanned<T>) -> Span {
     let r = s.span();
     Span::new(r.start, r.end)
@@ -67,6 +133,22 @@ fn show(d: &Dimension) -> String {
         "dimensionless".to_string()
     } else {
         d.to_string()
+    }
+}
+
+/// The label of a dimension error, under the expression it was found in.
+fn dim_label(e: &DimError) -> String {
+    match e {
+        DimError::UnknownSymbol(s) => format!("`{s}` has no known dimension"),
+        DimError::Sum {
+            first_dim,
+            term_dim,
+            ..
+        } => format!("adds {} to {}", show(term_dim), show(first_dim)),
+        DimError::Power { .. } => "a symbolic power of a quantity with a unit".to_string(),
+        DimError::FuncArg { func, found, .. } => {
+            format!("{}(...) of a quantity in {}", func.name(), show(found))
+        }
     }
 }
 
@@ -320,12 +402,15 @@ impl Checker<'_> {
         self.push(ModelError {
             message: e.message,
             span: Some(loc.map(e.span)),
+            label: Some(e.label),
             help: e.help,
         });
     }
 
-    /// Parses an expression at `loc`, reporting syntax and translation errors. `None` only for
-    /// a syntax error; a translation error leaves `expr` empty but keeps the symbols.
+    /// Parses an expression at `loc`, reporting syntax and translation errors and the limits
+    /// [`MAX_EXPRESSION_TERMS`] and [`MAX_EXPANDED_TERMS`]. `None` for a syntax error or too
+    /// many terms; a translation error or too large an expansion leaves `expr` empty but keeps
+    /// the symbols.
     fn parse(&mut self, text: &str, loc: Loc) -> Option<Parsed> {
         let ast = match parse::parse_ast(text) {
             Ok(ast) => ast,
@@ -334,12 +419,39 @@ impl Checker<'_> {
                 return None;
             }
         };
+        let (count, beyond) = written_terms(&ast);
+        if let Some(span) = beyond {
+            let message = format!(
+                "the expression has {count} terms; an expression may have at most \
+                 {MAX_EXPRESSION_TERMS}"
+            );
+            let label = format!("term {} starts here", MAX_EXPRESSION_TERMS + 1);
+            let help = "split it into several terms of the system, or collect like terms by hand";
+            self.parse_error(ParseError::new(message, span, label).with_help(help), loc);
+            return None;
+        }
         let expr = match parse::translate(&ast) {
             Ok(e) => Some(e),
             Err(e) => {
                 self.parse_error(e, loc);
                 None
             }
+        };
+        let expr = match expr {
+            Some(e) if e.expanded_terms_bound() > MAX_EXPANDED_TERMS => {
+                let (part, bound) = too_large_part(&ast, e.expanded_terms_bound());
+                let message = format!(
+                    "the expression is too large to multiply out: up to {} terms (at most \
+                     {MAX_EXPANDED_TERMS})",
+                    count_text(e.expanded_terms_bound())
+                );
+                let label = format!("multiplies out to up to {} terms", count_text(bound));
+                let help = "lower the power, or take fewer terms into the sum it raises";
+                let error = ParseError::new(message, part.span, label).with_help(help);
+                self.parse_error(error, loc);
+                None
+            }
+            other => other,
         };
         let symbols = parse::symbols(&ast)
             .into_iter()
@@ -352,6 +464,26 @@ impl Checker<'_> {
             symbols,
             loc,
         })
+    }
+
+    /// Checks a list of terms or generalised forces against [`MAX_SYSTEM_TERMS`]; false (after
+    /// reporting it at the first one too many) if it is longer.
+    fn system_terms(&mut self, list: &[Spanned<RawTerm>], table: &str, what: &str) -> bool {
+        let Some(first_extra) = list.get(MAX_SYSTEM_TERMS) else {
+            return true;
+        };
+        self.push(
+            ModelError::at(
+                span_of(first_extra),
+                format!(
+                    "{table} lists {} {what}; at most {MAX_SYSTEM_TERMS} are allowed",
+                    list.len()
+                ),
+                format!("entry {} of the list", MAX_SYSTEM_TERMS + 1),
+            )
+            .with_help("collect the terms into fewer entries, e.g. one per physical effect"),
+        );
+        false
     }
 
     /// Parses a string value as an expression.
@@ -373,6 +505,7 @@ impl Checker<'_> {
                 self.push(ModelError::at(
                     span,
                     format!("{what} must be a finite number, found {v}"),
+                    "not a finite number",
                 ));
                 None
             }
@@ -390,18 +523,21 @@ impl Checker<'_> {
             }
             let is_coord = Some(name) == scope.coord;
             let is_param = !is_coord && scope.param(name).is_some();
-            let problem: Option<(String, String)> = if is_coord {
+            let problem: Option<(String, String, String)> = if is_coord {
                 match allow.coord {
                     None => Some((
                         format!("{what} may not depend on the coordinate `{sym}`"),
+                        "the coordinate, in a constant".to_string(),
                         "it is a constant: use numbers, pi and parameters".to_string(),
                     )),
                     Some(max) if sym.primes() > max && max < 2 => Some((
                         format!("{what} may not use `{sym}`"),
+                        format!("`{sym}` in an energy"),
                         format!("energies depend on {} only", with_primes(name, max)),
                     )),
                     Some(max) if sym.primes() > max => Some((
                         format!("`{sym}`: derivatives of `{name}` beyond the second cannot appear"),
+                        format!("a derivative of order {}", sym.primes()),
                         format!("the coordinate is {}", with_primes(name, max)),
                     )),
                     Some(_) => None,
@@ -414,10 +550,20 @@ impl Checker<'_> {
                         }
                         None => "only the coordinate has derivatives".to_string(),
                     };
-                    Some((format!("`{sym}`: `{name}` has no derivatives"), help))
+                    let label = if sym.is_time() || name == "t" {
+                        "time with primes"
+                    } else {
+                        "a parameter with primes"
+                    };
+                    Some((
+                        format!("`{sym}`: `{name}` has no derivatives"),
+                        label.to_string(),
+                        help,
+                    ))
                 } else if sym.is_time() && !allow.time {
                     Some((
                         format!("{what} may not depend on time `t`"),
+                        "time, in a constant".to_string(),
                         "it is a constant: use numbers, pi and parameters".to_string(),
                     ))
                 } else {
@@ -433,10 +579,14 @@ impl Checker<'_> {
                 if let Some(best) = closest(name, candidates.chain(scope.coord)) {
                     help = format!("did you mean `{best}`? {help}");
                 }
-                Some((format!("unknown symbol `{sym}`"), help))
+                Some((
+                    format!("unknown symbol `{sym}`"),
+                    "unknown symbol".to_string(),
+                    help,
+                ))
             };
-            if let Some((message, help)) = problem {
-                self.push(ModelError::at(span, message).with_help(help));
+            if let Some((message, label, help)) = problem {
+                self.push(ModelError::at(span, message, label).with_help(help));
                 ok = false;
             }
         }
@@ -450,7 +600,11 @@ impl Checker<'_> {
             Ok(d) => Some(d),
             Err(DimError::UnknownSymbol(_)) => None,
             Err(e) => {
-                self.push(ModelError::at(span, format!("in {what}: {e}")));
+                self.push(ModelError::at(
+                    span,
+                    format!("in {what}: {e}"),
+                    dim_label(&e),
+                ));
                 None
             }
         }
@@ -480,11 +634,27 @@ impl Checker<'_> {
                     let mut error = ModelError::at(
                         span,
                         format!("{what} is {}, expected {}", show(&found), show(expected)),
+                        format!("{} here, {} expected", show(&found), show(expected)),
                     );
                     if let (Some(coord), Some(cd)) = (scope.coord, &scope.coord_dim) {
                         if !cd.is_dimensionless() && &found * cd == *expected {
+                            // `k` is N/m, so the term `-k` is N/m where N is needed: …
+                            let why = match parsed.distinct_symbols().as_slice() {
+                                [(s, _)] if scope.dim(s).as_ref() == Some(&found) => {
+                                    format!("`{s}` is {}, so ", show(&found))
+                                }
+                                _ => String::new(),
+                            };
+                            let noun = if what.starts_with("the term") {
+                                "the term "
+                            } else {
+                                ""
+                            };
                             error = error.with_help(format!(
-                                "did you mean `{}*{coord}`?",
+                                "{why}{noun}`{}` is {} where {} is needed: did you mean `{}*{coord}`?",
+                                parsed.text.trim(),
+                                show(&found),
+                                show(expected),
                                 parsed.factor_text()
                             ));
                         }
@@ -574,8 +744,12 @@ impl Checker<'_> {
                     span_of(e)
                 };
                 self.push(
-                    ModelError::at(at, "both [balance] and [energy] are given")
-                        .with_help("keep one: [balance] (Newton or Euler) or [energy] (Lagrange)"),
+                    ModelError::at(
+                        at,
+                        "both [balance] and [energy] are given",
+                        "a second way to state the system",
+                    )
+                    .with_help("keep one: [balance] (Newton or Euler) or [energy] (Lagrange)"),
                 );
                 // Check both anyway, so that their own errors are reported too.
                 let _ = self.balance(b, &scope, motion);
@@ -643,6 +817,7 @@ impl Checker<'_> {
                     "invalid name `{text}`: it names the output folder, \
                      so it must match [a-z][a-z0-9_]*"
                 ),
+                "not a folder name",
             )
             .with_help(help),
         );
@@ -657,7 +832,11 @@ impl Checker<'_> {
             return None;
         };
         if title.get_ref().trim().is_empty() {
-            self.push(ModelError::at(span_of(title), "the title is empty"));
+            self.push(ModelError::at(
+                span_of(title),
+                "the title is empty",
+                "an empty title",
+            ));
             return None;
         }
         Some(title.get_ref().clone())
@@ -675,6 +854,7 @@ impl Checker<'_> {
             ModelError::at(
                 span_of(d),
                 format!("the duration must be a positive number of seconds, found {v}"),
+                "not a positive number",
             )
             .with_help("e.g. duration = 10.0"),
         );
@@ -690,8 +870,12 @@ impl Checker<'_> {
             "small-angle" => Some(Approximation::SmallAngle),
             other => {
                 self.push(
-                    ModelError::at(span_of(a), format!("unknown approximation `{other}`"))
-                        .with_help("approximation is \"none\" or \"small-angle\""),
+                    ModelError::at(
+                        span_of(a),
+                        format!("unknown approximation `{other}`"),
+                        "unknown approximation",
+                    )
+                    .with_help("approximation is \"none\" or \"small-angle\""),
                 );
                 None
             }
@@ -704,8 +888,12 @@ impl Checker<'_> {
         let mut failed = false;
         if let Some(why) = reserved(&name) {
             self.push(
-                ModelError::at(span_of(key), format!("invalid parameter name: {why}"))
-                    .with_help("parameter names are identifiers such as k, m, F0, omega_1"),
+                ModelError::at(
+                    span_of(key),
+                    format!("invalid parameter name: {why}"),
+                    "not a parameter name",
+                )
+                .with_help("parameter names are identifiers such as k, m, F0, omega_1"),
             );
             failed = true;
         }
@@ -714,11 +902,15 @@ impl Checker<'_> {
             Some(unit) => (unit.get_ref().clone(), self.unit(unit)),
             None => {
                 self.push(
-                    ModelError::at(span_of(raw), format!("parameter `{name}` has no unit"))
-                        .with_help(
-                            "add unit = \"...\", e.g. unit = \"N/m\"; \
+                    ModelError::at(
+                        span_of(raw),
+                        format!("parameter `{name}` has no unit"),
+                        "no `unit` in this table",
+                    )
+                    .with_help(
+                        "add unit = \"...\", e.g. unit = \"N/m\"; \
                              write unit = \"1\" for a pure number",
-                        ),
+                    ),
                 );
                 (String::new(), None)
             }
@@ -743,9 +935,10 @@ impl Checker<'_> {
             Err(e) => {
                 let span = loc.map(Span::new(e.span.0, e.span.1));
                 self.push(
-                    ModelError::at(span, format!("invalid unit: {}", e.message)).with_help(
-                        "write units such as N/m, kg*m^2 or m/s^2, and 1 for a pure number",
-                    ),
+                    ModelError::at(span, format!("invalid unit: {}", e.message), e.label)
+                        .with_help(
+                            "write units such as N/m, kg*m^2 or m/s^2, and 1 for a pure number",
+                        ),
                 );
                 None
             }
@@ -785,6 +978,7 @@ impl Checker<'_> {
                 if sym.primes() > 0 {
                     Some((
                         format!("`{sym}`: parameters have no derivatives"),
+                        "a parameter with primes".to_string(),
                         constant.clone(),
                     ))
                 } else if p.value_failed || p.failed {
@@ -793,26 +987,34 @@ impl Checker<'_> {
                 } else if p.value.is_none() {
                     Some((
                         format!("parameter `{name}` uses `{other}`, which has no value"),
+                        format!("`{other}` has no value"),
                         format!("give `{other}` a value, or leave `{name}` without one"),
                     ))
                 } else {
                     None
                 }
             } else if other == name && sym.primes() == 0 {
-                Some((format!("parameter `{name}` uses itself"), constant.clone()))
+                Some((
+                    format!("parameter `{name}` uses itself"),
+                    format!("`{name}` in its own value"),
+                    constant.clone(),
+                ))
             } else if later.iter().any(|p| p.name == other) && sym.primes() == 0 {
                 Some((
                     format!("parameter `{name}` uses `{other}`, which is defined after it"),
+                    format!("`{other}` is defined further down"),
                     format!("{constant}; move `{other}` above `{name}`"),
                 ))
             } else if sym.is_time() {
                 Some((
                     format!("parameter `{name}` uses time `t`"),
+                    "time, in a constant".to_string(),
                     constant.clone(),
                 ))
             } else if Some(other) == coord {
                 Some((
                     format!("parameter `{name}` uses the coordinate `{sym}`"),
+                    "the coordinate, in a constant".to_string(),
                     constant.clone(),
                 ))
             } else {
@@ -827,11 +1029,12 @@ impl Checker<'_> {
                 }
                 Some((
                     format!("unknown symbol `{sym}` in the value of `{name}`"),
+                    "unknown symbol".to_string(),
                     help,
                 ))
             };
-            if let Some((message, help)) = problem {
-                self.push(ModelError::at(span, message).with_help(help));
+            if let Some((message, label, help)) = problem {
+                self.push(ModelError::at(span, message, label).with_help(help));
                 ok = false;
             }
         }
@@ -853,8 +1056,11 @@ impl Checker<'_> {
         match numeric {
             Ok(()) => {}
             Err(EvalError::DivisionByZero) => {
-                let mut error =
-                    ModelError::at(whole, format!("division by zero in the value of `{name}`"));
+                let mut error = ModelError::at(
+                    whole,
+                    format!("division by zero in the value of `{name}`"),
+                    "a divisor here is zero",
+                );
                 if !expr.symbols().is_empty() {
                     error =
                         error.with_help("the values of the parameters it uses make a divisor zero");
@@ -867,6 +1073,7 @@ impl Checker<'_> {
                 self.push(ModelError::at(
                     whole,
                     format!("the value of `{name}` is not a finite real number"),
+                    "not a finite real number",
                 ));
                 me.value_failed = true;
                 return;
@@ -892,6 +1099,7 @@ impl Checker<'_> {
                             ModelError::at(
                                 whole,
                                 format!("{what} is {}, but its unit is {unit}", show(&found)),
+                                format!("{} here, {} declared", show(&found), show(&declared)),
                             )
                             .with_help("check the unit, or the parameters the value uses"),
                         );
@@ -900,7 +1108,11 @@ impl Checker<'_> {
                     }
                     Ok(_) | Err(DimError::UnknownSymbol(_)) => {}
                     Err(e) => {
-                        self.push(ModelError::at(whole, format!("in {what}: {e}")));
+                        self.push(ModelError::at(
+                            whole,
+                            format!("in {what}: {e}"),
+                            dim_label(&e),
+                        ));
                         me.value_failed = true;
                         return;
                     }
@@ -924,8 +1136,12 @@ impl Checker<'_> {
         let table = span_of(c);
         let raw = c.get_ref();
         let missing = |key: &str, example: &str| {
-            ModelError::at(table, format!("[coordinate] has no `{key}`"))
-                .with_help(format!("add {key} = {example}"))
+            ModelError::at(
+                table,
+                format!("[coordinate] has no `{key}`"),
+                format!("no `{key}` in this table"),
+            )
+            .with_help(format!("add {key} = {example}"))
         };
 
         let symbol = match &raw.symbol {
@@ -937,14 +1153,19 @@ impl Checker<'_> {
                 let text = s.get_ref();
                 if let Some(why) = reserved(text) {
                     self.push(
-                        ModelError::at(span_of(s), format!("invalid coordinate: {why}"))
-                            .with_help("the coordinate is a symbol such as x or theta"),
+                        ModelError::at(
+                            span_of(s),
+                            format!("invalid coordinate: {why}"),
+                            "not a coordinate name",
+                        )
+                        .with_help("the coordinate is a symbol such as x or theta"),
                     );
                 } else if params.iter().any(|p| &p.name == text) {
                     self.push(
                         ModelError::at(
                             span_of(s),
                             format!("the coordinate `{text}` has the name of a parameter"),
+                            "already a parameter",
                         )
                         .with_help("rename the coordinate or the parameter"),
                     );
@@ -964,7 +1185,12 @@ impl Checker<'_> {
                 "rotation" => Some(Motion::Rotation),
                 other => {
                     self.push(
-                        ModelError::at(span_of(m), format!("unknown motion `{other}`")).with_help(
+                        ModelError::at(
+                            span_of(m),
+                            format!("unknown motion `{other}`"),
+                            "unknown motion",
+                        )
+                        .with_help(
                             "motion is \"translation\" (a displacement) or \"rotation\" (an angle)",
                         ),
                     );
@@ -991,6 +1217,7 @@ impl Checker<'_> {
                             "a translation coordinate is a length, but its unit is {}",
                             show(&d)
                         ),
+                        format!("{} here, m expected", show(&d)),
                     )
                     .with_help("use unit = \"m\", or motion = \"rotation\" for an angle"),
                 );
@@ -1004,6 +1231,7 @@ impl Checker<'_> {
                             "a rotation coordinate is an angle, but its unit is {}",
                             show(&d)
                         ),
+                        format!("{} here, rad expected", show(&d)),
                     )
                     .with_help("use unit = \"rad\", or motion = \"translation\" for a length"),
                 );
@@ -1026,8 +1254,12 @@ impl Checker<'_> {
         let what = format!("the initial {key}");
         let Some(value) = value else {
             self.push(
-                ModelError::at(table, format!("[initial] has no `{key}`"))
-                    .with_help(format!("add {key} = \"0\" (a number or an expression)")),
+                ModelError::at(
+                    table,
+                    format!("[initial] has no `{key}`"),
+                    format!("no `{key}` in this table"),
+                )
+                .with_help(format!("add {key} = \"0\" (a number or an expression)")),
             );
             return None;
         };
@@ -1051,6 +1283,7 @@ impl Checker<'_> {
                             show(&expected),
                             if key == "velocity" { " per second" } else { "" }
                         ),
+                        format!("{} here, {} expected", show(&found), show(&expected)),
                     ));
                     return None;
                 }
@@ -1076,8 +1309,12 @@ impl Checker<'_> {
         let label = match &t.label {
             None => {
                 self.push(
-                    ModelError::at(span_of(raw), format!("a {kind} has no `label`"))
-                        .with_help("add label = \"...\", e.g. label = \"spring\""),
+                    ModelError::at(
+                        span_of(raw),
+                        format!("a {kind} has no `label`"),
+                        "no `label` in this table",
+                    )
+                    .with_help("add label = \"...\", e.g. label = \"spring\""),
                 );
                 None
             }
@@ -1085,6 +1322,7 @@ impl Checker<'_> {
                 self.push(ModelError::at(
                     span_of(l),
                     format!("the label of a {kind} is empty"),
+                    "an empty label",
                 ));
                 None
             }
@@ -1093,6 +1331,7 @@ impl Checker<'_> {
                     ModelError::at(
                         span_of(l),
                         format!("two {kind}s are labelled `{}`", l.get_ref()),
+                        "a label used before",
                     )
                     .with_help("give each one its own label"),
                 );
@@ -1103,8 +1342,12 @@ impl Checker<'_> {
         let shown = label.clone().unwrap_or_default();
         let Some(value) = &t.expr else {
             self.push(
-                ModelError::at(span_of(raw), format!("the {kind} `{shown}` has no `expr`"))
-                    .with_help("add expr = \"...\", e.g. expr = \"-k*x\""),
+                ModelError::at(
+                    span_of(raw),
+                    format!("the {kind} `{shown}` has no `expr`"),
+                    "no `expr` in this table",
+                )
+                .with_help("add expr = \"...\", e.g. expr = \"-k*x\""),
             );
             return None;
         };
@@ -1134,7 +1377,12 @@ impl Checker<'_> {
         let inertia = match &raw.inertia {
             None => {
                 self.push(
-                    ModelError::at(table, "[balance] has no `inertia`").with_help(
+                    ModelError::at(
+                        table,
+                        "[balance] has no `inertia`",
+                        "no `inertia` in this table",
+                    )
+                    .with_help(
                         "add inertia = \"m\" (the mass, or the moment of inertia about the pivot)",
                     ),
                 );
@@ -1149,11 +1397,16 @@ impl Checker<'_> {
         let terms = match &raw.terms {
             None => {
                 self.push(
-                    ModelError::at(table, "[balance] has no `terms`")
-                        .with_help("add terms = [ { label = \"spring\", expr = \"-k*x\" }, ... ]"),
+                    ModelError::at(
+                        table,
+                        "[balance] has no `terms`",
+                        "no `terms` in this table",
+                    )
+                    .with_help("add terms = [ { label = \"spring\", expr = \"-k*x\" }, ... ]"),
                 );
                 None
             }
+            Some(list) if !self.system_terms(list, "[balance]", "terms") => None,
             Some(list) => {
                 let mut labels = BTreeSet::new();
                 list.iter()
@@ -1195,6 +1448,7 @@ impl Checker<'_> {
                                 show(&found),
                                 show(expected)
                             ),
+                            format!("{} here, {} expected", show(&found), show(expected)),
                         )
                         .with_help(format!(
                             "use a parameter with unit {}, e.g. inertia = \"m\"",
@@ -1211,7 +1465,14 @@ impl Checker<'_> {
             .filter_map(|p| p.value.clone().map(|v| (Symbol::new(&p.name), v)))
             .collect();
         if expr.subs(&values).is_zero() {
-            self.push(ModelError::at(span, "the inertia is zero"));
+            self.push(
+                ModelError::at(
+                    span,
+                    "the inertia is zero",
+                    "zero with the parameters' values",
+                )
+                .with_help("give the mass (or the moment of inertia) a nonzero value"),
+            );
             return None;
         }
         Some(Term {
@@ -1233,8 +1494,12 @@ impl Checker<'_> {
                            dim: Dimension| {
             let Some(value) = value else {
                 c.push(
-                    ModelError::at(table, format!("[energy] has no `{key}`"))
-                        .with_help(format!("add {key} = \"...\"")),
+                    ModelError::at(
+                        table,
+                        format!("[energy] has no `{key}`"),
+                        format!("no `{key}` in this table"),
+                    )
+                    .with_help(format!("add {key} = \"...\"")),
                 );
                 return None;
             };
@@ -1271,22 +1536,25 @@ impl Checker<'_> {
             .map(Some),
         };
         let mut labels = BTreeSet::new();
-        let forces = raw
-            .forces
-            .iter()
-            .flatten()
-            .map(|t| {
-                self.term(
-                    t,
-                    "generalised force",
-                    scope,
-                    per_coord.as_ref(),
-                    &mut labels,
-                )
-            })
-            .collect::<Vec<_>>()
-            .into_iter()
-            .collect::<Option<Vec<_>>>();
+        let listed = raw.forces.as_deref().unwrap_or_default();
+        let forces = if self.system_terms(listed, "[energy]", "generalised forces") {
+            listed
+                .iter()
+                .map(|t| {
+                    self.term(
+                        t,
+                        "generalised force",
+                        scope,
+                        per_coord.as_ref(),
+                        &mut labels,
+                    )
+                })
+                .collect::<Vec<_>>()
+                .into_iter()
+                .collect::<Option<Vec<_>>>()
+        } else {
+            None
+        };
         Some(System::Energy {
             kinetic: kinetic?,
             potential: potential?,

@@ -1,4 +1,9 @@
-//! Spans, positions, the parse error and the caret renderer shared with the model layer.
+//! Spans, positions, the parse error, and [`render_diagnostic`]: the one renderer of error
+//! reports (through `codespan-reporting`), shared by every layer that reports positions.
+
+use codespan_reporting::diagnostic::{Diagnostic, Label};
+use codespan_reporting::files::SimpleFile;
+use codespan_reporting::term::{self, Chars, Config};
 
 /// A range of byte offsets `start..end` into the source text.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default)]
@@ -57,16 +62,20 @@ pub struct ParseError {
     pub message: String,
     /// Where, as byte offsets into the parsed text.
     pub span: Span,
+    /// A few words shown after the carets, saying what the underlined text is.
+    pub label: String,
     /// How to fix it, if there is an obvious fix.
     pub help: Option<String>,
 }
 
 impl ParseError {
-    /// An error without help.
-    pub fn new(message: impl Into<String>, span: Span) -> ParseError {
+    /// An error without help: `message` says what is wrong, `label` (shown after the carets
+    /// under `span`) what the underlined text is.
+    pub fn new(message: impl Into<String>, span: Span, label: impl Into<String>) -> ParseError {
         ParseError {
             message: message.into(),
             span,
+            label: label.into(),
             help: None,
         }
     }
@@ -79,55 +88,94 @@ impl ParseError {
 
     /// Renders the error with [`render_diagnostic`]; `source` is the text that was parsed.
     pub fn render(&self, file: &str, source: &str) -> String {
-        render_diagnostic(file, source, self.span, &self.message, self.help.as_deref())
+        render_diagnostic(
+            file,
+            source,
+            Some(self.span),
+            &self.message,
+            Some(&self.label),
+            self.help.as_deref(),
+        )
     }
 }
 
-/// Renders a diagnostic in the style of rustc, without a trailing newline:
+/// Renders an error report in the style of rustc (with `codespan-reporting`, ASCII only and
+/// without colour), ending in one newline:
 ///
 /// ```text
 /// error: implicit multiplication is not supported
-///  --> spring.toml:3:5
+///   --> spring.toml:3:5
 ///   |
 /// 3 | k = 2x
-///   |     ^^
+///   |     ^^ a number followed by a symbol
+///   |
 ///   = help: write `2*x`
 /// ```
 ///
 /// `span` holds byte offsets into `source`; the carets cover its part on its first line, and
 /// there is at least one caret, even for an empty span at the end of the input. Columns count
-/// chars, and tabs before the span are copied into the caret line so the carets stay aligned.
+/// chars, and tabs are expanded in the source line and under it alike, so the carets stay
+/// aligned. `label` follows the carets. Without a span (something missing) the report is the
+/// message, ` --> file` and the help line. Every line is stripped of trailing blanks.
 pub fn render_diagnostic(
     file: &str,
     source: &str,
-    span: Span,
+    span: Option<Span>,
     message: &str,
+    label: Option<&str>,
     help: Option<&str>,
 ) -> String {
-    let start = floor_boundary(source, span.start);
-    let end = floor_boundary(source, span.end).max(start);
-    let pos = position(source, start);
-    let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
-    let line_end = source[start..]
-        .find('\n')
-        .map_or(source.len(), |i| start + i);
-    let line = source[line_start..line_end].trim_end();
-    let indent: String = source[line_start..start]
-        .chars()
-        .map(|c| if c == '\t' { '\t' } else { ' ' })
-        .collect();
-    let carets = "^".repeat(source[start..end.min(line_end)].chars().count().max(1));
-    let number = pos.line.to_string();
-    let pad = " ".repeat(number.len());
-    let mut lines = vec![
-        format!("error: {message}"),
-        format!("{pad}--> {file}:{}:{}", pos.line, pos.column),
-        format!("{pad} |"),
-        format!("{number} | {line}").trim_end().to_string(),
-        format!("{pad} | {indent}{carets}"),
-    ];
-    if let Some(help) = help {
-        lines.push(format!("{pad} = help: {help}"));
+    let mut diagnostic = Diagnostic::error().with_message(message);
+    if let Some(span) = span {
+        let mut primary = Label::primary((), first_line(source, span));
+        if let Some(label) = label {
+            primary = primary.with_message(label);
+        }
+        diagnostic = diagnostic.with_label(primary);
     }
-    lines.join("\n")
+    if let Some(help) = help {
+        diagnostic = diagnostic.with_note(format!("help: {help}"));
+    }
+    let config = Config {
+        chars: Chars::ascii(),
+        ..Config::default()
+    };
+    let files = SimpleFile::new(file, source);
+    let rendered = term::emit_into_string(&config, &files, &diagnostic);
+    let mut lines: Vec<String> = match &rendered {
+        Ok(text) => text.lines().map(|l| l.trim_end().to_string()).collect(),
+        // Not expected (the range is clamped to the source); keep the essentials anyway.
+        Err(_) => vec![format!("error: {message}")],
+    };
+    while lines.last().is_some_and(String::is_empty) {
+        lines.pop();
+    }
+    if span.is_none() || rendered.is_err() {
+        let location = match span {
+            Some(span) => {
+                let pos = position(source, span.start);
+                format!(" --> {file}:{}:{}", pos.line, pos.column)
+            }
+            None => format!(" --> {file}"),
+        };
+        let header = message.lines().count().max(1).min(lines.len());
+        lines.insert(header, location);
+    }
+    let mut out = lines.join("\n");
+    out.push('\n');
+    out
+}
+
+/// The part of `span` on its first line, as a byte range of `source` on char boundaries (a
+/// start between the `\r` and `\n` of a line end moves onto the `\r`).
+fn first_line(source: &str, span: Span) -> std::ops::Range<usize> {
+    let mut start = floor_boundary(source, span.start);
+    if source[..start].ends_with('\r') && source[start..].starts_with('\n') {
+        start -= 1;
+    }
+    let end = floor_boundary(source, span.end).max(start);
+    let line_end = source[start..]
+        .find(['\r', '\n'])
+        .map_or(source.len(), |i| start + i);
+    start..end.min(line_end)
 }

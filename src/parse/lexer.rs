@@ -114,6 +114,7 @@ impl<'a> Lexer<'a> {
                 _ => Err(ParseError::new(
                     format!("too many primes on `{name}` (at most {MAX_PRIMES})"),
                     tok.span,
+                    format!("{} primes", primes.len()),
                 )),
             };
         }
@@ -125,19 +126,23 @@ impl<'a> Lexer<'a> {
         Err(ParseError::new(
             format!("unexpected character `{shown}`"),
             Span::new(self.pos, self.pos + c.len_utf8()),
+            "not a number, a name or an operator",
         ))
     }
 
     /// Finishes a number of `len` bytes followed by `after`, refusing `1e+` and `1.2.3`.
     fn number_tail(&mut self, len: usize, after: &str) -> Result<Token, ParseError> {
         let b = after.as_bytes();
-        let bad = match (b.first(), b.get(1)) {
-            (Some(b'e' | b'E'), Some(b'+' | b'-')) => 2,
-            (Some(b'.'), _) => after
-                .bytes()
-                .take_while(|c| c.is_ascii_alphanumeric() || matches!(c, b'.' | b'_'))
-                .count(),
-            _ => 0,
+        let (bad, label) = match (b.first(), b.get(1)) {
+            (Some(b'e' | b'E'), Some(b'+' | b'-')) => (2, "an exponent with no digits"),
+            (Some(b'.'), _) => (
+                after
+                    .bytes()
+                    .take_while(|c| c.is_ascii_alphanumeric() || matches!(c, b'.' | b'_'))
+                    .count(),
+                "a number has at most one `.`",
+            ),
+            _ => (0, ""),
         };
         let token = self.token(Tok::Num, len + bad);
         if bad == 0 {
@@ -147,6 +152,7 @@ impl<'a> Lexer<'a> {
         Err(ParseError::new(
             format!("malformed number `{text}`"),
             token.span,
+            label,
         ))
     }
 }

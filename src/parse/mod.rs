@@ -25,9 +25,13 @@
 //! [`MAX_DEPTH`] is an error, so the trees and expressions handed to later, recursive stages
 //! stay shallow; runs of `+ -` and `* /` are flat [`AstKind::Chain`]s, so long sums do not
 //! deepen them. [`MAX_POWER_EXPONENT`] and [`MAX_NUMBER_BITS`] bound the exact arithmetic.
+//! The limits on the size of a derivation file's system ([`MAX_SYSTEM_TERMS`],
+//! [`MAX_EXPRESSION_TERMS`], [`MAX_EXPANDED_TERMS`]) are defined here with the others and
+//! checked by the model layer.
 //!
 //! Parsing knows nothing about parameters or units: the model layer checks the names returned
-//! by [`symbols`] and renders its own errors with [`render_diagnostic`].
+//! by [`symbols`] and renders its own errors with [`render_diagnostic`], the one renderer of
+//! error reports.
 
 mod ast;
 mod diag;
@@ -54,6 +58,16 @@ pub const MAX_POWER_EXPONENT: u32 = 10_000;
 /// (see [`translate`]). Ordinary inputs use a few hundred; the bound keeps the slow exact
 /// arithmetic of pathological inputs such as `3*3*3*…` under half a second (release build).
 pub const MAX_NUMBER_BITS: u64 = 1 << 13;
+/// The most terms a `[balance]` may list, and the most generalised forces an `[energy]` may
+/// list (checked by the model layer).
+pub const MAX_SYSTEM_TERMS: usize = 256;
+/// The most terms one expression of a derivation file may write out: each binary `+` or `-`, at
+/// any depth, starts one more (checked by the model layer; [`parse_expr`] itself takes any).
+pub const MAX_EXPRESSION_TERMS: usize = 1000;
+/// The most terms that multiplying out one expression of a derivation file may give, as bounded
+/// by [`Expr::expanded_terms_bound`] before anything is expanded (checked by the model layer):
+/// `(a+b+c+d)^60` would give 39711 and `(x+a)^40*(y+b)^40` 1681.
+pub const MAX_EXPANDED_TERMS: u64 = 1000;
 /// The functions of the expression language, in the order error messages list them.
 pub const FUNCTIONS: [&str; 5] = ["sin", "cos", "tan", "exp", "sqrt"];
 

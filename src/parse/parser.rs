@@ -14,7 +14,8 @@ pub fn parse_ast(src: &str) -> Result<AstNode, ParseError> {
             "expression too long: {} bytes (at most {MAX_INPUT_BYTES})",
             src.len()
         );
-        return Err(ParseError::new(message, Span::new(0, 0)));
+        let label = format!("the expression starts here and runs past {MAX_INPUT_BYTES} bytes");
+        return Err(ParseError::new(message, Span::new(0, 0), label));
     }
     let mut lexer = Lexer::new(src);
     let cur = lexer.next_token()?;
@@ -134,7 +135,8 @@ impl Parser<'_> {
     fn enter(&mut self, at: Span) -> Result<(), ParseError> {
         if self.depth >= MAX_DEPTH {
             let message = format!("expression nested too deeply (at most {MAX_DEPTH} levels)");
-            return Err(ParseError::new(message, at));
+            let label = format!("level {} of nesting opens here", MAX_DEPTH + 1);
+            return Err(ParseError::new(message, at, label));
         }
         self.depth += 1;
         Ok(())
@@ -290,10 +292,12 @@ impl Parser<'_> {
                 self.depth -= 1;
                 self.bump()
             }
-            Tok::Eof => {
-                Err(ParseError::new("unclosed parenthesis", open.span)
-                    .with_help("add the missing `)`"))
-            }
+            Tok::Eof => Err(ParseError::new(
+                "unclosed parenthesis",
+                open.span,
+                "this `(` is never closed",
+            )
+            .with_help("add the missing `)`")),
             _ => Err(self.unexpected()),
         }
     }
@@ -304,29 +308,52 @@ impl Parser<'_> {
             return Ok(());
         }
         let message = "implicit multiplication is not supported";
-        let atom = matches!(left.kind, AstKind::Number(_) | AstKind::Ident { .. });
-        Err(if atom && self.cur.tok != Tok::LParen {
-            let (l, r) = (self.text(left.span), self.text(self.cur.span));
-            let span = Span::new(left.span.start, self.cur.span.end);
-            ParseError::new(message, span).with_help(format!("write `{l}*{r}`"))
-        } else {
-            ParseError::new(message, self.cur.span).with_help("write `*` between the factors")
+        let kind = |k: &AstKind| match k {
+            AstKind::Number(_) => Some("a number"),
+            AstKind::Ident { .. } => Some("a symbol"),
+            _ => None,
+        };
+        let right = match self.cur.tok {
+            Tok::Num => Some("a number"),
+            Tok::Ident { .. } => Some("a symbol"),
+            _ => None,
+        };
+        Err(match (kind(&left.kind), right) {
+            (Some(l_kind), Some(r_kind)) => {
+                let (l, r) = (self.text(left.span), self.text(self.cur.span));
+                let span = Span::new(left.span.start, self.cur.span.end);
+                let label = format!("{l_kind} followed by {r_kind}");
+                ParseError::new(message, span, label).with_help(format!("write `{l}*{r}`"))
+            }
+            _ => ParseError::new(message, self.cur.span, "a factor with no `*` before it")
+                .with_help("write `*` between the factors"),
         })
     }
 
     fn unexpected(&self) -> ParseError {
         let message = format!("unexpected `{}`", self.text(self.cur.span));
-        ParseError::new(message, self.cur.span)
+        let label = match self.cur.tok {
+            Tok::RParen => "this `)` has no matching `(`",
+            Tok::Comma => "a `,` outside the arguments of a function",
+            _ if self.prev.is_none() => "an expression cannot start with this",
+            _ => "not expected here",
+        };
+        ParseError::new(message, self.cur.span, label)
     }
 
     /// The error for a token that cannot start an operand.
     fn expected_operand(&self) -> ParseError {
         match (self.prev, self.cur.tok) {
-            (None, Tok::Eof) => ParseError::new("empty expression", self.cur.span),
+            (None, Tok::Eof) => ParseError::new(
+                "empty expression",
+                self.cur.span,
+                "an expression is needed here",
+            ),
             (None, _) => self.unexpected(),
             (Some(prev), Tok::Eof) => ParseError::new(
                 format!("expected an expression after `{}`", self.text(prev.span)),
                 prev.span,
+                "nothing follows this",
             ),
             (Some(prev), _) => ParseError::new(
                 format!(
@@ -335,6 +362,7 @@ impl Parser<'_> {
                     self.text(self.cur.span)
                 ),
                 self.cur.span,
+                "an expression was expected here",
             ),
         }
     }

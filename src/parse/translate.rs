@@ -2,7 +2,7 @@
 
 use super::ast::{AstKind, AstNode, BinOp};
 use super::{ParseError, Span, FUNCTIONS, MAX_NUMBER_BITS, MAX_POWER_EXPONENT};
-use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
+use crate::expr::{parse_decimal, Expr, Func, Node, NumberError, Rational, Symbol};
 use num_traits::Signed;
 
 /// Builds the canonical expression of a syntax tree. Errors point at the offending node:
@@ -31,7 +31,7 @@ pub fn translate(ast: &AstNode) -> Result<Expr, ParseError> {
         done.push(build(node, &values, &mut budget)?);
     }
     done.pop()
-        .ok_or_else(|| ParseError::new("internal error: nothing translated", ast.span))
+        .ok_or_else(|| ParseError::new("internal error: nothing translated", ast.span, "here"))
 }
 
 /// Checks a call's name and argument count before its arguments are translated.
@@ -47,11 +47,16 @@ fn check_call(node: &AstNode) -> Result<(), ParseError> {
     if !FUNCTIONS.contains(&name.as_str()) {
         let message = format!("unknown function `{name}`");
         let help = format!("the functions are {}", FUNCTIONS.join(", "));
-        return Err(ParseError::new(message, *name_span).with_help(help));
+        let error = ParseError::new(message, *name_span, "unknown function");
+        return Err(error.with_help(help));
     }
     if args.len() != 1 {
         let message = format!("`{name}` takes one argument, found {}", args.len());
-        return Err(ParseError::new(message, node.span));
+        let label = match args.len() {
+            0 => "called with no argument".to_string(),
+            n => format!("called with {n} arguments"),
+        };
+        return Err(ParseError::new(message, node.span, label));
     }
     Ok(())
 }
@@ -60,9 +65,19 @@ fn check_call(node: &AstNode) -> Result<(), ParseError> {
 fn build(node: &AstNode, values: &[Expr], budget: &mut u64) -> Result<Expr, ParseError> {
     let span = node.span;
     match (&node.kind, values) {
-        (AstKind::Number(text), []) => parse_decimal(text)
-            .map(Expr::num)
-            .map_err(|e| ParseError::new(e.to_string(), span)),
+        (AstKind::Number(text), []) => parse_decimal(text).map(Expr::num).map_err(|e| match e {
+            NumberError::Malformed => {
+                ParseError::new(format!("malformed number `{text}`"), span, "not a number")
+            }
+            NumberError::ExponentTooLarge { max } => ParseError::new(
+                format!("decimal exponent too large in `{text}` (at most {max} in absolute value)"),
+                span,
+                format!("a decimal exponent beyond ±{max}"),
+            )
+            .with_help(format!(
+                "numbers are held exactly, so a literal's exponent must lie between -{max} and {max}"
+            )),
+        }),
         (AstKind::Ident { name, primes }, []) => ident(name, *primes, span),
         (AstKind::Neg(_), [u]) => Ok(Expr::neg(u)),
         (AstKind::Paren(_), [u]) => Ok(u.clone()),
@@ -74,6 +89,7 @@ fn build(node: &AstNode, values: &[Expr], budget: &mut u64) -> Result<Expr, Pars
         _ => Err(ParseError::new(
             "internal error: malformed syntax tree",
             span,
+            "here",
         )),
     }
 }
@@ -85,12 +101,17 @@ fn ident(name: &str, primes: u8, span: Span) -> Result<Expr, ParseError> {
             _ => Err(ParseError::new(
                 "`pi` is a constant and has no derivatives",
                 span,
+                "a constant with primes",
             )),
         };
     }
     if primes == 0 && FUNCTIONS.contains(&name) {
-        return Err(ParseError::new(format!("`{name}` is a function"), span)
-            .with_help(format!("call it: `{name}(...)`")));
+        let error = ParseError::new(
+            format!("`{name}` is a function"),
+            span,
+            "a function without `(...)`",
+        );
+        return Err(error.with_help(format!("call it: `{name}(...)`")));
     }
     Ok(Expr::sym(Symbol::with_primes(name, primes)))
 }
@@ -112,7 +133,8 @@ fn chain(
                 "the exact numbers of this expression are too large (at most about \
                  {MAX_NUMBER_BITS} bits may be combined)"
             );
-            return Err(ParseError::new(message, span));
+            let label = "exact numbers too large to combine";
+            return Err(ParseError::new(message, span, label));
         }
         *budget -= bits;
         Ok(if additive {
@@ -132,7 +154,11 @@ fn chain(
             BinOp::Add | BinOp::Mul => v.clone(),
             BinOp::Sub => Expr::neg(v),
             BinOp::Div if v.is_zero() => {
-                return Err(ParseError::new("division by zero", node.span))
+                return Err(ParseError::new(
+                    "division by zero",
+                    node.span,
+                    "this divisor is zero",
+                ))
             }
             BinOp::Div => Expr::pow(v.clone(), Expr::int(-1)),
         });
@@ -181,17 +207,22 @@ fn power(b: &Expr, e: &Expr, exp_span: Span, span: Span) -> Result<Expr, ParseEr
     if e_num.is_some_and(|q| q.abs() > Rational::from_integer(MAX_POWER_EXPONENT.into())) {
         let message =
             format!("exponent too large (at most {MAX_POWER_EXPONENT} in absolute value)");
-        return Err(ParseError::new(message, exp_span));
+        let label = format!("an exponent beyond ±{MAX_POWER_EXPONENT}");
+        return Err(ParseError::new(message, exp_span, label));
     }
     if b.is_zero() && !e.is_zero() && !e_num.is_some_and(Signed::is_positive) {
         return Err(match e_num {
-            Some(_) => ParseError::new("division by zero", span),
-            None => ParseError::new("zero raised to a symbolic power is undefined", span),
+            Some(_) => ParseError::new("division by zero", span, "zero to a negative power"),
+            None => ParseError::new(
+                "zero raised to a symbolic power is undefined",
+                span,
+                "zero to a symbolic power",
+            ),
         });
     }
     if b.as_num().is_some_and(Signed::is_negative) && e_num.is_some_and(|q| !q.is_integer()) {
         let message = "a negative number raised to a fractional power is not real";
-        return Err(ParseError::new(message, span));
+        return Err(ParseError::new(message, span, "not a real number"));
     }
     Ok(Expr::pow(b.clone(), e.clone()))
 }
@@ -202,11 +233,13 @@ fn call(name: &str, u: &Expr, span: Span) -> Result<Expr, ParseError> {
         None if u.as_num().is_some_and(Signed::is_negative) => Err(ParseError::new(
             "the square root of a negative number is not real",
             span,
+            "not a real number",
         )),
         None => Ok(Expr::sqrt(u.clone())),
         Some(Func::Tan) if odd_half_pi(u) => Err(ParseError::new(
             "`tan` is undefined at odd multiples of `pi/2`",
             span,
+            "tan is infinite here",
         )),
         Some(f) => Ok(Expr::func(f, u.clone())),
     }

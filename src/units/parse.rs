@@ -40,6 +40,8 @@ pub struct UnitError {
     /// The byte range `(start, end)` of the offending text within the unit string; empty at the
     /// end of the string when more was expected.
     pub span: (usize, usize),
+    /// A few words on the offending text, shown after the carets of an error report.
+    pub label: String,
 }
 
 /// Parses a unit string such as `N/m`, `kg*m^2`, `N*m*s/rad` or `1` into its dimension.
@@ -57,12 +59,16 @@ pub fn parse_unit(s: &str) -> Result<Dimension, UnitError> {
         return Err(UnitError {
             message: "empty unit: write `1` for a dimensionless quantity".to_string(),
             span: (0, s.len()),
+            label: "an empty unit".to_string(),
         });
     }
     let d = p.product()?;
     p.skip_ws();
     if p.pos < s.len() {
-        return Err(p.error("expected `*`, `/` or the end of the unit"));
+        return Err(p.error(
+            "expected `*`, `/` or the end of the unit",
+            "`*` or `/` expected before this",
+        ));
     }
     Ok(d)
 }
@@ -111,7 +117,7 @@ impl<'a> Parser<'a> {
     }
 
     /// "`{what}`, found `X`", spanning the word or character at the current position.
-    fn error(&self, what: &str) -> UnitError {
+    fn error(&self, what: &str, label: &str) -> UnitError {
         let rest = self.rest();
         let len = match rest.chars().next() {
             None => 0,
@@ -127,6 +133,7 @@ impl<'a> Parser<'a> {
         UnitError {
             message: format!("{what}, found {found}"),
             span: (self.pos, self.pos + len),
+            label: label.to_string(),
         }
     }
 
@@ -161,6 +168,7 @@ impl<'a> Parser<'a> {
                     return Err(UnitError {
                         message: format!("parentheses nest more than {MAX_DEPTH} deep"),
                         span: (start, start + 1),
+                        label: format!("level {} of nesting opens here", MAX_DEPTH + 1),
                     });
                 }
                 self.bump();
@@ -168,9 +176,10 @@ impl<'a> Parser<'a> {
                 let d = self.product()?;
                 self.depth -= 1;
                 if !self.eat(')') {
-                    return Err(
-                        self.error(&format!("expected `)` to close the `(` at byte {start}"))
-                    );
+                    return Err(self.error(
+                        &format!("expected `)` to close the `(` at byte {start}"),
+                        "`)` expected here",
+                    ));
                 }
                 Ok(d)
             }
@@ -184,6 +193,7 @@ impl<'a> Parser<'a> {
                             "`{digits}` in a unit: the only number allowed is `1` (dimensionless)"
                         ),
                         span: (start, self.pos),
+                        label: "a number other than `1`".to_string(),
                     })
                 }
             }
@@ -192,9 +202,10 @@ impl<'a> Parser<'a> {
                 lookup(name).ok_or_else(|| UnitError {
                     message: unknown_unit(name),
                     span: (start, self.pos),
+                    label: "unknown unit".to_string(),
                 })
             }
-            _ => Err(self.error("expected a unit")),
+            _ => Err(self.error("expected a unit", "a unit expected here")),
         }
     }
 
@@ -212,11 +223,12 @@ impl<'a> Parser<'a> {
                 return Err(UnitError {
                     message: "exponent has a zero denominator".to_string(),
                     span: (start, self.pos),
+                    label: "a zero denominator".to_string(),
                 });
             }
         }
         if !self.eat(')') {
-            return Err(self.error("expected `)` after the exponent"));
+            return Err(self.error("expected `)` after the exponent", "`)` expected here"));
         }
         Ok(Rational::new(numer, denom))
     }
@@ -234,7 +246,7 @@ impl<'a> Parser<'a> {
             Ok(n) => Ok(n),
             Err(_) => {
                 self.pos = start;
-                Err(self.error("expected an integer exponent"))
+                Err(self.error("expected an integer exponent", "an integer expected here"))
             }
         }
     }

@@ -7,7 +7,7 @@
 
 use super::VerifyError;
 use crate::derive::Derivation;
-use crate::expr::{Expr, Symbol};
+use crate::expr::{Compiled, Expr, Symbol};
 use crate::solve;
 use ode_solvers::{Dop853, OutputType, System, Vector3};
 use std::cell::RefCell;
@@ -40,11 +40,12 @@ pub struct Point {
 }
 
 /// The acceleration `q''` as a function of `(t, q, q')`, all parameter values substituted.
+/// The expressions are compiled with the slots `(t, q, q')`.
 enum Acceleration {
     /// `q'' = e`.
-    Explicit(Expr),
+    Explicit(Compiled),
     /// `a q'' + b = 0`, so `q'' = -b / a`.
-    Implicit { a: Expr, b: Expr },
+    Implicit { a: Compiled, b: Compiled },
 }
 
 /// What every integration of a derivation shares: the symbols, the initial values (as `f64`)
@@ -97,7 +98,7 @@ impl Setup {
     /// The acceleration of the chosen equation, with the parameter values substituted.
     fn acceleration(&self, d: &Derivation, eom: Eom) -> Result<Acceleration, VerifyError> {
         let values = d.model.values();
-        let acc = match eom {
+        let exprs = match eom {
             Eom::Linear => {
                 let e = &d.eom;
                 let q = Expr::sym(self.q.clone());
@@ -113,7 +114,7 @@ impl Setup {
                 if inertia.is_identically_zero() {
                     return Err(VerifyError::ZeroInertia { t: 0.0 });
                 }
-                Acceleration::Explicit(Expr::div(&rest, &e.inertia).subs(&values))
+                vec![Expr::div(&rest, &e.inertia).subs(&values)]
             }
             Eom::Original => {
                 let acc = self.q.derivative(2);
@@ -126,22 +127,25 @@ impl Setup {
                         "the original equation `{residual} = 0` is not linear in {acc}"
                     )));
                 }
-                Acceleration::Implicit {
-                    a: p.coeff(1),
-                    b: p.coeff(0),
-                }
+                vec![p.coeff(1), p.coeff(0)]
             }
         };
-        let allowed = [&self.t, &self.q, &self.v];
-        let exprs: Vec<&Expr> = match &acc {
-            Acceleration::Explicit(e) => vec![e],
-            Acceleration::Implicit { a, b } => vec![a, b],
-        };
-        for e in exprs {
-            if let Some(s) = e.symbols().into_iter().find(|s| !allowed.contains(&s)) {
+        let allowed = [self.t.clone(), self.q.clone(), self.v.clone()];
+        let mut compiled = Vec::with_capacity(exprs.len());
+        for e in &exprs {
+            if let Some(s) = e.symbols().into_iter().find(|s| !allowed.contains(s)) {
                 return Err(VerifyError::UnknownSymbol(s.to_string()));
             }
+            compiled.push(
+                e.compile(&allowed)
+                    .map_err(|e| VerifyError::UnknownSymbol(e.to_string()))?,
+            );
         }
+        let acc = match (compiled.pop(), compiled.pop()) {
+            (Some(b), Some(a)) => Acceleration::Implicit { a, b },
+            (Some(e), None) => Acceleration::Explicit(e),
+            _ => return Err(VerifyError::NoClosedForm),
+        };
         Ok(acc)
     }
 
@@ -160,7 +164,6 @@ impl Setup {
         let acc = self.acceleration(d, eom)?;
         let error = RefCell::new(None);
         let system = Rhs {
-            setup: self,
             acc: &acc,
             sq,
             sv,
@@ -214,7 +217,7 @@ impl Setup {
                         "the integrator's output time {tx} s is off the grid time {t} s"
                     )));
                 }
-                let a = system_acceleration(self, &acc, tx, q, v)?;
+                let a = system_acceleration(&acc, tx, q, v)?;
                 Ok(Point {
                     t,
                     q: q + shift * (v + 0.5 * shift * a),
@@ -237,7 +240,6 @@ pub(super) fn missing(d: &Derivation) -> VerifyError {
 
 /// The right-hand side `y' = f(t, y)` on the scaled state.
 struct Rhs<'a> {
-    setup: &'a Setup,
     acc: &'a Acceleration,
     sq: f64,
     sv: f64,
@@ -246,27 +248,10 @@ struct Rhs<'a> {
 }
 
 /// `q''` at `(t, q, q')`.
-fn system_acceleration(
-    setup: &Setup,
-    acc: &Acceleration,
-    t: f64,
-    q: f64,
-    v: f64,
-) -> Result<f64, VerifyError> {
-    let s = setup;
-    let env = |x: &Symbol| {
-        if *x == s.t {
-            Some(t)
-        } else if *x == s.q {
-            Some(q)
-        } else if *x == s.v {
-            Some(v)
-        } else {
-            None
-        }
-    };
-    let eval = |what: &str, e: &Expr| {
-        e.eval(&env).map_err(|source| VerifyError::Eval {
+fn system_acceleration(acc: &Acceleration, t: f64, q: f64, v: f64) -> Result<f64, VerifyError> {
+    let state = [t, q, v];
+    let eval = |what: &str, e: &Compiled| {
+        e.eval(&state).map_err(|source| VerifyError::Eval {
             what: what.to_string(),
             t,
             message: source.to_string(),
@@ -302,7 +287,7 @@ impl System<f64, Vector3<f64>> for Rhs<'_> {
     fn system(&self, _x: f64, y: &Vector3<f64>, dy: &mut Vector3<f64>) {
         let (q, v, t) = (y[0] * self.sq, y[1] * self.sv, y[2]);
         dy[2] = 1.0;
-        match system_acceleration(self.setup, self.acc, t, q, v) {
+        match system_acceleration(self.acc, t, q, v) {
             Ok(a) => {
                 dy[0] = v / self.sq;
                 dy[1] = a / self.sv;

@@ -362,13 +362,21 @@ pub fn closed_form(d: &Derivation, times: &[f64]) -> Result<Vec<Point>, VerifyEr
     let Some(case) = &d.numeric else {
         return Err(integrate::missing(d));
     };
-    let t_sym: Symbol = solve::time();
+    let t_sym: [Symbol; 1] = [solve::time()];
+    let compile = |what: &str, e: &crate::expr::Expr| {
+        e.compile(&t_sym).map_err(|e| VerifyError::Eval {
+            what: what.to_string(),
+            t: times.first().copied().unwrap_or(0.0),
+            message: e.to_string(),
+        })
+    };
+    let response = compile("the closed-form response", &case.response)?;
+    let velocity = compile("the closed-form velocity", &case.velocity)?;
     times
         .iter()
         .map(|&t| {
-            let env = |s: &Symbol| (*s == t_sym).then_some(t);
-            let eval = |what: &str, e: &crate::expr::Expr| {
-                e.eval(&env).map_err(|e| VerifyError::Eval {
+            let eval = |what: &str, e: &crate::expr::Compiled| {
+                e.eval(&[t]).map_err(|e| VerifyError::Eval {
                     what: what.to_string(),
                     t,
                     message: e.to_string(),
@@ -376,8 +384,8 @@ pub fn closed_form(d: &Derivation, times: &[f64]) -> Result<Vec<Point>, VerifyEr
             };
             Ok(Point {
                 t,
-                q: eval("the closed-form response", &case.response)?,
-                v: eval("the closed-form velocity", &case.velocity)?,
+                q: eval("the closed-form response", &response)?,
+                v: eval("the closed-form velocity", &velocity)?,
             })
         })
         .collect()
