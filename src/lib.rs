@@ -58,6 +58,13 @@ pub fn evaluate(d: &derive::Derivation, times: &[f64]) -> Result<Vec<(f64, f64, 
         .collect()
 }
 
+/// True when the numeric response is undamped, not exactly resonant, and some forcing
+/// frequency is within a relative 1e-3 of omega_n: there the closed form (12) loses digits,
+/// and [`evaluate`] (and the emitted `position`) use the smooth product form.
+pub fn near_resonance(d: &derive::Derivation) -> bool {
+    d.numeric.as_ref().is_some_and(|c| !c.resonant) && near_resonance::Smooth::of(d).is_some()
+}
+
 mod near_resonance {
     //! The undamped response near resonance without cancellation (PHYSICS.md §3).
     //!

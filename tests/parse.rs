@@ -513,3 +513,30 @@ proptest::proptest! {
         }
     }
 }
+
+/// Found by the `parse_expr` fuzz target: `0.402^300` folds to one rational, whose printed
+/// literal costs more of the exact-number budget than the power did, and equal bases merge
+/// their exponents past the exponent limit. The printed text must parse back to the same
+/// value or be refused by one of those limits, never fail otherwise.
+#[test]
+fn fuzz_printed_text_parses_or_meets_a_limit() {
+    for src in [
+        "111-.4111-.402^3.4111-.402^300",
+        "19/999999999999999999899^9919/999999999999999999899^991-z1-z",
+        "0.402^300",
+        "1 - 0.402^300 + 3/7",
+    ] {
+        let e = expr(src);
+        let printed = harmonic::print::text(&e);
+        match parse_expr(&printed) {
+            Ok(back) => assert_eq!(back, e, "{src} printed as {printed}"),
+            Err(error) => assert!(
+                error
+                    .message
+                    .contains("exact numbers of this expression are too large")
+                    || error.message.contains("exponent too large"),
+                "{src} printed as {printed}: {error:?}"
+            ),
+        }
+    }
+}

@@ -1018,3 +1018,41 @@ terms = [ { label = "spring", expr = "-k*y" }, { label = "damper", expr = "-c*y'
         check_finite_difference(&probe, label, 1e-6);
     }
 }
+
+/// Near resonance the emitted `position` and `velocity` (the file's own numbers) go through
+/// the smooth form instead of the closed form (12), which would lose about as many digits as
+/// the detuning has (PHYSICS.md §3): they agree with `harmonic::evaluate`, itself checked
+/// against an exact reference in tests/near_resonance.rs, to 1e-12 of the amplitude.
+#[test]
+fn near_resonance_file_keeps_its_digits_in_position() {
+    let base = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/derivations/spring_mass.toml"
+    ))
+    .expect("spring_mass.toml");
+    let line = base
+        .lines()
+        .find(|l| l.starts_with("omega"))
+        .expect("an omega line");
+    for omega in ["9.99999", "9.99999999", "10.0000000001"] {
+        let value = line.split('"').nth(1).expect("a quoted value");
+        let text = base.replace(line, &line.replace(value, omega));
+        let d = derive_text("near.toml", &text);
+        assert!(harmonic::near_resonance(&d), "{omega}");
+        let solution = render(&d);
+        assert!(
+            solution.contains("position_with(&Parameters::default(), t)"),
+            "{solution}"
+        );
+        let probe = compile_and_probe(
+            &solution,
+            true,
+            &[Scenario {
+                label: "default",
+                parameters: "base",
+            }],
+        );
+        compare_with_evaluate(&probe, &d, "numeric", 1e-12);
+        check_finite_difference(&probe, "numeric", 1e-6);
+    }
+}

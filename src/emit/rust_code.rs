@@ -121,6 +121,9 @@ struct NumericContext {
     velocity: FnContext,
     /// `sample(t0, dt, out)`.
     sample: SampleContext,
+    /// True when a forcing frequency is so close to omega_n that `position` and `velocity`
+    /// evaluate the smooth form of `position_with` and `velocity_with`.
+    near_resonance: bool,
 }
 
 /// The body of `sample`: the position on a uniform grid by angle-addition recurrences.
@@ -271,6 +274,24 @@ fn context(d: &Derivation) -> Result<SolutionContext, EmitError> {
         default: v0_default,
     });
     let has_default = field_contexts.iter().all(|f| f.default.is_some());
+    // Near resonance the closed form with the file's numbers cancels (PHYSICS.md §3):
+    // evaluate the file's response through the smooth form of `response_with` instead.
+    let mut numeric = numeric;
+    if let Some(n) = numeric
+        .as_mut()
+        .filter(|_| has_default && crate::near_resonance(d))
+    {
+        let delegate = |which: &str, f: &FnContext| FnContext {
+            closed_form: f.closed_form.clone(),
+            time: time_name(true),
+            lets: Vec::new(),
+            value: format!("{which}_with(&Parameters::default(), t)"),
+        };
+        n.position = delegate("position", &n.position);
+        n.velocity = delegate("velocity", &n.velocity);
+        n.sample.recurrence = false;
+        n.near_resonance = true;
+    }
     let fields_allow_non_snake_case = field_contexts.iter().any(|f| !is_snake_case(&f.name));
 
     Ok(SolutionContext {
@@ -457,6 +478,7 @@ fn numeric_context(case: &Case, omega_n: &Expr) -> Result<NumericContext, EmitEr
         position: time_function(&case.response)?,
         velocity: time_function(&case.velocity)?,
         sample: sample_function(&case.response)?,
+        near_resonance: false,
     })
 }
 
