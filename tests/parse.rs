@@ -523,6 +523,7 @@ fn fuzz_printed_text_parses_or_meets_a_limit() {
     for src in [
         "111-.4111-.402^3.4111-.402^300",
         "19/999999999999999999899^9919/999999999999999999899^991-z1-z",
+        "4^.44*5^.44*5^.44",
         "0.402^300",
         "1 - 0.402^300 + 3/7",
     ] {
@@ -538,5 +539,21 @@ fn fuzz_printed_text_parses_or_meets_a_limit() {
                 "{src} printed as {printed}: {error:?}"
             ),
         }
+    }
+}
+
+/// Found by the `parse_expr` fuzz target: radicals whose exponents differ until their canonical
+/// form (`4^(11/25)` is `4194304^(1/25)`, `5^(22/25)` is `2384185791015625^(1/25)`) are merged
+/// too, so the product is the same whatever the order in which it was built.
+#[test]
+fn fuzz_radicals_merge_after_canonical_form() {
+    let merged = expr("10^(22/25)");
+    for src in [
+        "4^.44*5^.44*5^.44",
+        "5^.44*4^.44*5^.44",
+        "4^(11/25)*5^(22/25)",
+        "(4*25)^(11/25)",
+    ] {
+        assert_eq!(expr(src), merged, "{src}");
     }
 }

@@ -36,7 +36,7 @@ use num_traits::{One, Signed, Zero};
 use small::Q;
 use smallvec::SmallVec;
 use std::cmp::Ordering;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 use std::sync::{Arc, OnceLock};
 
@@ -978,6 +978,9 @@ impl Expr {
                 _ => out.push(p),
             }
         }
+        // A radical's canonical form can change its exponent (4^(11/25) = 4194304^(1/25)), so
+        // two radicals of different exponents here can end with the same one: merge again.
+        let mut exponents: BTreeSet<Expr> = BTreeSet::new();
         for (e, b) in radicals {
             let p = Expr::pow(Expr::num(Rational::from_integer(b)), e);
             match p.node() {
@@ -985,6 +988,12 @@ impl Expr {
                 Node::Mul(fs) => {
                     renormalise = true;
                     out.extend(fs.iter().cloned());
+                }
+                Node::Pow(b, e) if b.as_num().is_some() && e.as_num().is_some() => {
+                    if !exponents.insert(e.clone()) {
+                        renormalise = true;
+                    }
+                    out.push(p.clone());
                 }
                 _ => out.push(p),
             }
