@@ -17,6 +17,8 @@ pub use expr::{Expr, Func, Node, Rational, Symbol};
 
 pub mod cli_expr;
 pub mod emit;
+#[doc(hidden)]
+pub mod fuzzing;
 pub mod report;
 pub mod verify;
 

@@ -213,13 +213,15 @@ fn run(command: Command) -> Result<(), Failure> {
                 println!("{}", harmonic::emit::json(&d));
                 return Ok(());
             }
+            let templates =
+                harmonic::emit::Templates::new().map_err(|e| Failure::plain("derive", e))?;
             let mut failures = Vec::new();
             let total = files.len();
             for (i, file) in files.iter().enumerate() {
                 let result = read(file)
                     .and_then(|(name, src)| harmonic::report::derive_source(&name, &src))
                     .and_then(|d| {
-                        harmonic::emit::write_all(&d, &out)
+                        harmonic::emit::write_all(&d, &templates, &out)
                             .map_err(|e| Failure::plain(&file.display().to_string(), e))
                     });
                 match result {

@@ -296,7 +296,8 @@ fn page(name: &str) -> PathBuf {
                 let root = &root;
                 scope.spawn(move || {
                     let (path, text) = source(&name);
-                    harmonic::emit::write_all(&derive(&path, &text), root)
+                    let templates = harmonic::emit::Templates::new().expect("templates");
+                    harmonic::emit::write_all(&derive(&path, &text), &templates, root)
                         .unwrap_or_else(|e| panic!("{name}: {e}"));
                 });
             }

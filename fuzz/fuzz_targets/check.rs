@@ -1,15 +1,7 @@
-//! The whole `check` path (TOML, expressions, units, model) on arbitrary files: no panic, and
-//! every error renders.
+//! See `harmonic::fuzzing::check` for the property; every input it failed on is kept in
+//! `tests/fuzz/check/` and replayed by `tests/fuzz_regressions.rs`.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 
-fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    match harmonic::report::check_source("fuzz.toml", text) {
-        Ok(_) => {}
-        Err(f) => assert!(!f.messages.is_empty()),
-    }
-});
+fuzz_target!(|data: &[u8]| harmonic::fuzzing::check(data));

@@ -182,9 +182,9 @@ pub fn render_all(
     Ok(artifacts)
 }
 
-/// Renders every artifact and writes them to `out/NAME/`, each atomically. Returns the folder.
-pub fn write_all(d: &Derivation, out: &Path) -> Result<PathBuf, EmitError> {
-    let templates = Templates::new()?;
-    let artifacts = render_all(d, &templates)?;
+/// Renders every artifact with `templates` (compile them once for many derivations) and
+/// writes them to `out/NAME/`, each atomically. Returns the folder.
+pub fn write_all(d: &Derivation, templates: &Templates, out: &Path) -> Result<PathBuf, EmitError> {
+    let artifacts = render_all(d, templates)?;
     files::write_folder(out, &d.model.name, &artifacts)
 }

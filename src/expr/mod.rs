@@ -823,6 +823,15 @@ impl Expr {
 
     /// The canonical product of the factors of a slice.
     fn mul_slice(factors: &[Expr]) -> Expr {
+        // Zero times a division by zero is not zero: keep the undefined factors visible.
+        if factors.iter().any(Expr::is_undefined) && factors.iter().any(Expr::is_zero) {
+            let undefined: Vec<Expr> = factors
+                .iter()
+                .filter(|f| f.is_undefined())
+                .cloned()
+                .collect();
+            return Expr::mul_depth(undefined, 0);
+        }
         match Expr::mul_fast(factors) {
             Some(e) => {
                 #[cfg(debug_assertions)]

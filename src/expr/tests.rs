@@ -264,3 +264,19 @@ fn complex_evaluation() {
     let v = Expr::powi(&x(), 2).eval_complex(&env).expect("eval");
     assert!((v - Complex64::new(-1.0, 0.0)).norm() < 1e-15);
 }
+
+/// Found by the `simplify` fuzz target: `sin(pi)/sin(pi)` is 0 * 0^-1, which must stay a
+/// visible division by zero rather than become 0.
+#[test]
+fn zero_times_a_division_by_zero_stays_undefined() {
+    let zero_inv = Expr::pow(Expr::zero(), Expr::int(-1));
+    let x = Expr::var("x");
+    for e in [
+        Expr::mul([Expr::zero(), zero_inv.clone()]),
+        Expr::mul([Expr::sin(Expr::pi()), x.clone(), zero_inv.clone()]),
+        Expr::div(&Expr::sin(Expr::pi()), &Expr::sin(Expr::pi())),
+    ] {
+        assert!(e.is_undefined(), "{e}");
+        assert!(e.eval_f64(&Default::default()).is_err(), "{e}");
+    }
+}
