@@ -2,7 +2,7 @@
 //! failed on can be replayed by `tests/fuzz_regressions.rs` (from `tests/fuzz/TARGET/`).
 //! Each function panics when its property fails and returns quietly otherwise.
 
-use crate::expr::{Expr, Func, Symbol};
+use crate::expr::{Expr, Func, Node, Symbol};
 use crate::parse::parse_expr as parse;
 use std::collections::BTreeMap;
 
@@ -100,15 +100,53 @@ fn build(bytes: &mut std::slice::Iter<'_, u8>, depth: u32) -> Option<(Expr, f64)
     })
 }
 
+/// True if `e` is a rational function of its symbols (no `pi`, no function): then its value
+/// at a rational point is an exact rational.
+fn is_rational_function(e: &Expr) -> bool {
+    match e.node() {
+        Node::Num(_) | Node::Sym(_) => true,
+        Node::Pi | Node::Func(..) => false,
+        Node::Add(cs) | Node::Mul(cs) => cs.iter().all(is_rational_function),
+        Node::Pow(b, x) => x.as_num().is_some_and(|q| q.is_integer()) && is_rational_function(b),
+    }
+}
+
 /// The simplifier: an expression built from bytes through the smart constructors has the
 /// value of the same tree evaluated directly, wherever both are finite (to 1e-6 relative);
-/// so do its expansion and its form over a common denominator.
+/// so do its expansion and its form over a common denominator. A rational function is
+/// compared exactly at the rational point instead: multiplied out, its f64 evaluation can
+/// cancel away every digit (a degree-27 numerator with coefficients near 10^20), and the
+/// direct evaluation is then no reference.
 pub fn simplify(data: &[u8]) {
     let Some((e, direct)) = build(&mut data.iter(), 0) else {
         return;
     };
     if !direct.is_finite() || direct.abs() > 1e6 {
         return;
+    }
+    if is_rational_function(&e) && !e.is_undefined() {
+        let point: BTreeMap<Symbol, Expr> = [
+            (Symbol::new("x"), Expr::ratio(7, 10)),
+            (Symbol::new("y"), Expr::ratio(-13, 10)),
+        ]
+        .into_iter()
+        .collect();
+        let exact = e.subs(&point);
+        if let Some(q) = exact.as_num() {
+            let v = num_traits::ToPrimitive::to_f64(q).unwrap_or(f64::NAN);
+            assert!(
+                (v - direct).abs() <= 1e-6 * (1.0 + direct.abs()),
+                "{e}: {v} vs {direct}"
+            );
+            for form in [e.expand(), e.together()] {
+                let value = form.subs(&point);
+                assert!(
+                    value == exact || value.is_undefined(),
+                    "{e} -> {form}: {value} vs {exact}"
+                );
+            }
+            return;
+        }
     }
     let env: BTreeMap<Symbol, f64> = [(Symbol::new("x"), 0.7), (Symbol::new("y"), -1.3)]
         .into_iter()
