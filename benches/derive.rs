@@ -68,19 +68,15 @@ fn emit(c: &mut Criterion) {
     let d = harmonic::report::derive_source("derivations/spring_mass.toml", SPRING_MASS)
         .expect("spring_mass derives");
     let templates = harmonic::emit::Templates::new().expect("templates compile");
-    let report = harmonic::verify::verify(&d).expect("spring_mass verifies");
+    let check = Some(harmonic::verify::verify(&d).map_err(|e| e.to_string()));
+    assert!(matches!(check, Some(Ok(_))), "spring_mass verifies");
     let mut g = c.benchmark_group("emit");
     g.warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
     g.bench_function("spring_mass", |b| {
         b.iter(|| {
-            let d = black_box(&d);
-            let json = harmonic::emit::json(d);
-            let rust = harmonic::emit::solution_rs(d, &templates).expect("solution.rs");
-            let tex = harmonic::emit::worked_example(d, &templates, Some(&report))
-                .expect("worked_example.tex");
-            let md = harmonic::emit::steps_document(d, &templates).expect("steps.md");
-            (json, rust, tex, md)
+            harmonic::emit::text_artifacts(black_box(&d), &templates, check.as_ref())
+                .expect("the text artifacts render")
         })
     });
     g.finish();

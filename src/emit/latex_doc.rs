@@ -21,6 +21,7 @@ use crate::solve::{Case, FrequencyCase, Regime};
 use crate::steps::{Equation, Rule, Stage, Step};
 use crate::verify::Report;
 use serde::Serialize;
+use std::cell::OnceCell;
 use std::collections::BTreeMap;
 
 /// Significant digits of the decimal numbers in the documents.
@@ -34,7 +35,8 @@ pub const PLOT_SAMPLES: usize = 601;
 
 /// The worked example, with the numerical check run here.
 pub fn worked_example_checked(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
-    worked_example_with_check(d, templates, super::numerical_check(d).as_ref())
+    let memo = StepRows::new(d);
+    worked_example_with_check(d, templates, super::numerical_check(d).as_ref(), &memo)
 }
 
 /// The worked example with the outcome of the numerical check (absent without numbers): a
@@ -43,12 +45,14 @@ pub(crate) fn worked_example_with_check(
     d: &Derivation,
     templates: &Templates,
     check: Option<&Result<Report, String>>,
+    memo: &StepRows,
 ) -> Result<String, EmitError> {
-    match check {
-        Some(Ok(r)) => worked_example(d, templates, Some(r)),
-        Some(Err(e)) => render_worked(d, templates, None, Some(e.clone())),
-        None => worked_example(d, templates, None),
-    }
+    let ctx = match check {
+        Some(Ok(r)) => WorkedExample::new(d, Some(r), None, memo),
+        Some(Err(e)) => WorkedExample::new(d, None, Some(e.clone()), memo),
+        None => WorkedExample::new(d, None, None, memo),
+    };
+    templates.render(WORKED_TEMPLATE, &ctx)
 }
 
 /// The worked example as a complete LaTeX document; the verification section appears when a
@@ -58,22 +62,14 @@ pub fn worked_example(
     templates: &Templates,
     report: Option<&Report>,
 ) -> Result<String, EmitError> {
-    render_worked(d, templates, report, None)
-}
-
-fn render_worked(
-    d: &Derivation,
-    templates: &Templates,
-    report: Option<&Report>,
-    verify_error: Option<String>,
-) -> Result<String, EmitError> {
-    let ctx = WorkedExample::new(d, report, verify_error);
+    let ctx = WorkedExample::new(d, report, None, &StepRows::new(d));
     templates.render(WORKED_TEMPLATE, &ctx)
 }
 
 /// The step log as a LaTeX fragment (needs `amsmath`).
 pub fn steps_fragment(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
-    templates.render(STEPS_TEMPLATE, &StepLogCtx::new(d, Target::Latex))
+    let memo = StepRows::new(d);
+    templates.render(STEPS_TEMPLATE, &StepLogCtx::new(d, Target::Latex, &memo))
 }
 
 /// [`steps_fragment`] with the embedded templates; should they fail (a bug), the plain-text
@@ -878,7 +874,40 @@ fn breakable_text(text: &str) -> String {
 
 /// One step for a template; `cite` false drops the module's equation numbers (a damped
 /// system: the module is about undamped ones).
-fn step_ctx(number: usize, s: &Step, target: Target, cite: bool) -> StepCtx {
+/// The rows of every step of one derivation, each printed once however many artifacts and
+/// sections show it (the worked example, the step log in LaTeX and in Markdown).
+pub(super) struct StepRows<'a> {
+    steps: &'a [Step],
+    /// Per step, the rows without and with the module's equation numbers.
+    rows: Vec<[OnceCell<Vec<Row>>; 2]>,
+}
+
+impl<'a> StepRows<'a> {
+    /// Nothing is printed until asked for.
+    pub(super) fn new(d: &'a Derivation) -> StepRows<'a> {
+        let steps = d.steps.steps();
+        StepRows {
+            steps,
+            rows: steps.iter().map(|_| Default::default()).collect(),
+        }
+    }
+
+    /// The rows of step `number` (from 1), which is `s`.
+    fn get(&self, number: usize, s: &Step, cite: bool) -> Vec<Row> {
+        let cited = s.cites.filter(|_| cite);
+        match (
+            self.rows.get(number.wrapping_sub(1)),
+            self.steps.get(number.wrapping_sub(1)),
+        ) {
+            (Some(slots), Some(t)) if std::ptr::eq(t, s) => slots[usize::from(cite)]
+                .get_or_init(|| rows(&s.equations, cited))
+                .clone(),
+            _ => rows(&s.equations, cited),
+        }
+    }
+}
+
+fn step_ctx(number: usize, s: &Step, target: Target, cite: bool, memo: &StepRows) -> StepCtx {
     let cited = s.cites.filter(|_| cite);
     let (text, cites) = match target {
         Target::Latex => (sentence_latex(&s.text), cited.map(escape_latex)),
@@ -893,7 +922,7 @@ fn step_ctx(number: usize, s: &Step, target: Target, cite: bool) -> StepCtx {
         text,
         condition: s.condition.as_deref().map(condition_latex),
         cites,
-        rows: rows(&s.equations, cited),
+        rows: memo.get(number, s, cite),
         blocks: Vec::new(),
     }
 }
@@ -938,7 +967,7 @@ pub(super) struct StepLogCtx {
 }
 
 impl StepLogCtx {
-    pub(super) fn new(d: &Derivation, target: Target) -> StepLogCtx {
+    pub(super) fn new(d: &Derivation, target: Target, memo: &StepRows) -> StepLogCtx {
         let cite = cites_module(d);
         let mut stages: Vec<StageCtx> = Vec::new();
         let mut current = None;
@@ -952,7 +981,7 @@ impl StepLogCtx {
                 });
             }
             if let Some(last) = stages.last_mut() {
-                let mut step = step_ctx(i + 1, s, target, cite);
+                let mut step = step_ctx(i + 1, s, target, cite, memo);
                 if target == Target::Latex && !cite {
                     step.blocks = blocks(&s.equations);
                 }
@@ -1193,7 +1222,12 @@ enum CaseView {
     DampedGeneral,
 }
 
-fn case_ctx(steps: &[(usize, &Step)], case: Option<&Case>, view: CaseView) -> CaseCtx {
+fn case_ctx(
+    steps: &[(usize, &Step)],
+    case: Option<&Case>,
+    view: CaseView,
+    memo: &StepRows,
+) -> CaseCtx {
     let cite = view == CaseView::Full;
     let mut freqs = case.map(|c| c.frequencies.iter()).into_iter().flatten();
     let groups = case.map_or(0, |c| c.frequencies.len());
@@ -1210,7 +1244,7 @@ fn case_ctx(steps: &[(usize, &Step)], case: Option<&Case>, view: CaseView) -> Ca
             if s.rule == Rule::ParticularSolution {
                 seen_particular += 1;
             }
-            let mut step = step_ctx(*i, s, Target::Latex, cite);
+            let mut step = step_ctx(*i, s, Target::Latex, cite, memo);
             if view != CaseView::Full {
                 fit_constants(&mut step.rows, &s.equations);
             }
@@ -1546,7 +1580,12 @@ fn first_step(d: &Derivation, stage: Stage, rule: Rule) -> Option<(usize, &Step)
 }
 
 impl WorkedExample {
-    fn new(d: &Derivation, report: Option<&Report>, verify_error: Option<String>) -> WorkedExample {
+    fn new(
+        d: &Derivation,
+        report: Option<&Report>,
+        verify_error: Option<String>,
+        memo: &StepRows,
+    ) -> WorkedExample {
         let m = &d.model;
         let q = &m.coordinate.symbol;
         let values = m.values();
@@ -1624,7 +1663,7 @@ impl WorkedExample {
             .iter()
             .find(|(_, s)| s.rule == Rule::Homogeneous)
             .filter(|_| cite)
-            .map(|(i, s)| step_ctx(*i, s, Target::Latex, cite));
+            .map(|(i, s)| step_ctx(*i, s, Target::Latex, cite, memo));
         let (general_view, numeric_view) = if cite {
             (CaseView::Full, CaseView::Full)
         } else {
@@ -1639,7 +1678,7 @@ impl WorkedExample {
                     .filter(|(_, s)| s.condition.is_some() && s.condition == c.condition)
                     .copied()
                     .collect();
-                case_ctx(&steps, Some(c), general_view)
+                case_ctx(&steps, Some(c), general_view, memo)
             })
             .collect::<Vec<_>>();
         // With a single unconditional case, its steps carry no condition.
@@ -1649,13 +1688,13 @@ impl WorkedExample {
                 .filter(|(_, s)| !matches!(s.rule, Rule::Homogeneous | Rule::Check))
                 .copied()
                 .collect();
-            vec![case_ctx(&steps, d.general.first(), general_view)]
+            vec![case_ctx(&steps, d.general.first(), general_view, memo)]
         } else {
             general
         };
 
         let numeric_values = first_step(d, Stage::Numeric, Rule::Numeric)
-            .map(|(i, s)| step_ctx(i, s, Target::Latex, cite));
+            .map(|(i, s)| step_ctx(i, s, Target::Latex, cite, memo));
         let numeric = d.numeric.as_ref().map(|case| {
             let steps: Vec<(usize, &Step)> = d
                 .steps
@@ -1685,7 +1724,7 @@ impl WorkedExample {
                 None => (None, None),
             };
             NumericCtx {
-                case: case_ctx(&steps, Some(case), numeric_view),
+                case: case_ctx(&steps, Some(case), numeric_view, memo),
                 response: Row::new(
                     format!("{}(t)", sym_latex(q, 0)),
                     "=",

@@ -143,6 +143,36 @@ fn numerical_check(d: &Derivation) -> Option<Result<crate::verify::Report, Strin
         .then(|| crate::verify::verify(d).map_err(|e| e.to_string()))
 }
 
+/// The text artifacts of one derivation, rendered together so that what they share (the
+/// printed rows of the step log) is computed once.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TextArtifacts {
+    /// `derivation.json`.
+    pub json: String,
+    /// `solution.rs`.
+    pub solution_rs: String,
+    /// `worked_example.tex`.
+    pub worked_example: String,
+    /// `steps.md`.
+    pub steps_md: String,
+}
+
+/// Renders [`TextArtifacts`]; `check` is the outcome of the numerical check that the worked
+/// example reports (`None` without numbers), as [`render_all`] runs it.
+pub fn text_artifacts(
+    d: &Derivation,
+    templates: &Templates,
+    check: Option<&Result<crate::verify::Report, String>>,
+) -> Result<TextArtifacts, EmitError> {
+    let memo = latex_doc::StepRows::new(d);
+    Ok(TextArtifacts {
+        json: json(d),
+        solution_rs: solution_rs(d, templates)?,
+        worked_example: latex_doc::worked_example_with_check(d, templates, check, &memo)?,
+        steps_md: markdown::steps_document_with(d, templates, &memo)?,
+    })
+}
+
 /// All artifacts of one derivation: (file name, contents), in a fixed order.
 pub fn render_all(
     d: &Derivation,
@@ -150,20 +180,15 @@ pub fn render_all(
 ) -> Result<Vec<(String, Vec<u8>)>, EmitError> {
     // One numerical check serves the worked example's table and the plot's markers.
     let check = numerical_check(d);
+    let text = text_artifacts(d, templates, check.as_ref())?;
     let mut artifacts = vec![
-        ("derivation.json".to_string(), json(d).into_bytes()),
-        (
-            "solution.rs".to_string(),
-            solution_rs(d, templates)?.into_bytes(),
-        ),
+        ("derivation.json".to_string(), text.json.into_bytes()),
+        ("solution.rs".to_string(), text.solution_rs.into_bytes()),
         (
             "worked_example.tex".to_string(),
-            latex_doc::worked_example_with_check(d, templates, check.as_ref())?.into_bytes(),
+            text.worked_example.into_bytes(),
         ),
-        (
-            "steps.md".to_string(),
-            steps_document(d, templates)?.into_bytes(),
-        ),
+        ("steps.md".to_string(), text.steps_md.into_bytes()),
         (
             "response.svg".to_string(),
             plot::response_artifact(d, check.as_ref())?,

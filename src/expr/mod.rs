@@ -1007,6 +1007,12 @@ impl Expr {
                 _ => out.push(p),
             }
         }
+        // A power can fold into another base (exp(-9)^2 = exp(-18)), which may be one of the
+        // other factors: collect again.
+        if !renormalise && out.len() > 1 {
+            let mut seen: BTreeSet<Expr> = BTreeSet::new();
+            renormalise = !out.iter().all(|f| seen.insert(f.split_pow().0));
+        }
         if renormalise && depth < 4 {
             out.push(Expr::num(coeff));
             return Expr::mul_depth(out, depth + 1);

@@ -280,3 +280,21 @@ fn zero_times_a_division_by_zero_stays_undefined() {
         assert!(e.eval_f64(&Default::default()).is_err(), "{e}");
     }
 }
+
+/// Found by the `simplify` fuzz target: a power that folds into another base
+/// (`exp(-9)^2 = exp(-18)`) next to that base must be collected with it, not left as
+/// `exp(-18)*exp(-18)`.
+#[test]
+fn a_power_folding_into_another_factor_is_collected() {
+    let exp = |k: i64| Expr::func(Func::Exp, Expr::int(k));
+    let product = Expr::mul([Expr::pow(exp(-9), Expr::int(2)), exp(-18)]);
+    assert_eq!(product, exp(-36));
+    let nine = Expr::pow(Expr::add([Expr::one(), exp(-9)]), Expr::int(9)).expand();
+    for term in nine.terms() {
+        let bases: Vec<Expr> = term.factors().iter().map(|f| f.split_pow().0).collect();
+        let mut unique = bases.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(bases.len(), unique.len(), "{term}");
+    }
+}
