@@ -49,32 +49,125 @@ pub fn check(data: &[u8]) {
     }
 }
 
-/// Decodes bytes into (expression, its tree evaluated directly in f64) at x = 0.7, y = -1.3.
-/// `None` when the bytes run out, or when a sine or cosine gets an argument beyond 1e3 in
-/// magnitude: there the f64 argument's rounding error (1e-13 and up) is no longer small
-/// against the period, and a direct evaluation is not a reference.
-fn build(bytes: &mut std::slice::Iter<'_, u8>, depth: u32) -> Option<(Expr, f64)> {
+/// A value computed in f64 with a first-order bound on its rounding error.
+#[derive(Clone, Copy)]
+struct Approx {
+    v: f64,
+    err: f64,
+}
+
+const EPS: f64 = f64::EPSILON;
+
+impl Approx {
+    fn exact(v: f64) -> Approx {
+        Approx { v, err: 0.0 }
+    }
+    fn rounded(v: f64) -> Approx {
+        Approx { v, err: v.abs() * EPS }
+    }
+    fn add(self, o: Approx) -> Approx {
+        let v = self.v + o.v;
+        Approx { v, err: self.err + o.err + EPS * (self.v.abs() + o.v.abs()) }
+    }
+    fn mul(self, o: Approx) -> Approx {
+        let v = self.v * o.v;
+        Approx {
+            v,
+            err: self.err * o.v.abs() + o.err * self.v.abs() + self.err * o.err + EPS * v.abs(),
+        }
+    }
+    /// `self^k`: the relative error grows |k| times (first order), when the base is far
+    /// enough from zero that it is known.
+    fn powi(self, k: i32) -> Approx {
+        let v = self.v.powi(k);
+        let rel = if self.v == 0.0 { f64::INFINITY } else { self.err / self.v.abs() };
+        Approx { v, err: v.abs() * (f64::from(k.unsigned_abs()) * (rel + EPS) + EPS) }
+    }
+    fn powf(self, k: f64) -> Approx {
+        let v = self.v.powf(k);
+        let rel = if self.v == 0.0 { f64::INFINITY } else { self.err / self.v.abs() };
+        Approx { v, err: v.abs() * (k.abs() * rel + 4.0 * EPS) }
+    }
+    /// sin and cos: their slope is at most 1.
+    fn trig(self, v: f64) -> Approx {
+        Approx { v, err: self.err + EPS }
+    }
+    fn exp(self) -> Approx {
+        let v = self.v.exp();
+        Approx { v, err: v.abs() * (self.err + EPS) }
+    }
+}
+
+/// The value of `e` at x = 0.7, y = -1.3 by the tree walk of [`Expr::eval`], with its error
+/// bound; `None` where `eval` fails or a function is outside what this bounds.
+fn approx(e: &Expr) -> Option<Approx> {
+    Some(match e.node() {
+        Node::Num(q) => Approx::rounded(num_traits::ToPrimitive::to_f64(q)?),
+        Node::Pi => Approx::rounded(std::f64::consts::PI),
+        Node::Sym(s) if s.name() == "x" => Approx::exact(0.7),
+        Node::Sym(s) if s.name() == "y" => Approx::exact(-1.3),
+        Node::Sym(_) => return None,
+        Node::Add(cs) => {
+            let mut acc = approx(&cs[0])?;
+            for c in &cs[1..] {
+                acc = acc.add(approx(c)?);
+            }
+            acc
+        }
+        Node::Mul(cs) => {
+            let mut acc = approx(&cs[0])?;
+            for c in &cs[1..] {
+                acc = acc.mul(approx(c)?);
+            }
+            acc
+        }
+        Node::Pow(b, x) => {
+            let b = approx(b)?;
+            let q = x.as_num()?;
+            match num_traits::ToPrimitive::to_i32(&q.to_integer()).filter(|_| q.is_integer()) {
+                Some(k) => b.powi(k),
+                None => b.powf(num_traits::ToPrimitive::to_f64(q)?),
+            }
+        }
+        Node::Func(f, u) => {
+            let u = approx(u)?;
+            match f {
+                Func::Sin => u.trig(u.v.sin()),
+                Func::Cos => u.trig(u.v.cos()),
+                Func::Exp => u.exp(),
+                Func::Tan => return None,
+            }
+        }
+    })
+}
+
+/// Decodes bytes into (expression, its tree evaluated directly in f64 with an error bound)
+/// at x = 0.7, y = -1.3. `None` when the bytes run out, or when a sine or cosine gets an
+/// argument beyond 1e3 in magnitude: there the f64 argument's rounding error (1e-13 and up) is
+/// no longer small against the period, and a direct evaluation is not a reference.
+fn build(bytes: &mut std::slice::Iter<'_, u8>, depth: u32) -> Option<(Expr, Approx)> {
     let op = *bytes.next()?;
     if depth > 6 {
-        return Some((Expr::var("x"), 0.7));
+        return Some((Expr::var("x"), Approx::exact(0.7)));
     }
     Some(match op % 12 {
         0 => {
             let n = i64::from(*bytes.next()? % 19) - 9;
             let d = i64::from(*bytes.next()? % 7) + 1;
-            (Expr::ratio(n, d), n as f64 / d as f64)
+            (Expr::ratio(n, d), Approx::rounded(n as f64 / d as f64))
         }
-        1 => (Expr::var("x"), 0.7),
-        2 => (Expr::var("y"), -1.3),
-        3 => (Expr::pi(), std::f64::consts::PI),
+        1 => (Expr::var("x"), Approx::exact(0.7)),
+        2 => (Expr::var("y"), Approx::exact(-1.3)),
+        3 => (Expr::pi(), Approx::rounded(std::f64::consts::PI)),
         4..=7 => {
             let (a, va) = build(bytes, depth + 1)?;
             let (b, vb) = build(bytes, depth + 1)?;
+            let neg = |x: Approx| Approx { v: -x.v, err: x.err };
             match op % 12 {
-                4 => (a + b, va + vb),
-                5 => (a - b, va - vb),
-                6 => (a * b, va * vb),
-                _ => (a / b, va / vb),
+                4 => (a + b, va.add(vb)),
+                5 => (a - b, va.add(neg(vb))),
+                6 => (a * b, va.mul(vb)),
+                _ => (a / b, va.mul(vb.powi(-1))),
             }
         }
         8 => {
@@ -84,13 +177,13 @@ fn build(bytes: &mut std::slice::Iter<'_, u8>, depth: u32) -> Option<(Expr, f64)
         }
         9 | 10 => {
             let (a, va) = build(bytes, depth + 1)?;
-            if va.is_nan() || va.abs() > 1e3 {
+            if va.v.is_nan() || va.v.abs() > 1e3 {
                 return None;
             }
             if op % 12 == 9 {
-                (Expr::sin(a), va.sin())
+                (Expr::sin(a), va.trig(va.v.sin()))
             } else {
-                (Expr::cos(a), va.cos())
+                (Expr::cos(a), va.trig(va.v.cos()))
             }
         }
         _ => {
@@ -118,10 +211,11 @@ fn is_rational_function(e: &Expr) -> bool {
 /// cancel away every digit (a degree-27 numerator with coefficients near 10^20), and the
 /// direct evaluation is then no reference.
 pub fn simplify(data: &[u8]) {
-    let Some((e, direct)) = build(&mut data.iter(), 0) else {
+    let Some((e, reference)) = build(&mut data.iter(), 0) else {
         return;
     };
-    if !direct.is_finite() || direct.abs() > 1e6 {
+    let direct = reference.v;
+    if !direct.is_finite() || direct.abs() > 1e6 || !reference.err.is_finite() {
         return;
     }
     if is_rational_function(&e) && !e.is_undefined() {
@@ -134,10 +228,8 @@ pub fn simplify(data: &[u8]) {
         let exact = e.subs(&point);
         if let Some(q) = exact.as_num() {
             let v = num_traits::ToPrimitive::to_f64(q).unwrap_or(f64::NAN);
-            assert!(
-                (v - direct).abs() <= 1e-6 * (1.0 + direct.abs()),
-                "{e}: {v} vs {direct}"
-            );
+            let allowed = 1e-6 * (1.0 + direct.abs()) + 64.0 * reference.err;
+            assert!((v - direct).abs() <= allowed, "{e}: {v} vs {direct}");
             for form in [e.expand(), e.together()] {
                 let value = form.subs(&point);
                 assert!(
@@ -153,9 +245,14 @@ pub fn simplify(data: &[u8]) {
         .collect();
     for form in [e.clone(), e.expand(), e.together()] {
         if let Ok(v) = form.eval_f64(&env) {
+            // Both evaluations are only as good as their rounding errors allow: a form that
+            // cancels (a long numerator with large coefficients) gets a correspondingly wide
+            // margin, an ordinary one 1e-6.
+            let margin = approx(&form).map_or(0.0, |a| a.err);
+            let allowed = 1e-6 * (1.0 + direct.abs()) + 64.0 * (margin + reference.err);
             assert!(
-                (v - direct).abs() <= 1e-6 * (1.0 + direct.abs()),
-                "{e} -> {form}: {v} vs {direct}"
+                (v - direct).abs() <= allowed,
+                "{e} -> {form}: {v} vs {direct} (allowed {allowed:e})"
             );
         }
     }
