@@ -63,11 +63,17 @@ impl Approx {
         Approx { v, err: 0.0 }
     }
     fn rounded(v: f64) -> Approx {
-        Approx { v, err: v.abs() * EPS }
+        Approx {
+            v,
+            err: v.abs() * EPS,
+        }
     }
     fn add(self, o: Approx) -> Approx {
         let v = self.v + o.v;
-        Approx { v, err: self.err + o.err + EPS * (self.v.abs() + o.v.abs()) }
+        Approx {
+            v,
+            err: self.err + o.err + EPS * (self.v.abs() + o.v.abs()),
+        }
     }
     fn mul(self, o: Approx) -> Approx {
         let v = self.v * o.v;
@@ -80,21 +86,41 @@ impl Approx {
     /// enough from zero that it is known.
     fn powi(self, k: i32) -> Approx {
         let v = self.v.powi(k);
-        let rel = if self.v == 0.0 { f64::INFINITY } else { self.err / self.v.abs() };
-        Approx { v, err: v.abs() * (f64::from(k.unsigned_abs()) * (rel + EPS) + EPS) }
+        let rel = if self.v == 0.0 {
+            f64::INFINITY
+        } else {
+            self.err / self.v.abs()
+        };
+        Approx {
+            v,
+            err: v.abs() * (f64::from(k.unsigned_abs()) * (rel + EPS) + EPS),
+        }
     }
     fn powf(self, k: f64) -> Approx {
         let v = self.v.powf(k);
-        let rel = if self.v == 0.0 { f64::INFINITY } else { self.err / self.v.abs() };
-        Approx { v, err: v.abs() * (k.abs() * rel + 4.0 * EPS) }
+        let rel = if self.v == 0.0 {
+            f64::INFINITY
+        } else {
+            self.err / self.v.abs()
+        };
+        Approx {
+            v,
+            err: v.abs() * (k.abs() * rel + 4.0 * EPS),
+        }
     }
     /// sin and cos: their slope is at most 1.
     fn trig(self, v: f64) -> Approx {
-        Approx { v, err: self.err + EPS }
+        Approx {
+            v,
+            err: self.err + EPS,
+        }
     }
     fn exp(self) -> Approx {
         let v = self.v.exp();
-        Approx { v, err: v.abs() * (self.err + EPS) }
+        Approx {
+            v,
+            err: v.abs() * (self.err + EPS),
+        }
     }
 }
 
@@ -162,7 +188,10 @@ fn build(bytes: &mut std::slice::Iter<'_, u8>, depth: u32) -> Option<(Expr, Appr
         4..=7 => {
             let (a, va) = build(bytes, depth + 1)?;
             let (b, vb) = build(bytes, depth + 1)?;
-            let neg = |x: Approx| Approx { v: -x.v, err: x.err };
+            let neg = |x: Approx| Approx {
+                v: -x.v,
+                err: x.err,
+            };
             match op % 12 {
                 4 => (a + b, va.add(vb)),
                 5 => (a - b, va.add(neg(vb))),
@@ -214,6 +243,12 @@ pub fn simplify(data: &[u8]) {
     let Some((e, reference)) = build(&mut data.iter(), 0) else {
         return;
     };
+    // Within the limit the model layer enforces on source expressions: beyond it,
+    // `together` may build numerators of millions of terms (a cube of a sum with a ninth
+    // negative power took over 10 s).
+    if e.combined_terms_bound() > crate::parse::MAX_EXPANDED_TERMS {
+        return;
+    }
     let direct = reference.v;
     if !direct.is_finite() || direct.abs() > 1e6 || !reference.err.is_finite() {
         return;

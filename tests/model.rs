@@ -689,7 +689,7 @@ fn limits_on_the_size_of_the_system() {
         assert_eq!(&src[span.start..span.end], part, "{expr}");
         assert_eq!(
             found[0].label.as_deref(),
-            Some(format!("multiplies out to up to {bound} terms").as_str()),
+            Some(format!("gives up to {bound} terms").as_str()),
             "{expr}"
         );
     }

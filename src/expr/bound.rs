@@ -34,6 +34,102 @@ impl Expr {
     }
 }
 
+impl Expr {
+    /// An upper bound, in saturating `u64` arithmetic, on the number of terms of the largest
+    /// sum that bringing `self` over a common denominator (`together`, `as_numer_denom`,
+    /// `is_identically_zero`) builds before it cancels, and of every sum that `expand` builds
+    /// ([`Expr::expanded_terms_bound`] is part of it). A sum of fractions `n_i / d_i` has the
+    /// numerator `sum n_i prod_{j != i} d_j`, so ten sums `1/(a_i + b_i)` give 10 * 2^9 terms
+    /// although each is small; an integer power `u^-k` moves `u^k` into the denominator.
+    /// Powers with other exponents and function applications count as single terms, with
+    /// their bases and arguments bounded on their own.
+    pub fn combined_terms_bound(&self) -> u64 {
+        frac(self).largest.max(self.expanded_terms_bound())
+    }
+}
+
+/// Bounds on the numerator's and the denominator's number of terms over a common
+/// denominator, and on the largest sum built on the way.
+#[derive(Clone, Copy)]
+struct Frac {
+    num: u64,
+    den: u64,
+    largest: u64,
+}
+
+fn frac(e: &Expr) -> Frac {
+    let atom = |largest: u64| Frac {
+        num: 1,
+        den: 1,
+        largest,
+    };
+    match e.node() {
+        Node::Num(_) | Node::Pi | Node::Sym(_) => atom(1),
+        Node::Func(_, u) => atom(frac(u).largest),
+        Node::Mul(fs) => fs.iter().map(frac).fold(
+            Frac {
+                num: 1,
+                den: 1,
+                largest: 1,
+            },
+            |acc, f| {
+                let num = acc.num.saturating_mul(f.num);
+                let den = acc.den.saturating_mul(f.den);
+                Frac {
+                    num,
+                    den,
+                    largest: acc.largest.max(f.largest).max(num).max(den),
+                }
+            },
+        ),
+        Node::Add(ts) => {
+            let parts: Vec<Frac> = ts.iter().map(frac).collect();
+            let den = parts.iter().fold(1u64, |acc, f| acc.saturating_mul(f.den));
+            let mut num = 0u64;
+            for (i, f) in parts.iter().enumerate() {
+                let others = parts
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != i)
+                    .fold(1u64, |acc, (_, g)| acc.saturating_mul(g.den));
+                num = num.saturating_add(f.num.saturating_mul(others));
+            }
+            let largest = parts.iter().map(|f| f.largest).max().unwrap_or(1);
+            Frac {
+                num,
+                den,
+                largest: largest.max(num).max(den),
+            }
+        }
+        Node::Pow(b, x) => {
+            let fb = frac(b);
+            let fx = frac(x);
+            let inner = fb.largest.max(fx.largest);
+            match x
+                .as_num()
+                .filter(|q| q.is_integer())
+                .and_then(|q| q.to_integer().to_i64())
+            {
+                Some(k) => {
+                    let n = k.unsigned_abs();
+                    let (num, den) = if k >= 0 {
+                        (fb.num, fb.den)
+                    } else {
+                        (fb.den, fb.num)
+                    };
+                    let (num, den) = (monomials(num, n), monomials(den, n));
+                    Frac {
+                        num,
+                        den,
+                        largest: inner.max(num).max(den),
+                    }
+                }
+                None => atom(inner),
+            }
+        }
+    }
+}
+
 fn bound(e: &Expr) -> Bound {
     match e.node() {
         Node::Num(_) | Node::Pi | Node::Sym(_) => Bound {
@@ -232,6 +328,30 @@ mod tests {
             prop_assume!(bound <= 5_000);
             let real = largest_sum(&e.expand());
             prop_assert!(bound >= real, "{e}: bound {bound}, expanded {real}");
+        }
+
+        /// The common-denominator bound is never below the numerator and denominator that
+        /// `as_numer_denom` returns.
+        #[test]
+        fn combined_bound_is_an_upper_bound(e in expr()) {
+            let bound = e.combined_terms_bound();
+            prop_assume!(bound <= 5_000);
+            let (n, d) = e.as_numer_denom();
+            let real = largest_sum(&n).max(largest_sum(&d.expand()));
+            prop_assert!(bound >= real, "{e}: bound {bound}, over one denominator {real}");
+        }
+
+        /// Sums of fractions with distinct denominators, whose numerator is a product sum.
+        #[test]
+        fn sums_of_fractions(n in 1usize..6, k in 1i64..4) {
+            let names = ["a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k", "l"];
+            let e = Expr::add((0..n).map(|i| {
+                let d = Expr::add([v(names[2 * i]), v(names[2 * i + 1])]);
+                Expr::pow(d, Expr::int(-k))
+            }));
+            let (num, den) = e.as_numer_denom();
+            let real = largest_sum(&num).max(largest_sum(&den.expand()));
+            prop_assert!(e.combined_terms_bound() >= real, "{e}");
         }
 
         /// Products and powers of sums, where the bound matters.

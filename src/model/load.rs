@@ -91,7 +91,7 @@ fn too_large_part(ast: &AstNode, bound: u64) -> (&AstNode, u64) {
             }
             budget -= size;
             if let Ok(e) = parse::translate(child) {
-                let b = e.expanded_terms_bound();
+                let b = e.combined_terms_bound();
                 if b > MAX_EXPANDED_TERMS {
                     (node, bound) = (child, b);
                     continue 'descend;
@@ -438,15 +438,15 @@ impl Checker<'_> {
             }
         };
         let expr = match expr {
-            Some(e) if e.expanded_terms_bound() > MAX_EXPANDED_TERMS => {
-                let (part, bound) = too_large_part(&ast, e.expanded_terms_bound());
+            Some(e) if e.combined_terms_bound() > MAX_EXPANDED_TERMS => {
+                let (part, bound) = too_large_part(&ast, e.combined_terms_bound());
                 let message = format!(
-                    "the expression is too large to multiply out: up to {} terms (at most \
+                    "the expression is too large to multiply out or bring over one denominator: up to {} terms (at most \
                      {MAX_EXPANDED_TERMS})",
-                    count_text(e.expanded_terms_bound())
+                    count_text(e.combined_terms_bound())
                 );
-                let label = format!("multiplies out to up to {} terms", count_text(bound));
-                let help = "lower the power, or take fewer terms into the sum it raises";
+                let label = format!("gives up to {} terms", count_text(bound));
+                let help = "lower the power, take fewer terms into the sum it raises, or use fewer distinct denominators";
                 let error = ParseError::new(message, part.span, label).with_help(help);
                 self.parse_error(error, loc);
                 None

@@ -64,9 +64,10 @@ pub const MAX_SYSTEM_TERMS: usize = 256;
 /// The most terms one expression of a derivation file may write out: each binary `+` or `-`, at
 /// any depth, starts one more (checked by the model layer; [`parse_expr`] itself takes any).
 pub const MAX_EXPRESSION_TERMS: usize = 1000;
-/// The most terms that multiplying out one expression of a derivation file may give, as bounded
-/// by [`Expr::expanded_terms_bound`] before anything is expanded (checked by the model layer):
-/// `(a+b+c+d)^60` would give 39711 and `(x+a)^40*(y+b)^40` 1681.
+/// The most terms that multiplying out one expression of a derivation file, or bringing it over
+/// one denominator, may give, as bounded by [`Expr::combined_terms_bound`] before anything is
+/// expanded (checked by the model layer): `(a+b+c+d)^60` would give 39711,
+/// `(x+a)^40*(y+b)^40` 1681, and twelve fractions `1/(a_i+b_i)` 24576.
 pub const MAX_EXPANDED_TERMS: u64 = 1000;
 /// The functions of the expression language, in the order error messages list them.
 pub const FUNCTIONS: [&str; 5] = ["sin", "cos", "tan", "exp", "sqrt"];
