@@ -47,11 +47,12 @@ pub(crate) fn worked_example_with_check(
     check: Option<&Result<Report, String>>,
     memo: &StepRows,
 ) -> Result<String, EmitError> {
-    let ctx = match check {
-        Some(Ok(r)) => WorkedExample::new(d, Some(r), None, memo),
-        Some(Err(e)) => WorkedExample::new(d, None, Some(e.clone()), memo),
-        None => WorkedExample::new(d, None, None, memo),
+    let (report, verify_error) = match check {
+        Some(Ok(r)) => (Some(r), None),
+        Some(Err(e)) => (None, Some(e.clone())),
+        None => (None, None),
     };
+    let ctx = WorkedExample::new(d, report, verify_error, memo);
     templates.render(WORKED_TEMPLATE, &ctx)
 }
 
@@ -1971,22 +1972,15 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
         .map(|b| &b.envelope)
         .or(d.growth.as_ref().map(|g| &g.envelope));
     let t = [crate::solve::time()];
-    let envelope = match envelope.map(|e| e.compile(&t)) {
-        Some(Ok(c)) => Some(c),
-        Some(Err(_)) => return None,
-        None => None,
-    };
+    let envelope = envelope.map(|e| e.compile(&t)).transpose().ok()?;
     // The steady state of a damped system, drawn under the response.
-    let steady = match d
+    let steady = d
         .numeric
         .as_ref()
         .filter(|_| !d.steady.is_empty())
         .map(|c| c.particular.compile(&t))
-    {
-        Some(Ok(c)) => Some(c),
-        Some(Err(_)) => return None,
-        None => None,
-    };
+        .transpose()
+        .ok()?;
     let mut table = String::from(match (envelope.is_some(), steady.is_some()) {
         (true, _) => "t x upper lower \\\\\n",
         (false, true) => "t x steady \\\\\n",

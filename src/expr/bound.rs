@@ -85,14 +85,17 @@ fn frac(e: &Expr) -> Frac {
         Node::Add(ts) => {
             let parts: Vec<Frac> = ts.iter().map(frac).collect();
             let den = parts.iter().fold(1u64, |acc, f| acc.saturating_mul(f.den));
-            let mut num = 0u64;
-            for (i, f) in parts.iter().enumerate() {
-                let others = parts
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, _)| *j != i)
-                    .fold(1u64, |acc, (_, g)| acc.saturating_mul(g.den));
+            // The product of the other denominators, from running products on both sides
+            // (saturated products cannot be divided out).
+            let mut after = vec![1u64; parts.len() + 1];
+            for (i, f) in parts.iter().enumerate().rev() {
+                after[i] = after[i + 1].saturating_mul(f.den);
+            }
+            let (mut num, mut before) = (0u64, 1u64);
+            for (f, rest) in parts.iter().zip(&after[1..]) {
+                let others = before.saturating_mul(*rest);
                 num = num.saturating_add(f.num.saturating_mul(others));
+                before = before.saturating_mul(f.den);
             }
             let largest = parts.iter().map(|f| f.largest).max().unwrap_or(1);
             Frac {

@@ -82,6 +82,17 @@ impl Problem {
             condition: None,
         }
     }
+
+    /// The operator of the equation applied to `x(t)`: `x'' + damping x' + omega_n^2 x`.
+    pub fn operator(&self, x: &Expr) -> Result<Expr, SolveError> {
+        let t = time();
+        let v = x.diff(&t)?;
+        Ok(Expr::add([
+            v.diff(&t)?,
+            Expr::mul([self.damping.clone(), v]),
+            Expr::mul([Expr::powi(&self.omega_n, 2), x.clone()]),
+        ]))
+    }
 }
 
 /// The kind of the characteristic roots of `r^2 + b r + omega_n^2`.
@@ -224,10 +235,12 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             .collect::<Vec<_>>()
             .join(" and ");
         scenarios.push((Some(general), base.clone()));
-        for &i in undecided
-            .iter()
-            .take_while(|_| undecided.len() <= MAX_RESONANCE_CASES)
-        {
+        let per_case: &[usize] = if undecided.len() <= MAX_RESONANCE_CASES {
+            &undecided
+        } else {
+            &[]
+        };
+        for &i in per_case {
             let mut s = base.clone();
             s[i] = true;
             scenarios.push((Some(format!("{} = {}", groups[i].freq, p.omega_n)), s));
@@ -366,13 +379,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             );
             let xp = particular_for_group(p, &g, 1, groups.len(), i, log)?;
             // No case check covers it: check it here.
-            let d1 = xp.diff(&time())?;
-            let residual = Expr::add([
-                d1.diff(&time())?,
-                Expr::mul([p.damping.clone(), d1]),
-                Expr::mul([Expr::powi(&p.omega_n, 2), xp.clone()]),
-                Expr::neg(&group_expr(&g)),
-            ]);
+            let residual = Expr::sub(&p.operator(&xp)?, &group_expr(&g));
             if !residual.is_identically_zero() {
                 return Err(SolveError::ParticularCheck(xp.to_string()));
             }
@@ -583,16 +590,7 @@ fn particular_for_group(
         );
     }
     // L[guess] = forcing of this group.
-    let tsym = time();
-    let d1 = guess.diff(&tsym)?;
-    let d2 = d1.diff(&tsym)?;
-    let omega2 = Expr::powi(&p.omega_n, 2);
-    let lhs = Expr::add([
-        d2,
-        Expr::mul([p.damping.clone(), d1]),
-        Expr::mul([omega2, guess.clone()]),
-    ])
-    .expand();
+    let lhs = p.operator(&guess)?.expand();
     let rhs = group_expr(g);
     log.push_cited(
         Rule::Substitute,
