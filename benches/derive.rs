@@ -18,6 +18,11 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use std::hint::black_box;
 use std::time::Duration;
 
+/// The allocator of the `harmonic` binary (src/main.rs), so that the figures are those of
+/// the shipped program.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[rustfmt::skip]
 #[path = "../generated/spring_mass/solution.rs"]
 #[allow(dead_code)]

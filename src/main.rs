@@ -6,6 +6,11 @@ use harmonic::report::Failure;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// The symbolic core allocates many small, short-lived nodes; mimalloc serves them faster
+/// than the system allocator (about 10-15 % of a derivation; see README, Performance).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(
     name = "harmonic",

@@ -77,6 +77,10 @@ impl Expr {
 
     /// The partial derivative with respect to `s` (every other symbol is held fixed).
     pub fn diff(&self, s: &Symbol) -> Result<Expr, OpError> {
+        // Subtrees whose symbol set lacks `s`'s bit are skipped; a subtree that has the bit
+        // without `s` (a hash collision) differentiates to 0 on its own. Testing with
+        // `contains` instead would walk every subtree at every level.
+        let bit = Expr::symbol_bit(s);
         self.diff_where(
             &|x: &Symbol| {
                 if x == s {
@@ -85,7 +89,7 @@ impl Expr {
                     Expr::zero()
                 }
             },
-            &|e: &Expr| e.contains(s),
+            &|e: &Expr| !e.misses_symbols(bit),
         )
     }
 

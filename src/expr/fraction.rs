@@ -5,9 +5,9 @@
 //! Sums among the bases are primitive (coprime integer coefficients, first non-constant term
 //! positive), so `40*(553 - 400 pi^2)` and `553 - 400 pi^2` share one base.
 
+use super::small::{gcd_int, lcm_int, rat_div, rat_mul, ratio};
 use super::{Expr, Node, Rational};
 use num_bigint::BigInt;
-use num_integer::Integer;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::collections::BTreeMap;
 
@@ -35,7 +35,7 @@ impl Denom {
     }
 
     fn lcm(mut self, other: &Denom) -> Denom {
-        self.coeff = self.coeff.lcm(&other.coeff);
+        self.coeff = lcm_int(&self.coeff, &other.coeff);
         for (b, e) in &other.bases {
             let slot = self.bases.entry(b.clone()).or_insert_with(BigInt::zero);
             if e > slot {
@@ -47,10 +47,7 @@ impl Denom {
 
     /// `self / other`, where `other` divides `self` (it is a factor of an lcm).
     fn quotient(&self, other: &Denom) -> Expr {
-        let mut factors = vec![Expr::num(Rational::new(
-            self.coeff.clone(),
-            other.coeff.clone(),
-        ))];
+        let mut factors = vec![Expr::num(ratio(self.coeff.clone(), other.coeff.clone()))];
         for (b, e) in &self.bases {
             let left = e - other.bases.get(b).cloned().unwrap_or_else(BigInt::zero);
             if !left.is_zero() {
@@ -93,13 +90,13 @@ fn primitive(e: &Expr) -> (Rational, Expr) {
     let mut l = BigInt::one();
     for t in e.terms() {
         let c = t.split_coeff().0;
-        g = g.gcd(c.numer());
-        l = l.lcm(c.denom());
+        g = gcd_int(&g, c.numer());
+        l = lcm_int(&l, c.denom());
     }
     if g.is_zero() {
         return (Rational::one(), e.clone());
     }
-    let mut content = Rational::new(g, l);
+    let mut content = ratio(g, l);
     if e.is_negative_form() {
         content = -content;
     }
@@ -167,7 +164,7 @@ fn as_denom(e: &Expr) -> (Rational, Denom) {
                 let (monomial, b) = monomial_content(&b);
                 let (pc, p) = primitive(&b);
                 if let Some(k32) = k.to_u32() {
-                    c *= num_traits::Pow::pow(&pc, k32);
+                    c = rat_mul(&c, &num_traits::Pow::pow(&pc, k32));
                     *d.bases.entry(p).or_insert_with(BigInt::zero) += &k;
                     for (base, e) in monomial {
                         *d.bases.entry(base).or_insert_with(BigInt::zero) += e * &k;
@@ -260,7 +257,7 @@ fn rational_multiple(n: &Expr, b: &Expr) -> Option<Rational> {
     if mn != mb || cb.is_zero() {
         return None;
     }
-    let r = cn / cb;
+    let r = rat_div(&cn, &cb);
     let scaled = Expr::mul([Expr::num(r.clone()), b.clone()]);
     (scaled == *n).then_some(r)
 }
@@ -335,12 +332,12 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
     let mut l = BigInt::one();
     for t in numer.terms() {
         let c = t.split_coeff().0;
-        g = g.gcd(c.numer());
-        l = l.lcm(c.denom());
+        g = gcd_int(&g, c.numer());
+        l = lcm_int(&l, c.denom());
     }
     if !g.is_zero() {
-        let content = Rational::new(g, l);
-        let r = &content / Rational::from_integer(denom.coeff.clone());
+        let content = ratio(g, l);
+        let r = rat_div(&content, &Rational::from_integer(denom.coeff.clone()));
         numer = Expr::mul([
             numer,
             Expr::num(content.recip()),

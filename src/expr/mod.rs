@@ -141,7 +141,7 @@ impl Func {
 
 /// One node of a canonical expression. Read it with [`Expr::node`]; build it only through the
 /// constructors on [`Expr`].
-#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
 pub enum Node {
     /// An exact rational number.
     Num(Rational),
@@ -314,6 +314,45 @@ impl Ord for Expr {
         } else {
             self.0.node.cmp(&other.0.node)
         }
+    }
+}
+
+/// The order of nodes: first by kind (the declaration order of [`Node`]), then by contents,
+/// numbers by value. Written out rather than derived so that numbers that fit machine words
+/// compare by one cross-multiplication; `Ratio`'s own order divides `BigInt`s.
+impl Ord for Node {
+    fn cmp(&self, other: &Node) -> Ordering {
+        match (self, other) {
+            (Node::Num(a), Node::Num(b)) => cmp_rational(a, b),
+            (Node::Pi, Node::Pi) => Ordering::Equal,
+            (Node::Sym(a), Node::Sym(b)) => a.cmp(b),
+            (Node::Add(a), Node::Add(b)) | (Node::Mul(a), Node::Mul(b)) => a.cmp(b),
+            (Node::Pow(a, x), Node::Pow(b, y)) => a.cmp(b).then_with(|| x.cmp(y)),
+            (Node::Func(f, u), Node::Func(g, v)) => f.cmp(g).then_with(|| u.cmp(v)),
+            _ => kind_index(self).cmp(&kind_index(other)),
+        }
+    }
+}
+
+impl PartialOrd for Node {
+    fn partial_cmp(&self, other: &Node) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// The order of two rationals by value (denominators are positive).
+fn cmp_rational(a: &Rational, b: &Rational) -> Ordering {
+    use num_traits::ToPrimitive;
+    match (
+        a.numer().to_i64(),
+        a.denom().to_i64(),
+        b.numer().to_i64(),
+        b.denom().to_i64(),
+    ) {
+        (Some(an), Some(ad), Some(bn), Some(bd)) => {
+            (i128::from(an) * i128::from(bd)).cmp(&(i128::from(bn) * i128::from(ad)))
+        }
+        _ => a.cmp(b),
     }
 }
 
@@ -939,10 +978,10 @@ impl Expr {
     }
 
     fn mul_depth(factors: impl IntoIterator<Item = Expr>, depth: u8) -> Expr {
-        let mut coeff = Rational::one();
+        let mut coeff = Q::one();
         let mut bases: BTreeMap<Expr, Vec<Expr>> = BTreeMap::new();
-        let mut push = |f: &Expr, coeff: &mut Rational| match f.node() {
-            Node::Num(q) => *coeff *= q,
+        let mut push = |f: &Expr, coeff: &mut Q| match f.node() {
+            Node::Num(q) => *coeff = coeff.mul(&Q::of(q)),
             _ => {
                 let (b, e) = f.split_pow();
                 bases.entry(b).or_default().push(e);
@@ -979,7 +1018,7 @@ impl Expr {
             }
             let p = Expr::pow(b, e);
             match p.node() {
-                Node::Num(q) => coeff *= q,
+                Node::Num(q) => coeff = coeff.mul(&Q::of(q)),
                 Node::Mul(fs) => {
                     renormalise = true;
                     out.extend(fs.iter().cloned());
@@ -993,7 +1032,7 @@ impl Expr {
         for (e, b) in radicals {
             let p = Expr::pow(Expr::num(Rational::from_integer(b)), e);
             match p.node() {
-                Node::Num(q) => coeff *= q,
+                Node::Num(q) => coeff = coeff.mul(&Q::of(q)),
                 Node::Mul(fs) => {
                     renormalise = true;
                     out.extend(fs.iter().cloned());
@@ -1014,7 +1053,7 @@ impl Expr {
             renormalise = !out.iter().all(|f| seen.insert(f.split_pow().0));
         }
         if renormalise && depth < 4 {
-            out.push(Expr::num(coeff));
+            out.push(Expr::num_q(&coeff));
             return Expr::mul_depth(out, depth + 1);
         }
         if coeff.is_zero() {
@@ -1022,7 +1061,7 @@ impl Expr {
         }
         out.sort();
         if out.is_empty() {
-            return Expr::num(coeff);
+            return Expr::num_q(&coeff);
         }
         if out.len() == 1 && coeff.is_one() {
             return out.pop().expect("one factor");
@@ -1030,6 +1069,7 @@ impl Expr {
         if out.len() == 1 {
             if let Node::Add(ts) = out[0].node() {
                 // A number times a sum is distributed, so that -(a - b) is b - a.
+                let coeff = coeff.to_rational();
                 return Expr::add(
                     ts.iter()
                         .map(|t| {
@@ -1041,7 +1081,7 @@ impl Expr {
             }
         }
         if !coeff.is_one() {
-            out.insert(0, Expr::num(coeff));
+            out.insert(0, Expr::num_q(&coeff));
         }
         Expr::from_node(Node::Mul(out))
     }
@@ -1257,10 +1297,11 @@ impl Expr {
 /// If `e` is `k*pi/2` for an integer `k` (within a safe range), returns `k`.
 fn half_pi_multiple(e: &Expr) -> Option<i64> {
     use num_traits::ToPrimitive;
-    let (c, m) = e.split_coeff();
-    if *m.node() != Node::Pi {
-        return None;
-    }
+    let c = match e.node() {
+        Node::Pi => return Some(2),
+        Node::Mul(fs) if fs.len() == 2 && *fs[1].node() == Node::Pi => fs[0].as_num()?,
+        _ => return None,
+    };
     let twice = c * Rational::from_integer(BigInt::from(2));
     if !twice.is_integer() {
         return None;

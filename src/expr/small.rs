@@ -133,10 +133,16 @@ impl Q {
                         None => from_i128(i128::from(*a) * i128::from(*c), 1),
                     };
                 }
-                let g1 = gcd_u64(a.unsigned_abs(), d.unsigned_abs()) as i128;
-                let g2 = gcd_u64(c.unsigned_abs(), b.unsigned_abs()) as i128;
-                let n = (i128::from(*a) / g1) * (i128::from(*c) / g2);
-                let m = (i128::from(*b) / g2) * (i128::from(*d) / g1);
+                // The gcds divide in machine words (a gcd of 2^63 only with i64::MIN, whose
+                // quotient is taken in i128).
+                let g1 = gcd_u64(a.unsigned_abs(), d.unsigned_abs());
+                let g2 = gcd_u64(c.unsigned_abs(), b.unsigned_abs());
+                let div = |x: i64, g: u64| match i64::try_from(g) {
+                    Ok(g) => i128::from(x / g),
+                    Err(_) => i128::from(x) / g as i128,
+                };
+                let n = div(*a, g1) * div(*c, g2);
+                let m = div(*b, g2) * div(*d, g1);
                 match (i64::try_from(n), i64::try_from(m)) {
                     (Ok(n), Ok(m)) => Q::Small(n, m),
                     _ => Q::Big(Rational::new_raw(BigInt::from(n), BigInt::from(m))),
@@ -152,6 +158,56 @@ impl Q {
             Q::Small(n, d) => q.numer().to_i64() == Some(*n) && q.denom().to_i64() == Some(*d),
             Q::Big(b) => b == q,
         }
+    }
+}
+
+/// `gcd(a, b) >= 0`, in machine words when both fit.
+pub(super) fn gcd_int(a: &BigInt, b: &BigInt) -> BigInt {
+    use num_integer::Integer;
+    match (a.to_i64(), b.to_i64()) {
+        (Some(x), Some(y)) => BigInt::from(gcd_u64(x.unsigned_abs(), y.unsigned_abs())),
+        _ => a.gcd(b),
+    }
+}
+
+/// `lcm(a, b) >= 0`, in machine words when the result fits.
+pub(super) fn lcm_int(a: &BigInt, b: &BigInt) -> BigInt {
+    use num_integer::Integer;
+    if let (Some(x), Some(y)) = (a.to_i64(), b.to_i64()) {
+        let (x, y) = (x.unsigned_abs(), y.unsigned_abs());
+        if x == 0 || y == 0 {
+            return BigInt::zero();
+        }
+        if let Some(l) = (x / gcd_u64(x, y)).checked_mul(y) {
+            return BigInt::from(l);
+        }
+    }
+    a.lcm(b)
+}
+
+/// The reduced rational `n / d` (`d != 0`), reduced in machine words when both fit.
+pub(super) fn ratio(n: BigInt, d: BigInt) -> Rational {
+    match (n.to_i64(), d.to_i64()) {
+        (Some(x), Some(y)) if y != 0 => {
+            from_i128(i128::from(x) * y.signum() as i128, i128::from(y).abs()).to_rational()
+        }
+        _ => Rational::new(n, d),
+    }
+}
+
+/// `a * b`, exactly.
+pub(super) fn rat_mul(a: &Rational, b: &Rational) -> Rational {
+    Q::of(a).mul(&Q::of(b)).to_rational()
+}
+
+/// `a / b` (`b != 0`), exactly.
+pub(super) fn rat_div(a: &Rational, b: &Rational) -> Rational {
+    match Q::of(b) {
+        Q::Small(n, d) if n != 0 && n != i64::MIN => {
+            let inv = if n < 0 { Q::Small(-d, -n) } else { Q::Small(d, n) };
+            Q::of(a).mul(&inv).to_rational()
+        }
+        _ => a / b,
     }
 }
 
