@@ -669,7 +669,10 @@ fn check(
 ) -> Result<(), DeriveError> {
     let t = solve::time();
     let x = &case.response.subs(aliases);
-    let v = x.diff(&t)?;
+    // The case's velocity is `expand(d/dt response)`, exactly what differentiating `x` here
+    // would compute again; the aliases are constants, so substituting them commutes with
+    // d/dt. The acceleration is differentiated from it.
+    let v = case.velocity.subs(aliases);
     let acc = v.diff(&t)?;
     let omega2 = Expr::powi(&p.omega_n, 2);
     let residual = Expr::add([
