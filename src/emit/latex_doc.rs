@@ -21,8 +21,8 @@ use crate::solve::{Case, FrequencyCase, Regime};
 use crate::steps::{Equation, Rule, Stage, Step};
 use crate::verify::Report;
 use serde::Serialize;
-use std::cell::OnceCell;
-use std::collections::BTreeMap;
+use std::cell::{OnceCell, RefCell};
+use std::collections::{BTreeMap, HashMap};
 
 /// Significant digits of the decimal numbers in the documents.
 pub(super) const SIGNIFICANT_DIGITS: usize = 6;
@@ -105,6 +105,132 @@ fn decimal_parts(x: f64) -> (String, Option<i32>) {
 
 /// [`decimal_parts`] with `sig` significant digits.
 fn decimal_parts_sig(x: f64, sig: usize) -> (String, Option<i32>) {
+    let mut mantissa = Vec::new();
+    let exp = push_decimal_parts(&mut mantissa, x, sig);
+    (ascii_string(mantissa), exp)
+}
+
+/// The text of bytes that [`push_decimal_parts`] and [`push_plot_number`] wrote (valid UTF-8,
+/// since they write ASCII and whole strings).
+fn ascii_string(bytes: Vec<u8>) -> String {
+    String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// Writes the mantissa of [`decimal_parts_sig`] to `out` and returns its exponent: the digits
+/// come from [`sci_digits`] when it is sure of them, otherwise from [`decimal_parts_slow`]
+/// (the exact formatting), with the same result.
+fn push_decimal_parts(out: &mut Vec<u8>, x: f64, sig: usize) -> Option<i32> {
+    let sig = sig.max(1);
+    if x.is_finite() && x != 0.0 {
+        if let Some((n, exp)) = sci_digits(x.abs(), sig) {
+            let fixed = (-4..6).contains(&exp);
+            // A fixed-point number with more integer digits than `sig` goes the slow way
+            // (it is formatted a second time there).
+            if !fixed || exp < sig as i32 {
+                push_parts(out, x < 0.0, n, sig, exp, fixed);
+                return (!fixed).then_some(exp);
+            }
+        }
+    }
+    let (mantissa, exp) = decimal_parts_slow(x, sig);
+    out.extend_from_slice(mantissa.as_bytes());
+    exp
+}
+
+/// The mantissa of [`decimal_parts_sig`] from the `sig` digits `n` (no leading zero) and the
+/// decimal exponent `exp`: fixed point (`exp` in `-4..sig`) or `d.ddd` for scientific notation,
+/// without trailing zeros.
+fn push_parts(out: &mut Vec<u8>, negative: bool, n: u32, sig: usize, exp: i32, fixed: bool) {
+    let mut digits = [0u8; MAX_FAST_DIGITS];
+    let mut rest = n;
+    for d in digits[..sig].iter_mut().rev() {
+        *d = b'0' + (rest % 10) as u8;
+        rest /= 10;
+    }
+    // The digits without trailing zeros (the first is never zero).
+    let len = digits[..sig]
+        .iter()
+        .rposition(|&d| d != b'0')
+        .map_or(1, |i| i + 1);
+    let mut put = |bytes: &[u8]| out.extend_from_slice(bytes);
+    if negative {
+        put(b"-");
+    }
+    // The digits before the point.
+    let int = match (fixed, usize::try_from(exp)) {
+        (true, Ok(e)) => e + 1,
+        (true, Err(_)) => {
+            put(b"0.000".get(..(1 - exp) as usize).unwrap_or(b"0."));
+            0
+        }
+        (false, _) => 1,
+    };
+    put(&digits[..int]);
+    if len > int {
+        if int > 0 {
+            put(b".");
+        }
+        put(&digits[int..len]);
+    }
+}
+
+/// The most significant digits [`sci_digits`] computes.
+const MAX_FAST_DIGITS: usize = 9;
+
+/// The powers of ten that are exact in `f64`.
+const EXACT_POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The digits of `format!("{:.*e}", sig - 1, a)` for a positive `a`, as the integer `n` of its
+/// `sig` digits and the decimal exponent, or `None` when this shortcut cannot be sure of them.
+///
+/// `a` is scaled by an exact power of ten (one correctly rounded multiplication or division,
+/// so the scaled value is off by at most half an ulp, below 2^-23 for `sig <= 9`) into
+/// `[10^(sig-1), 10^sig)` and rounded to an integer. Whenever the scaled value lies within
+/// `1e-6` of a rounding boundary (halfway between two integers), where the exact decimal
+/// expansion of `a` decides (half to even), the answer is `None`. A scaled value next to the
+/// range's ends rounds the same as the exact one on the other side of the end would (to
+/// `10^(sig-1)` at the larger exponent either way), so those need no care.
+fn sci_digits(a: f64, sig: usize) -> Option<(u32, i32)> {
+    if !(1..=MAX_FAST_DIGITS).contains(&sig) || !a.is_normal() || a < 0.0 {
+        return None;
+    }
+    let lo = EXACT_POW10[sig - 1];
+    let hi = EXACT_POW10[sig];
+    // floor(log10(a)) is floor(e2 log10(2)) or one more (78913 / 2^18 is log10(2) to better
+    // than 1e-6, exact in the floor over the exponents of f64).
+    let e2 = ((a.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let mut exp = (e2 * 78913) >> 18;
+    let scaled = |exp: i32| -> Option<f64> {
+        let k = sig as i32 - 1 - exp;
+        let p = *EXACT_POW10.get(k.unsigned_abs() as usize)?;
+        Some(if k >= 0 { a * p } else { a / p })
+    };
+    let mut s = scaled(exp)?;
+    if s >= hi {
+        exp += 1;
+        s = scaled(exp)?;
+    }
+    if !(lo..hi).contains(&s) {
+        return None;
+    }
+    let floor = s.floor();
+    let frac = s - floor;
+    if (frac - 0.5).abs() < 1e-6 {
+        return None;
+    }
+    let mut n = floor as u32 + u32::from(frac > 0.5);
+    if f64::from(n) == hi {
+        n /= 10;
+        exp += 1;
+    }
+    Some((n, exp))
+}
+
+/// [`decimal_parts_sig`] by the exact formatting of `std` (the reference for the shortcut).
+fn decimal_parts_slow(x: f64, sig: usize) -> (String, Option<i32>) {
     let sig = sig.max(1);
     if !x.is_finite() {
         return ("NaN".into(), None);
@@ -264,8 +390,22 @@ fn rate_unit(unit: &str) -> String {
 
 // ----- equations -----------------------------------------------------------------------------
 
+/// Which template a row or a step is serialised for: each reads only some of the fields, and
+/// only those go into its context (serialising into a tera context copies every string). A
+/// template that reads another field has to be given it here.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) enum View {
+    /// The worked example (`latex/worked_example.tex.tera`).
+    #[default]
+    Document,
+    /// The LaTeX step log (`latex/steps.tex.tera`).
+    LatexLog,
+    /// The Markdown step log (`markdown/steps.md.tera`).
+    Markdown,
+}
+
 /// One line of an aligned display: `lhs &= rhs` with an optional module tag.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub(super) struct Row {
     /// The left side.
     pub lhs: String,
@@ -280,6 +420,8 @@ pub(super) struct Row {
     /// `rhs_read` broken into lines when it is too wide for one (empty when it fits); lines
     /// after the first start with their sign.
     pub lines: Vec<String>,
+    /// The template it is serialised for.
+    pub view: View,
 }
 
 impl Row {
@@ -292,7 +434,32 @@ impl Row {
             rel,
             rhs,
             tag,
+            view: View::Document,
         }
+    }
+}
+
+impl Serialize for Row {
+    /// The fields its template reads: `lhs rel rhs_read tag lines` in the worked example,
+    /// `lhs rhs lines` in the LaTeX step log, `lhs rhs` in the Markdown one.
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = serializer.serialize_struct("Row", 5)?;
+        st.serialize_field("lhs", &self.lhs)?;
+        match self.view {
+            View::Document => {
+                st.serialize_field("rel", self.rel)?;
+                st.serialize_field("rhs_read", &self.rhs_read)?;
+                st.serialize_field("tag", &self.tag)?;
+                st.serialize_field("lines", &self.lines)?;
+            }
+            View::LatexLog => {
+                st.serialize_field("rhs", &self.rhs)?;
+                st.serialize_field("lines", &self.lines)?;
+            }
+            View::Markdown => st.serialize_field("rhs", &self.rhs)?,
+        }
+        st.end()
     }
 }
 
@@ -497,6 +664,7 @@ fn row(e: &Equation) -> Row {
         rhs,
         rhs_read,
         tag: None,
+        view: View::Document,
     }
 }
 
@@ -789,7 +957,7 @@ fn math_word(word: &str) -> Option<String> {
 }
 
 /// One step, ready for a template.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub(super) struct StepCtx {
     /// 1-based position in the log.
     pub number: usize,
@@ -806,6 +974,43 @@ pub(super) struct StepCtx {
     /// The equations for the LaTeX step log of a damped system, in runs that fit the line
     /// (empty otherwise).
     pub blocks: Vec<Block>,
+    /// The template it is serialised for.
+    pub view: View,
+}
+
+impl StepCtx {
+    /// Serialises the step and its rows for `view`.
+    fn set_view(&mut self, view: View) {
+        self.view = view;
+        let block_rows = self.blocks.iter_mut().flat_map(|b| b.math.iter_mut());
+        for r in self.rows.iter_mut().chain(block_rows) {
+            r.view = view;
+        }
+    }
+}
+
+impl Serialize for StepCtx {
+    /// The fields its template reads: `rule text rows` in the worked example (whose step
+    /// macro reads no more), `rule condition text cites rows blocks` in the LaTeX step log,
+    /// `number rule condition text cites rows` in the Markdown one.
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = serializer.serialize_struct("StepCtx", 6)?;
+        if self.view == View::Markdown {
+            st.serialize_field("number", &self.number)?;
+        }
+        st.serialize_field("rule", self.rule)?;
+        st.serialize_field("text", &self.text)?;
+        if self.view != View::Document {
+            st.serialize_field("condition", &self.condition)?;
+            st.serialize_field("cites", &self.cites)?;
+        }
+        st.serialize_field("rows", &self.rows)?;
+        if self.view == View::LatexLog {
+            st.serialize_field("blocks", &self.blocks)?;
+        }
+        st.end()
+    }
 }
 
 /// A run of the equations of a step for the LaTeX step log: aligned math whose lines are
@@ -876,11 +1081,16 @@ fn breakable_text(text: &str) -> String {
 /// One step for a template; `cite` false drops the module's equation numbers (a damped
 /// system: the module is about undamped ones).
 /// The rows of every step of one derivation, each printed once however many artifacts and
-/// sections show it (the worked example, the step log in LaTeX and in Markdown).
+/// sections show it (the worked example, the step log in LaTeX and in Markdown); likewise the
+/// sentences and conditions for LaTeX, which repeat from case to case.
 pub(super) struct StepRows<'a> {
     steps: &'a [Step],
     /// Per step, the rows without and with the module's equation numbers.
     rows: Vec<[OnceCell<Vec<Row>>; 2]>,
+    /// [`sentence_latex`] of the sentences met so far.
+    sentences: RefCell<HashMap<String, String>>,
+    /// [`condition_latex`] of the conditions met so far.
+    conditions: RefCell<HashMap<String, String>>,
 }
 
 impl<'a> StepRows<'a> {
@@ -890,7 +1100,19 @@ impl<'a> StepRows<'a> {
         StepRows {
             steps,
             rows: steps.iter().map(|_| Default::default()).collect(),
+            sentences: RefCell::default(),
+            conditions: RefCell::default(),
         }
+    }
+
+    /// [`sentence_latex`] of `text`, computed once.
+    fn sentence(&self, text: &str) -> String {
+        memoised(&self.sentences, text, sentence_latex)
+    }
+
+    /// [`condition_latex`] of `condition`, computed once.
+    fn condition(&self, condition: &str) -> String {
+        memoised(&self.conditions, condition, condition_latex)
     }
 
     /// The rows of step `number` (from 1), which is `s`.
@@ -908,10 +1130,21 @@ impl<'a> StepRows<'a> {
     }
 }
 
+/// `f(key)`, looked up in `cache` or computed and kept there (`f` is a pure function of its
+/// text).
+fn memoised(cache: &RefCell<HashMap<String, String>>, key: &str, f: fn(&str) -> String) -> String {
+    if let Some(v) = cache.borrow().get(key) {
+        return v.clone();
+    }
+    let v = f(key);
+    cache.borrow_mut().insert(key.to_string(), v.clone());
+    v
+}
+
 fn step_ctx(number: usize, s: &Step, target: Target, cite: bool, memo: &StepRows) -> StepCtx {
     let cited = s.cites.filter(|_| cite);
     let (text, cites) = match target {
-        Target::Latex => (sentence_latex(&s.text), cited.map(escape_latex)),
+        Target::Latex => (memo.sentence(&s.text), cited.map(escape_latex)),
         Target::Markdown => (
             super::escape::escape_markdown(&s.text),
             cited.map(super::escape::escape_markdown),
@@ -921,10 +1154,11 @@ fn step_ctx(number: usize, s: &Step, target: Target, cite: bool, memo: &StepRows
         number,
         rule: s.rule.id(),
         text,
-        condition: s.condition.as_deref().map(condition_latex),
+        condition: s.condition.as_deref().map(|c| memo.condition(c)),
         cites,
         rows: memo.get(number, s, cite),
         blocks: Vec::new(),
+        view: View::Document,
     }
 }
 
@@ -986,6 +1220,10 @@ impl StepLogCtx {
                 if target == Target::Latex && !cite {
                     step.blocks = blocks(&s.equations);
                 }
+                step.set_view(match target {
+                    Target::Latex => View::LatexLog,
+                    Target::Markdown => View::Markdown,
+                });
                 last.steps.push(step);
             }
         }
@@ -1270,7 +1508,7 @@ fn case_ctx(
     CaseCtx {
         condition: case
             .and_then(|c| c.condition.as_deref())
-            .map(condition_latex),
+            .map(|c| memo.condition(c)),
         regime: regime_id(case.map_or(Regime::Undamped, |c| c.regime)),
         resonant: case.is_some_and(|c| c.resonant),
         groups,
@@ -1549,18 +1787,19 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
         3.0
     };
     let curve = (zeta.is_finite() && zeta > 0.0 && r_max.is_finite()).then(|| {
-        let mut table = String::from("r m phase \\\\\n");
+        let mut table = Vec::with_capacity(CURVE_POINTS * 36);
+        table.extend_from_slice(b"r m phase \\\\\n");
         for i in 0..CURVE_POINTS {
             let r = r_max * i as f64 / (CURVE_POINTS - 1) as f64;
             let (m, lag) = frequency_response(r, zeta);
-            table.push_str(&format!(
-                "{} {} {} \\\\\n",
-                plot_number(r),
-                plot_number(m),
-                plot_number(lag)
-            ));
+            push_plot_number(&mut table, r);
+            table.push(b' ');
+            push_plot_number(&mut table, m);
+            table.push(b' ');
+            push_plot_number(&mut table, lag);
+            table.extend_from_slice(b" \\\\\n");
         }
-        table
+        ascii_string(table)
     });
     Some(SteadyCtx {
         split,
@@ -1981,40 +2220,50 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
         .map(|c| c.particular.compile(&t))
         .transpose()
         .ok()?;
-    let mut table = String::from(match (envelope.is_some(), steady.is_some()) {
-        (true, _) => "t x upper lower \\\\\n",
-        (false, true) => "t x steady \\\\\n",
-        (false, false) => "t x \\\\\n",
+    let columns = 2 + 2 * usize::from(envelope.is_some()) + usize::from(steady.is_some());
+    let mut table = Vec::with_capacity(16 + samples.len() * (4 + 12 * columns));
+    table.extend_from_slice(match (envelope.is_some(), steady.is_some()) {
+        (true, _) => b"t x upper lower \\\\\n",
+        (false, true) => b"t x steady \\\\\n",
+        (false, false) => b"t x \\\\\n",
     });
     for (tv, x, _) in &samples {
         if !x.is_finite() {
             return None;
         }
-        table.push_str(&format!("{} {}", plot_number(*tv), plot_number(*x)));
+        push_plot_number(&mut table, *tv);
+        table.push(b' ');
+        push_plot_number(&mut table, *x);
         if let Some(env) = &envelope {
             let e = env.eval(&[*tv]).ok()?;
-            table.push_str(&format!(" {} {}", plot_number(e), plot_number(-e)));
+            table.push(b' ');
+            push_plot_number(&mut table, e);
+            table.push(b' ');
+            push_plot_number(&mut table, -e);
         } else if let Some(p) = &steady {
-            table.push_str(&format!(" {}", plot_number(p.eval(&[*tv]).ok()?)));
+            let v = p.eval(&[*tv]).ok()?;
+            table.push(b' ');
+            push_plot_number(&mut table, v);
         }
-        table.push_str(" \\\\\n");
+        table.extend_from_slice(b" \\\\\n");
     }
+    let table = ascii_string(table);
     let original = report
         .filter(|r| r.approximated && !r.samples.is_empty())
         .map(|r| {
             let stride = r.samples.len().div_ceil(PLOT_SAMPLES).max(1);
-            let mut s = String::from("t x \\\\\n");
+            let mut s = Vec::with_capacity(16 + PLOT_SAMPLES * 28);
+            s.extend_from_slice(b"t x \\\\\n");
             let last = r.samples.len() - 1;
             for (i, p) in r.samples.iter().enumerate() {
                 if (i % stride == 0 || i == last) && p.original.is_finite() {
-                    s.push_str(&format!(
-                        "{} {} \\\\\n",
-                        plot_number(p.t),
-                        plot_number(p.original)
-                    ));
+                    push_plot_number(&mut s, p.t);
+                    s.push(b' ');
+                    push_plot_number(&mut s, p.original);
+                    s.extend_from_slice(b" \\\\\n");
                 }
             }
-            s
+            ascii_string(s)
         });
     Some(PlotCtx {
         duration: plot_number(duration),
@@ -2027,9 +2276,33 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
 
 /// A number for a pgfplots table or option: plain ASCII, 7 significant digits.
 fn plot_number(x: f64) -> String {
-    match decimal_parts_sig(x, 7) {
-        (m, None) => m,
-        (m, Some(e)) => format!("{m}e{e}"),
+    let mut out = Vec::new();
+    push_plot_number(&mut out, x);
+    ascii_string(out)
+}
+
+/// Significant digits of a [`plot_number`].
+const PLOT_DIGITS: usize = 7;
+
+/// Appends [`plot_number`] of `x` to `out`.
+fn push_plot_number(out: &mut Vec<u8>, x: f64) {
+    if let Some(e) = push_decimal_parts(out, x, PLOT_DIGITS) {
+        out.push(b'e');
+        if e < 0 {
+            out.push(b'-');
+        }
+        let mut buf = [0u8; 10];
+        let mut i = buf.len();
+        let mut rest = e.unsigned_abs();
+        loop {
+            i -= 1;
+            buf[i] = b'0' + (rest % 10) as u8;
+            rest /= 10;
+            if rest == 0 {
+                break;
+            }
+        }
+        out.extend_from_slice(&buf[i..]);
     }
 }
 
@@ -2186,6 +2459,177 @@ mod tests {
                 assert_eq!(decimal_parts_sig(x, sig), reference(x, sig), "{x} at {sig}");
             }
         }
+    }
+
+    /// `decimal_parts_sig` as it was before the shortcut of [`sci_digits`], verbatim: the
+    /// reference the fast path is checked against.
+    fn original_decimal_parts_sig(x: f64, sig: usize) -> (String, Option<i32>) {
+        let sig = sig.max(1);
+        if !x.is_finite() {
+            return ("NaN".into(), None);
+        }
+        if x == 0.0 {
+            return ("0".into(), None);
+        }
+        let sci = format!("{:.*e}", sig - 1, x);
+        let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
+        let exp: i32 = exp.parse().unwrap_or(0);
+        if (-4..6).contains(&exp) {
+            let (sign, digits) = match mantissa.strip_prefix('-') {
+                Some(m) => ("-", m.replace('.', "")),
+                None => ("", mantissa.replace('.', "")),
+            };
+            let fixed = match usize::try_from(exp) {
+                Ok(e) if e < digits.len() => {
+                    format!("{sign}{}.{}", &digits[..=e], &digits[e + 1..])
+                }
+                Ok(_) => {
+                    let decimals = usize::try_from(sig as i32 - 1 - exp).unwrap_or(0);
+                    format!("{x:.decimals$}")
+                }
+                Err(_) => format!("{sign}0.{}{digits}", "0".repeat((-exp - 1) as usize)),
+            };
+            (trim_zeros(&fixed), None)
+        } else {
+            (trim_zeros(mantissa), Some(exp))
+        }
+    }
+
+    /// `plot_number` as it was before the shortcut, verbatim.
+    fn original_plot_number(x: f64) -> String {
+        match original_decimal_parts_sig(x, 7) {
+            (m, None) => m,
+            (m, Some(e)) => format!("{m}e{e}"),
+        }
+    }
+
+    /// Values on which a shortcut for decimal digits could go wrong, and many random ones.
+    fn hard_values() -> Vec<f64> {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::MIN,
+            f64::EPSILON,
+            f64::from_bits(1),
+            f64::from_bits(0x000f_ffff_ffff_ffff),
+            9.9999995,
+            9.9999995f64.next_down(),
+            9.9999996,
+            0.99999995,
+            99999.995,
+            999999.95,
+            9999999.5,
+            99999995.0,
+            0.000099999995,
+            1.0000005,
+            1.00000050000001,
+            0.5,
+            1.5,
+            2.5,
+            0.125,
+            0.375,
+            12345675.0,
+            12345665.0,
+            1234567.5,
+            1234568.5,
+        ];
+        // Powers of ten over the whole range, and their neighbours.
+        for k in -325..=308 {
+            let p: f64 = format!("1e{k}").parse().unwrap();
+            xs.extend([p, p.next_up(), p.next_down(), 9.9999995 * p, 9.99999949 * p]);
+        }
+        // Decimal ties and near ties at every digit count: (n + 1/2) 10^e and neighbours.
+        for _ in 0..60_000 {
+            let digits = (next() % 9) as u32 + 1;
+            let lo = 10u64.pow(digits - 1);
+            let n = lo + next() % (9 * lo);
+            let e = (next() % 60) as i32 - 30;
+            let tie: f64 = format!("{n}5e{e}").parse().unwrap();
+            xs.extend([tie, tie.next_up(), tie.next_down()]);
+            // Carries: 99…95 10^e.
+            let nines: f64 = format!("{}5e{e}", lo * 10 - 1).parse().unwrap();
+            xs.extend([nines, nines.next_up(), nines.next_down()]);
+        }
+        // Exact binary ties (dyadic rationals) and small integers plus a half.
+        for _ in 0..20_000 {
+            let n = next() % (1 << 30);
+            let j = (next() % 40) as i32;
+            xs.push(n as f64 / 2f64.powi(j));
+            xs.push((next() % 100_000_000) as f64 + 0.5);
+        }
+        // Random bit patterns over every exponent, and random values of plot sizes.
+        for _ in 0..150_000 {
+            xs.push(f64::from_bits(next()));
+            let m = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let e = (next() % 50) as i32 - 25;
+            xs.push(m * 10f64.powi(e));
+        }
+        // Subnormals.
+        for _ in 0..5_000 {
+            xs.push(f64::from_bits(next() >> 12));
+        }
+        let negated: Vec<f64> = xs.iter().map(|x| -x).collect();
+        xs.extend(negated);
+        xs
+    }
+
+    /// The shortcut of [`sci_digits`] gives exactly what the exact formatting of `std` and
+    /// the string surgery did, for every number of significant digits.
+    #[test]
+    fn fast_decimal_parts_match_the_original() {
+        let xs = hard_values();
+        assert!(xs.len() > 500_000);
+        let mut fast = 0usize;
+        for (i, &x) in xs.iter().enumerate() {
+            let sig = i % 12 + 1;
+            for sig in [sig, SIGNIFICANT_DIGITS, 2] {
+                assert_eq!(
+                    decimal_parts_sig(x, sig),
+                    original_decimal_parts_sig(x, sig),
+                    "{x:e} ({:#x}) at {sig}",
+                    x.to_bits()
+                );
+            }
+            assert_eq!(
+                plot_number(x),
+                original_plot_number(x),
+                "{x:e} ({:#x})",
+                x.to_bits()
+            );
+            fast += usize::from(sci_digits(x.abs(), PLOT_DIGITS).is_some());
+        }
+        // The shortcut is the common path, not the exception.
+        assert!(fast > xs.len() / 4, "{fast} of {}", xs.len());
+    }
+
+    /// The digits of the shortcut are those of `{:.*e}` whenever it gives any.
+    #[test]
+    fn sci_digits_match_exact_formatting() {
+        for x in hard_values() {
+            for sig in 1..=MAX_FAST_DIGITS {
+                if let Some((n, e)) = sci_digits(x, sig) {
+                    let s = format!("{:.*e}", sig - 1, x);
+                    let (m, exp) = s.split_once('e').unwrap();
+                    assert_eq!(m.replace('.', ""), n.to_string(), "{x:e} at {sig}");
+                    assert_eq!(exp.parse::<i32>().unwrap(), e, "{x:e} at {sig}");
+                }
+            }
+        }
+        assert_eq!(sci_digits(0.299271873, 6), Some((299272, -1)));
+        assert_eq!(sci_digits(9.9999996, 7), Some((1000000, 1)));
+        assert_eq!(sci_digits(1.0000005, 7), None);
     }
 
     #[test]
