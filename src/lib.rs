@@ -28,6 +28,49 @@ pub mod verify;
 /// cancellation; there the response is evaluated in the product form with `sin(d t/2)/d`,
 /// `d = omega_n - omega` computed exactly, which is smooth through `d = 0` (PHYSICS.md §3).
 pub fn evaluate(d: &derive::Derivation, times: &[f64]) -> Result<Vec<(f64, f64, f64)>, String> {
+    match numeric_response(d)? {
+        Response::Smooth(near) => Ok(times
+            .iter()
+            .map(|&tv| {
+                let (x, v) = near.at(tv);
+                (tv, x, v)
+            })
+            .collect()),
+        Response::Closed(case) => closed_form(case, times),
+    }
+}
+
+/// The positions of [`evaluate`] alone, for the plots: the same `q(t)` column where
+/// [`evaluate`] succeeds, without evaluating the velocity. Where only the velocity fails (a
+/// non-finite value), [`evaluate`] is an error and this still gives the positions, which is
+/// all a plot shows.
+pub(crate) fn evaluate_positions(
+    d: &derive::Derivation,
+    times: &[f64],
+) -> Result<Vec<f64>, String> {
+    match numeric_response(d)? {
+        Response::Smooth(near) => Ok(times.iter().map(|&tv| near.at(tv).0).collect()),
+        Response::Closed(case) => {
+            let t = [Symbol::new("t")];
+            let x = case.response.compile(&t).map_err(|e| e.to_string())?;
+            times
+                .iter()
+                .map(|&tv| x.eval(&[tv]).map_err(|e| e.to_string()))
+                .collect()
+        }
+    }
+}
+
+/// How [`evaluate`] evaluates the numeric response.
+enum Response<'a> {
+    /// The smooth form near resonance.
+    Smooth(near_resonance::Smooth),
+    /// The closed form of the numeric case.
+    Closed(&'a solve::Case),
+}
+
+/// The numeric response of `d`, or why there is none.
+fn numeric_response(d: &derive::Derivation) -> Result<Response<'_>, String> {
     let Some(case) = &d.numeric else {
         let missing = d.model.missing_values();
         return Err(if missing.is_empty() {
@@ -38,15 +81,14 @@ pub fn evaluate(d: &derive::Derivation, times: &[f64]) -> Result<Vec<(f64, f64, 
     };
     if !case.resonant {
         if let Some(near) = near_resonance::Smooth::of(d) {
-            return Ok(times
-                .iter()
-                .map(|&tv| {
-                    let (x, v) = near.at(tv);
-                    (tv, x, v)
-                })
-                .collect());
+            return Ok(Response::Smooth(near));
         }
     }
+    Ok(Response::Closed(case))
+}
+
+/// The rows of [`evaluate`] from the closed form of `case`.
+fn closed_form(case: &solve::Case, times: &[f64]) -> Result<Vec<(f64, f64, f64)>, String> {
     let t = [Symbol::new("t")];
     let x = case.response.compile(&t).map_err(|e| e.to_string())?;
     let v = case.velocity.compile(&t).map_err(|e| e.to_string())?;
@@ -205,5 +247,87 @@ mod near_resonance {
         } else {
             sin_u / u
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every derivation file of the repository, derived.
+    fn derivations() -> Vec<(String, derive::Derivation)> {
+        let mut out = Vec::new();
+        let mut files: Vec<_> = std::fs::read_dir("derivations")
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        files.push("tests/fixtures/model/contract.toml".into());
+        files.sort();
+        for f in files {
+            let name = f.display().to_string();
+            let text = std::fs::read_to_string(&f).unwrap();
+            out.push((name.clone(), report::derive_source(&name, &text).unwrap()));
+        }
+        out
+    }
+
+    fn grid(duration: f64, n: usize) -> Vec<f64> {
+        (0..=n).map(|i| duration * i as f64 / n as f64).collect()
+    }
+
+    /// Where `evaluate` succeeds, `evaluate_positions` gives its position column bit for
+    /// bit; where it fails, so do the positions unless only the velocity failed.
+    fn assert_positions_match(name: &str, d: &derive::Derivation, times: &[f64]) {
+        let full = evaluate(d, times);
+        let fast = evaluate_positions(d, times);
+        match (&full, &fast) {
+            (Ok(rows), Ok(b)) => {
+                let a: Vec<u64> = rows.iter().map(|r| r.1.to_bits()).collect();
+                let b: Vec<u64> = b.iter().map(|x| x.to_bits()).collect();
+                assert_eq!(a, b, "{name}");
+            }
+            (Err(_), Err(_)) => {}
+            _ => panic!("{name}: evaluate {full:?}, positions {fast:?}"),
+        }
+    }
+
+    #[test]
+    fn positions_are_the_positions_of_evaluate() {
+        for (name, d) in derivations() {
+            for times in [
+                grid(d.model.duration, 600),
+                grid(3.0 * d.model.duration, 97),
+                vec![],
+                vec![0.5],
+                vec![-2.0, 1e3, 0.0],
+                vec![f64::NAN, 1.0],
+                vec![1e200],
+            ] {
+                assert_positions_match(&name, &d, &times);
+            }
+        }
+    }
+
+    #[test]
+    fn positions_do_not_need_the_velocity() {
+        let (_, base) = derivations()
+            .into_iter()
+            .find(|(n, _)| n.ends_with("spring_mass.toml"))
+            .unwrap();
+        let times = grid(10.0, 600);
+        let mut d = base.clone();
+        d.numeric.as_mut().unwrap().velocity = parse::parse_expr("1/(t - 5)").unwrap();
+        assert!(evaluate(&d, &times).is_err());
+        let positions = evaluate_positions(&d, &times).unwrap();
+        let expected: Vec<u64> = evaluate(&base, &times)
+            .unwrap()
+            .iter()
+            .map(|r| r.1.to_bits())
+            .collect();
+        let got: Vec<u64> = positions.iter().map(|x| x.to_bits()).collect();
+        assert_eq!(got, expected);
+        // A failing position is still an error.
+        d.numeric.as_mut().unwrap().response = parse::parse_expr("1/(t - 2)").unwrap();
+        assert!(evaluate_positions(&d, &times).is_err());
     }
 }

@@ -2204,7 +2204,7 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
     }
     let n = PLOT_SAMPLES - 1;
     let times: Vec<f64> = (0..=n).map(|i| duration * i as f64 / n as f64).collect();
-    let samples = crate::evaluate(d, &times).ok()?;
+    let samples = crate::evaluate_positions(d, &times).ok()?;
     let envelope = d
         .beats
         .as_ref()
@@ -2227,7 +2227,7 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
         (false, true) => b"t x steady \\\\\n",
         (false, false) => b"t x \\\\\n",
     });
-    for (tv, x, _) in &samples {
+    for (tv, x) in times.iter().zip(&samples) {
         if !x.is_finite() {
             return None;
         }

@@ -64,12 +64,10 @@ impl LatexPrinter {
     /// A printer for one equation or expression: the coordinates are the names that appear
     /// with primes in any of `exprs`.
     pub(crate) fn for_exprs(exprs: &[&Expr]) -> LatexPrinter {
-        let coordinates = exprs
-            .iter()
-            .flat_map(|e| e.symbols())
-            .filter(|s| s.primes() > 0)
-            .map(|s| s.name().to_string())
-            .collect();
+        let mut coordinates = BTreeSet::new();
+        for e in exprs {
+            primed_names(e, &mut coordinates);
+        }
         LatexPrinter {
             s: &SETTINGS,
             coordinates,
@@ -130,7 +128,7 @@ impl LatexPrinter {
 
     fn add(&self, terms: &[Expr]) -> Doc {
         let mut ordered: Vec<&Expr> = terms.iter().collect();
-        ordered.sort_by_key(|t| self.term_key(t));
+        ordered.sort_by_cached_key(|t| self.term_key(t));
         let mut out = String::new();
         for (sign, p) in signed_terms(ordered) {
             out.push_str(sign);
@@ -142,17 +140,36 @@ impl LatexPrinter {
     /// Reading order of a term: derivatives of the coordinate by descending primes, then the
     /// coordinate, then the rest; positive before negative; the constant last.
     fn term_key(&self, t: &Expr) -> (u8, Reverse<u8>, bool, bool) {
-        let primes = t
-            .symbols()
-            .into_iter()
-            .filter(|s| self.coordinates.contains(s.name()))
-            .map(|s| s.primes())
-            .max();
+        let primes = if self.coordinates.is_empty() {
+            None
+        } else {
+            self.coordinate_primes(t)
+        };
         let (group, order) = match primes {
             Some(p) => (0, Reverse(p)),
             None => (1, Reverse(0)),
         };
-        (group, order, Product::of(t).negative, t.as_num().is_some())
+        // The sign `Product::of(t)` reads: that of its (last) numeric factor.
+        let negative = t
+            .factors()
+            .iter()
+            .rev()
+            .find_map(Expr::as_num)
+            .is_some_and(Signed::is_negative);
+        (group, order, negative, t.as_num().is_some())
+    }
+
+    /// The most primes of a coordinate in `e`, if one occurs.
+    fn coordinate_primes(&self, e: &Expr) -> Option<u8> {
+        match e.node() {
+            Node::Num(_) | Node::Pi => None,
+            Node::Sym(s) => self.coordinates.contains(s.name()).then_some(s.primes()),
+            Node::Add(cs) | Node::Mul(cs) => {
+                cs.iter().filter_map(|c| self.coordinate_primes(c)).max()
+            }
+            Node::Pow(b, x) => self.coordinate_primes(b).max(self.coordinate_primes(x)),
+            Node::Func(_, u) => self.coordinate_primes(u),
+        }
     }
 
     fn mul(&self, e: &Expr) -> Doc {
@@ -260,7 +277,7 @@ impl LatexPrinter {
     fn scaled(&self, p: &Product, num: &[&Factor]) -> Doc {
         let (numeric, rest): (Vec<&Factor>, Vec<&Factor>) = num
             .iter()
-            .partition(|f| self.factor_rank(f).0 <= 1 && f.exp.symbols().is_empty());
+            .partition(|f| self.factor_rank(f).0 <= 1 && !f.exp.contains_where(&|_| true));
         let mut parts: Vec<Doc> = Vec::new();
         let alone = numeric.is_empty() && (rest.is_empty() || !p.integer_coeff());
         let mut top = coefficient(&p.numer, alone);
@@ -334,6 +351,24 @@ impl LatexPrinter {
     }
 }
 
+/// Adds the names that appear with primes in `e` to `out`.
+fn primed_names(e: &Expr, out: &mut BTreeSet<String>) {
+    match e.node() {
+        Node::Num(_) | Node::Pi => {}
+        Node::Sym(s) => {
+            if s.primes() > 0 && !out.contains(s.name()) {
+                out.insert(s.name().to_string());
+            }
+        }
+        Node::Add(cs) | Node::Mul(cs) => cs.iter().for_each(|c| primed_names(c, out)),
+        Node::Pow(b, x) => {
+            primed_names(b, out);
+            primed_names(x, out);
+        }
+        Node::Func(_, u) => primed_names(u, out),
+    }
+}
+
 /// The coefficient as a factor list: empty for 1 unless it is all there is.
 fn coefficient(n: &BigInt, alone: bool) -> Vec<Doc> {
     if n.is_one() && !alone {
@@ -383,4 +418,30 @@ pub(crate) fn escape(text: &str) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+#[path = "latex_reference.rs"]
+mod reference;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_what_the_reference_printer_writes() {
+        let corpus = crate::print::text::tests::corpus();
+        for (i, e) in corpus.iter().enumerate() {
+            // Alone, and in an equation with the next one (whose coordinates it shares).
+            let other = &corpus[(i + 1) % corpus.len()];
+            for exprs in [vec![e], vec![e, other]] {
+                let new = LatexPrinter::for_exprs(&exprs);
+                let old = reference::LatexPrinter::for_exprs(&exprs);
+                for x in &exprs {
+                    let (a, b) = (new.print(x), old.print(x));
+                    assert_eq!((a.text, a.prec), (b.text, b.prec));
+                }
+            }
+        }
+    }
 }

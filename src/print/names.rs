@@ -51,6 +51,17 @@ const GREEK: &[(&str, char, &str)] = &[
 /// The LaTeX command for a Greek letter spelled out (`omega`) or written as one Unicode
 /// letter (`ω`).
 pub(crate) fn greek_latex(piece: &str) -> Option<&'static str> {
+    // The letters are not ASCII and the names are ASCII of 2 to 10 bytes: an ASCII piece can
+    // only be a name, and most pieces (`x`, `k`, `0`) are neither.
+    if piece.is_ascii() {
+        if !(2..=10).contains(&piece.len()) {
+            return None;
+        }
+        return GREEK
+            .iter()
+            .find(|(name, _, _)| *name == piece)
+            .map(|(_, _, tex)| *tex);
+    }
     let mut chars = piece.chars();
     let single = match (chars.next(), chars.next()) {
         (Some(c), None) => Some(c),
@@ -149,6 +160,37 @@ mod tests {
         for (name, base, subs) in cases {
             let p = split_name(name);
             assert_eq!((p.base, p.subs.as_slice()), (*base, *subs), "{name}");
+        }
+    }
+
+    /// [`greek_latex`] is the first entry of the table with the piece as its name or letter.
+    #[test]
+    fn greek_latex_is_the_table_lookup() {
+        let reference = |piece: &str| {
+            let mut chars = piece.chars();
+            let single = match (chars.next(), chars.next()) {
+                (Some(c), None) => Some(c),
+                _ => None,
+            };
+            GREEK
+                .iter()
+                .find(|(name, letter, _)| *name == piece || Some(*letter) == single)
+                .map(|(_, _, tex)| *tex)
+        };
+        assert!(GREEK.iter().all(|(name, letter, _)| name.is_ascii()
+            && (2..=10).contains(&name.len())
+            && !letter.is_ascii()));
+        let mut pieces: Vec<String> = vec![String::new(), "omegas".into(), "Ωx".into()];
+        for (name, letter, _) in GREEK {
+            pieces.extend([name.to_string(), letter.to_string(), name.to_uppercase()]);
+            pieces.push(format!("{name}{name}"));
+            pieces.push(name[1..].to_string());
+        }
+        pieces.extend((0u8..128).map(|b| char::from(b).to_string()));
+        pieces
+            .extend(["mathrm", "envelope", "carrier", "abcdefghijk", "é", "ωω"].map(String::from));
+        for p in &pieces {
+            assert_eq!(greek_latex(p), reference(p), "{p:?}");
         }
     }
 

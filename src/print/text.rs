@@ -5,12 +5,18 @@
 //! `a - b` for negative terms; a product collects negative powers into one denominator
 //! (`3*x/(4*y^2)`); the power 1/2 is `sqrt(u)`. Unary minus is only ever printed at the start
 //! of a product, never after an operator, so the output needs nothing unusual from the grammar.
+//!
+//! Everything is written into one buffer: each part is written where it goes and returns its
+//! precedence, and brackets (or a leading minus) are inserted before it afterwards when its
+//! precedence asks for them. The output is that of building one [`Doc`] per part and
+//! bracketing it (`text_reference.rs`, which the tests compare with).
 
-use super::prec::{bracketed, parenthesize, Doc, Prec, ROUND};
+use super::prec::{Doc, Prec};
 use super::shape::{constant_last, is_half, signed_terms, Factor, Product};
-use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use crate::expr::{Expr, Node, Rational};
 use num_bigint::BigInt;
-use num_traits::One;
+use num_traits::{One, Signed};
+use std::fmt::Write;
 
 /// The spellings of the input language.
 struct TextSettings {
@@ -42,6 +48,23 @@ pub(crate) struct TextPrinter {
     s: &'static TextSettings,
 }
 
+/// Brackets what was written to `out` from `start` if it binds more loosely than `min`;
+/// returns the precedence of the result.
+fn bracket_from(out: &mut String, start: usize, prec: Prec, min: Prec) -> Prec {
+    if prec < min {
+        out.insert(start, '(');
+        out.push(')');
+        Prec::Atom
+    } else {
+        prec
+    }
+}
+
+/// Writes an integer.
+fn int(out: &mut String, n: &BigInt) {
+    let _ = write!(out, "{n}");
+}
+
 impl TextPrinter {
     /// The printer with the input-language settings.
     pub(crate) fn new() -> TextPrinter {
@@ -50,73 +73,93 @@ impl TextPrinter {
 
     /// The text of `e` with its precedence.
     pub(crate) fn print(&self, e: &Expr) -> Doc {
+        let mut out = String::new();
+        let prec = self.write(e, &mut out);
+        Doc::new(out, prec)
+    }
+
+    /// Writes the text of `e` to `out` and returns its precedence.
+    fn write(&self, e: &Expr, out: &mut String) -> Prec {
         match e.node() {
-            Node::Num(q) => self.num(q),
-            Node::Pi => self.pi(),
-            Node::Sym(s) => self.sym(s),
-            Node::Add(ts) => self.add(ts),
-            Node::Mul(_) => self.mul(e),
-            Node::Pow(b, x) => self.pow(e, b, x),
-            Node::Func(f, u) => self.func(*f, u),
+            Node::Num(q) => self.num(q, out),
+            Node::Pi => {
+                out.push_str(self.s.pi);
+                Prec::Atom
+            }
+            Node::Sym(s) => {
+                out.push_str(s.name());
+                out.extend(std::iter::repeat_n(self.s.prime, usize::from(s.primes())));
+                Prec::Atom
+            }
+            Node::Add(ts) => self.add(ts, out),
+            Node::Mul(_) => self.product(&Product::of(e), out),
+            Node::Pow(b, x) => {
+                let p = Product::of(e);
+                if p.den.is_empty() {
+                    self.power(b, x, out)
+                } else {
+                    self.product(&p, out)
+                }
+            }
+            Node::Func(f, u) => {
+                out.push_str(f.name());
+                out.push('(');
+                self.write(u, out);
+                out.push(')');
+                Prec::Atom
+            }
         }
     }
 
-    fn num(&self, q: &Rational) -> Doc {
-        self.product(&Product::of(&Expr::num(q.clone())))
+    /// A number, laid out as the product of its coefficient alone.
+    fn num(&self, q: &Rational, out: &mut String) -> Prec {
+        let p = Product {
+            negative: q.is_negative(),
+            numer: q.numer().abs(),
+            denom: q.denom().clone(),
+            num: Vec::new(),
+            den: Vec::new(),
+        };
+        self.product(&p, out)
     }
 
-    fn pi(&self) -> Doc {
-        Doc::atom(self.s.pi)
-    }
-
-    fn sym(&self, s: &Symbol) -> Doc {
-        let mut out = s.name().to_string();
-        out.extend(std::iter::repeat_n(self.s.prime, usize::from(s.primes())));
-        Doc::atom(out)
-    }
-
-    fn add(&self, terms: &[Expr]) -> Doc {
+    fn add(&self, terms: &[Expr], out: &mut String) -> Prec {
         let ordered = constant_last(terms);
-        let mut out = String::new();
         for (sign, p) in signed_terms(ordered) {
             out.push_str(sign);
-            out.push_str(&parenthesize(self.product(&p), Prec::Mul, ROUND));
+            let start = out.len();
+            let prec = self.product(&p, out);
+            bracket_from(out, start, prec, Prec::Mul);
         }
-        Doc::new(out, Prec::Add)
-    }
-
-    fn mul(&self, e: &Expr) -> Doc {
-        self.product(&Product::of(e))
-    }
-
-    fn pow(&self, e: &Expr, b: &Expr, x: &Expr) -> Doc {
-        let p = Product::of(e);
-        if p.den.is_empty() {
-            self.power(b, x)
-        } else {
-            self.product(&p)
-        }
-    }
-
-    fn func(&self, f: Func, u: &Expr) -> Doc {
-        Doc::atom(format!("{}({})", f.name(), self.print(u).text))
+        Prec::Add
     }
 
     /// `base ^ exp` for an exponent that does not read as negative.
-    fn power(&self, base: &Expr, exp: &Expr) -> Doc {
+    fn power(&self, base: &Expr, exp: &Expr, out: &mut String) -> Prec {
         if exp.is_one() {
-            return self.print(base);
+            return self.write(base, out);
         }
         if is_half(exp) {
-            return Doc::atom(format!("{}({})", self.s.sqrt, self.print(base).text));
+            out.push_str(self.s.sqrt);
+            out.push('(');
+            self.write(base, out);
+            out.push(')');
+            return Prec::Atom;
         }
-        let b = parenthesize(self.print(base), Prec::Atom, ROUND);
-        let x = parenthesize(self.print(exp), Prec::Atom, ROUND);
-        Doc::new(format!("{b}{}{x}", self.s.power), Prec::Pow)
+        let start = out.len();
+        let prec = self.write(base, out);
+        bracket_from(out, start, prec, Prec::Atom);
+        out.push_str(self.s.power);
+        let start = out.len();
+        let prec = self.write(exp, out);
+        bracket_from(out, start, prec, Prec::Atom);
+        Prec::Pow
     }
 
-    fn factor(&self, f: &Factor) -> Doc {
-        bracketed(self.power(&f.base, &f.exp), Prec::Pow, ROUND)
+    fn factor(&self, f: &Factor, out: &mut String) -> Prec {
+        let start = out.len();
+        let prec = self.power(&f.base, &f.exp, out);
+        bracket_from(out, start, prec, Prec::Pow)
     }
 
     /// `[-] numerator [/ denominator]`.
@@ -124,73 +167,225 @@ impl TextPrinter {
     /// The coefficient's denominator joins the symbolic denominator (`3*x/(4*y)`), except
     /// when that is a single sum: `x/(2*(a + b))` would re-parse as `x/(2*a + 2*b)`, because a
     /// number times a sum is distributed, so it is written `(1/2)*x/(a + b)` instead.
-    fn product(&self, p: &Product) -> Doc {
+    fn product(&self, p: &Product, out: &mut String) -> Prec {
         let lone_sum = p.den.len() == 1
             && p.den[0].exp.is_one()
             && matches!(p.den[0].base.node(), Node::Add(_));
         let coeff_apart = lone_sum && !p.integer_coeff();
-        let mut num: Vec<Doc> = Vec::new();
-        let mut den: Vec<Doc> = Vec::new();
-        if coeff_apart {
-            num.push(Doc::atom(format!(
-                "({}{}{})",
-                p.numer, self.s.over, p.denom
-            )));
-        } else {
-            if !p.numer.is_one() || p.num.is_empty() {
-                num.push(int(&p.numer));
-            }
-            if !p.denom.is_one() {
-                den.push(int(&p.denom));
+        let numer_part = coeff_apart || !p.numer.is_one() || p.num.is_empty();
+        let denom_part = !coeff_apart && !p.denom.is_one();
+        let start = out.len();
+
+        // The numerator: its parts joined by `*`.
+        let num_parts = usize::from(numer_part) + p.num.len();
+        let mut top = Prec::Atom;
+        if numer_part {
+            if coeff_apart {
+                out.push('(');
+                int(out, &p.numer);
+                out.push_str(self.s.over);
+                int(out, &p.denom);
+                out.push(')');
+            } else {
+                int(out, &p.numer);
             }
         }
-        num.extend(p.num.iter().map(|f| self.factor(f)));
-        den.extend(p.den.iter().map(|f| self.factor(f)));
-        let leading_sum = num.len() == p.num.len()
+        for (i, f) in p.num.iter().enumerate() {
+            if i > 0 || numer_part {
+                out.push_str(self.s.times);
+            }
+            top = self.factor(f, out);
+        }
+        match num_parts {
+            0 => out.push('1'),
+            1 => {}
+            _ => top = Prec::Mul,
+        }
+
+        // The denominator: one part as it is, several joined and bracketed.
+        let den_parts = usize::from(denom_part) + p.den.len();
+        let prec = if den_parts == 0 {
+            top
+        } else {
+            bracket_from(out, start, top, Prec::Mul);
+            out.push_str(self.s.over);
+            if den_parts > 1 {
+                out.push('(');
+            }
+            if denom_part {
+                int(out, &p.denom);
+            }
+            for (i, f) in p.den.iter().enumerate() {
+                if i > 0 || denom_part {
+                    out.push_str(self.s.times);
+                }
+                self.factor(f, out);
+            }
+            if den_parts > 1 {
+                out.push(')');
+            }
+            Prec::Mul
+        };
+
+        let leading_sum = !numer_part
             && p.num
                 .first()
                 .is_some_and(|f| f.exp.is_one() && matches!(f.base.node(), Node::Add(_)));
-        let doc = self.quotient(num, den);
         match (p.negative, leading_sum) {
-            (false, _) => doc,
+            (false, _) => prec,
             // `-(a + b)*c` would negate the sum alone, and a number times a sum is
             // distributed: write `-((a + b)*c)` so the minus applies to the whole product.
-            (true, true) if doc.prec == Prec::Mul => {
-                Doc::new(format!("-({})", doc.text), Prec::Neg)
+            (true, true) if prec == Prec::Mul => {
+                out.insert_str(start, "-(");
+                out.push(')');
+                Prec::Neg
             }
-            (true, _) => doc.negated(),
-        }
-    }
-
-    fn quotient(&self, num: Vec<Doc>, den: Vec<Doc>) -> Doc {
-        let top = self.join(num);
-        match den.len() {
-            0 => top,
-            1 => {
-                let bottom = den.into_iter().next().map(|d| d.text).unwrap_or_default();
-                let top = parenthesize(top, Prec::Mul, ROUND);
-                Doc::new(format!("{top}{}{bottom}", self.s.over), Prec::Mul)
-            }
-            _ => {
-                let top = parenthesize(top, Prec::Mul, ROUND);
-                let bottom = self.join(den).text;
-                Doc::new(format!("{top}{}({bottom})", self.s.over), Prec::Mul)
+            (true, _) => {
+                out.insert(start, '-');
+                prec.min(Prec::Neg)
             }
         }
-    }
-
-    fn join(&self, parts: Vec<Doc>) -> Doc {
-        if parts.len() == 1 {
-            return parts.into_iter().next().unwrap_or_else(|| Doc::atom("1"));
-        }
-        if parts.is_empty() {
-            return Doc::atom("1");
-        }
-        let texts: Vec<String> = parts.into_iter().map(|d| d.text).collect();
-        Doc::new(texts.join(self.s.times), Prec::Mul)
     }
 }
 
-fn int(n: &BigInt) -> Doc {
-    Doc::atom(n.to_string())
+#[cfg(test)]
+#[path = "text_reference.rs"]
+mod reference;
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A small deterministic generator of expression texts (xorshift), for comparing
+    /// printers on many shapes: sums, products, quotients, powers, roots, functions, primes.
+    pub(crate) struct Texts(u64);
+
+    impl Texts {
+        pub(crate) fn new(seed: u64) -> Texts {
+            Texts(seed | 1)
+        }
+
+        fn next(&mut self, n: u64) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0 % n
+        }
+
+        /// An expression text of nesting at most `depth`.
+        pub(crate) fn expr(&mut self, depth: u32) -> String {
+            const ATOMS: &[&str] = &[
+                "x", "x'", "x''", "t", "omega", "omega_n", "F0", "zeta", "k", "m", "A_1", "theta'",
+                "pi", "1", "2", "3", "1/2", "3/7", "0.01", "8.16", "100", "-1", "q_a_b", "c",
+                "x'''",
+            ];
+            if depth == 0 || self.next(4) == 0 {
+                return ATOMS[self.next(ATOMS.len() as u64) as usize].to_string();
+            }
+            let a = self.expr(depth - 1);
+            let b = self.expr(depth - 1);
+            match self.next(12) {
+                0 | 1 => format!("({a}) + ({b})"),
+                2 => format!("({a}) - ({b})"),
+                3 | 4 => format!("({a})*({b})"),
+                5 => format!("({a})/({b})"),
+                6 => format!(
+                    "({a})^{}",
+                    ["2", "3", "-1", "-2", "1/2", "-1/2", "3/2", "1/3"][self.next(8) as usize]
+                ),
+                7 => format!("sqrt({a})"),
+                8 => format!(
+                    "{}({a})",
+                    ["sin", "cos", "tan", "exp"][self.next(4) as usize]
+                ),
+                9 => format!("-({a})*({b})"),
+                10 => format!("({a})^({b})"),
+                _ => format!("({a})/(({b})*({a}) + 2)"),
+            }
+        }
+    }
+
+    /// Expressions to print: generated ones, every fuzz input that parses, and the
+    /// equations of every derivation file.
+    pub(crate) fn corpus() -> Vec<Expr> {
+        let mut out = Vec::new();
+        let mut g = Texts::new(0x9e37_79b9_7f4a_7c15);
+        for depth in 0..6 {
+            for _ in 0..400 {
+                if let Ok(e) = crate::parse::parse_expr(&g.expr(depth)) {
+                    out.push(e);
+                }
+            }
+        }
+        for dir in [
+            "tests/fuzz/parse_expr",
+            "tests/fuzz/simplify",
+            "tests/fuzz/check",
+        ] {
+            let Ok(entries) = std::fs::read_dir(dir) else {
+                continue;
+            };
+            for entry in entries.flatten() {
+                let Ok(bytes) = std::fs::read(entry.path()) else {
+                    continue;
+                };
+                if let Ok(text) = std::str::from_utf8(&bytes) {
+                    if let Ok(e) = crate::parse::parse_expr(text) {
+                        out.push(e);
+                    }
+                }
+            }
+        }
+        let mut files: Vec<_> = std::fs::read_dir("derivations")
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        files.push("tests/fixtures/model/contract.toml".into());
+        for f in files {
+            let name = f.display().to_string();
+            let text = std::fs::read_to_string(&f).unwrap();
+            let d = crate::report::derive_source(&name, &text).unwrap();
+            for s in d.steps.steps() {
+                for eq in &s.equations {
+                    out.push(eq.lhs.clone());
+                    out.push(eq.rhs.clone());
+                }
+            }
+            for c in d.general.iter().chain(&d.numeric) {
+                out.extend([
+                    c.response.clone(),
+                    c.velocity.clone(),
+                    c.particular.clone(),
+                    c.homogeneous.clone(),
+                    c.forcing.clone(),
+                ]);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn writes_what_the_reference_printer_writes() {
+        let corpus = corpus();
+        assert!(corpus.len() > 2000, "{}", corpus.len());
+        let new = TextPrinter::new();
+        let old = reference::TextPrinter::new();
+        for e in &corpus {
+            let (a, b) = (new.print(e), old.print(e));
+            assert_eq!(a.text, b.text);
+            assert_eq!(a.prec, b.prec, "{}", a.text);
+            // Every subexpression too, as printed on its own.
+            let mut stack = vec![e];
+            while let Some(s) = stack.pop() {
+                let (a, b) = (new.print(s), old.print(s));
+                assert_eq!((a.text, a.prec), (b.text, b.prec));
+                match s.node() {
+                    Node::Add(cs) | Node::Mul(cs) => stack.extend(cs.iter()),
+                    Node::Pow(b, x) => stack.extend([b, x]),
+                    Node::Func(_, u) => stack.push(u),
+                    _ => {}
+                }
+            }
+        }
+    }
 }
