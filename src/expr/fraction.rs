@@ -182,6 +182,23 @@ fn as_denom(e: &Expr) -> (Rational, Denom) {
 
 /// The numerator (expanded) and the factored denominator of `e`, cancelled.
 pub(super) fn numer_denom(e: &Expr) -> (Expr, Denom) {
+    // A polynomial has the denominator 1 before its numeric content is taken out: the
+    // recursion below would build the same expanded numerator term by term.
+    if e.is_polynomial_form() && matches!(e.node(), Node::Add(_) | Node::Mul(_) | Node::Pow(..)) {
+        let fast = cancel(e.expand(), Denom::one());
+        #[cfg(debug_assertions)]
+        {
+            let (n, d) = numer_denom_general(e);
+            debug_assert_eq!(fast.0, n, "numerator of the polynomial {e:?}");
+            debug_assert_eq!(fast.1.to_expr(), d.to_expr(), "denominator of {e:?}");
+        }
+        return fast;
+    }
+    numer_denom_general(e)
+}
+
+/// [`numer_denom`] by the recursion over the structure.
+fn numer_denom_general(e: &Expr) -> (Expr, Denom) {
     if e.is_undefined() {
         // A division by zero stays visible rather than being cancelled away.
         return (e.clone(), Denom::one());

@@ -171,7 +171,7 @@ struct Inner {
     node: Node,
     /// A structural hash: equal nodes have equal hashes.
     hash: u64,
-    /// `EXPANDED`, `HAS_FUNC`, `UNDEFINED`.
+    /// `EXPANDED`, `HAS_FUNC`, `UNDEFINED`, `HAS_DENOMINATOR`.
     flags: u8,
     /// One bit per symbol that occurs (a bit chosen by the symbol's hash): a clear bit proves
     /// the absence of every symbol that maps to it.
@@ -184,6 +184,10 @@ const EXPANDED: u8 = 1;
 const HAS_FUNC: u8 = 2;
 /// `is_undefined` holds.
 const UNDEFINED: u8 = 4;
+/// A power whose exponent is not a positive number occurs (a denominator, or an exponent
+/// `numer_denom` treats as an atom): without it and without functions, the value is a
+/// polynomial in its atoms with rational coefficients.
+const HAS_DENOMINATOR: u8 = 8;
 
 fn mix(h: u64, x: u64) -> u64 {
     (h.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95)
@@ -243,7 +247,7 @@ impl Inner {
                 let is_mul = matches!(node, Node::Mul(_));
                 for c in cs {
                     h = mix(h, c.0.hash);
-                    flags |= c.0.flags & (HAS_FUNC | UNDEFINED);
+                    flags |= c.0.flags & (HAS_FUNC | UNDEFINED | HAS_DENOMINATOR);
                     flags &= c.0.flags | !EXPANDED;
                     symbols |= c.0.symbols;
                     if is_mul && matches!(c.node(), Node::Add(_)) {
@@ -254,7 +258,10 @@ impl Inner {
             }
             Node::Pow(b, e) => {
                 h = mix(mix(h, b.0.hash), e.0.hash);
-                let mut flags = (b.0.flags | e.0.flags) & (HAS_FUNC | UNDEFINED);
+                let mut flags = (b.0.flags | e.0.flags) & (HAS_FUNC | UNDEFINED | HAS_DENOMINATOR);
+                if !e.as_num().is_some_and(Signed::is_positive) {
+                    flags |= HAS_DENOMINATOR;
+                }
                 flags |= b.0.flags & e.0.flags & EXPANDED;
                 let int = e.as_num().filter(|q| q.is_integer());
                 let expands = match b.node() {
@@ -274,7 +281,10 @@ impl Inner {
             }
             Node::Func(f, u) => {
                 h = mix(mix(h, *f as u64), u.0.hash);
-                (HAS_FUNC | (u.0.flags & (EXPANDED | UNDEFINED)), u.0.symbols)
+                (
+                    HAS_FUNC | (u.0.flags & (EXPANDED | UNDEFINED | HAS_DENOMINATOR)),
+                    u.0.symbols,
+                )
             }
         };
         Inner {
@@ -495,6 +505,13 @@ impl Expr {
     /// True if a function application occurs.
     pub(crate) fn has_func(&self) -> bool {
         self.0.flags & HAS_FUNC != 0
+    }
+
+    /// True if the value is a polynomial in its atoms (symbols, pi, powers with positive
+    /// exponents that are not integers) with rational coefficients: no function application,
+    /// no power with a negative or symbolic exponent, nothing undefined.
+    pub(crate) fn is_polynomial_form(&self) -> bool {
+        self.0.flags & (HAS_FUNC | UNDEFINED | HAS_DENOMINATOR) == 0
     }
 
     // ----- atoms -------------------------------------------------------------------------
@@ -884,10 +901,13 @@ impl Expr {
         }
     }
 
-    /// The product when no two factors share a base and at most one factor is a power of a
-    /// number: then every factor is already its own canonical power, and the product is the
-    /// coefficient times the sorted factors. `None` when the general path is needed.
+    /// The product when at most one factor is a power of a number and repeated bases are of
+    /// the kinds `merge_powers` merges: then every factor is (or merges into) its own
+    /// canonical power, and the product is the coefficient times the sorted factors. `None`
+    /// when the general path is needed.
     fn mul_fast(factors: &[Expr]) -> Option<Expr> {
+        // Repeated bases merged (declared first: `out` may borrow from it).
+        let merged: SmallVec<[Expr; 12]>;
         let mut coeff = Q::one();
         // The only numeric factor different from one, reused when it is the coefficient.
         let mut coeff_factor: Option<&Expr> = None;
@@ -930,6 +950,7 @@ impl Expr {
             return None;
         }
         let mut radicals = 0;
+        let mut repeated = false;
         for (i, f) in out.iter().enumerate() {
             let b = match f.node() {
                 Node::Pow(b, _) => b,
@@ -947,10 +968,16 @@ impl Expr {
                     _ => *g,
                 };
                 if b == c {
-                    return None;
+                    repeated = true;
                 }
             }
         }
+        let mut out: SmallVec<[&Expr; 12]> = if repeated {
+            merged = Expr::merge_powers(&out)?;
+            merged.iter().collect()
+        } else {
+            out
+        };
         out.sort();
         if out.is_empty() {
             return Some(match (numbers, coeff_factor) {
@@ -975,6 +1002,55 @@ impl Expr {
         }
         v.extend(out.into_iter().cloned());
         Some(Expr::from_node(Node::Mul(v)))
+    }
+
+    /// Factors with the same base merged by adding their exponents, for the bases whose
+    /// powers with a number exponent never fold into anything else (symbols, pi, sums, sine,
+    /// cosine and tangent): what the general path does for them. `None` when a repeated base
+    /// is of another kind (numbers, exponentials) or has a symbolic exponent.
+    fn merge_powers(factors: &[&Expr]) -> Option<SmallVec<[Expr; 12]>> {
+        fn split(f: &Expr) -> Option<(&Expr, Q)> {
+            let (b, q) = match f.node() {
+                Node::Pow(b, e) => (b, Q::of(e.as_num()?)),
+                _ => (f, Q::one()),
+            };
+            let mergeable = matches!(
+                b.node(),
+                Node::Sym(_)
+                    | Node::Pi
+                    | Node::Add(_)
+                    | Node::Func(Func::Sin | Func::Cos | Func::Tan, _)
+            );
+            mergeable.then_some((b, q))
+        }
+        // (base, exponent sum if every factor so far has a mergeable base and a number
+        // exponent, the factor itself while it is alone)
+        let mut groups: SmallVec<[(&Expr, Option<Q>, Option<&Expr>); 12]> = SmallVec::new();
+        for f in factors {
+            let base = match f.node() {
+                Node::Pow(b, _) => b,
+                _ => *f,
+            };
+            let exponent = split(f).map(|(_, q)| q);
+            match groups.iter_mut().find(|(b, _, _)| *b == base) {
+                Some(slot) => {
+                    let sum = slot.1.as_ref()?.add(&exponent?);
+                    slot.1 = Some(sum);
+                    slot.2 = None;
+                }
+                None => groups.push((base, exponent, Some(*f))),
+            }
+        }
+        let mut out = SmallVec::new();
+        for (base, q, alone) in groups {
+            match (alone, q) {
+                (Some(f), _) => out.push(f.clone()),
+                (None, Some(q)) if q.is_zero() => {}
+                (None, Some(q)) => out.push(Expr::pow(base.clone(), Expr::num_q(&q))),
+                (None, None) => return None,
+            }
+        }
+        Some(out)
     }
 
     fn mul_depth(factors: impl IntoIterator<Item = Expr>, depth: u8) -> Expr {

@@ -204,7 +204,11 @@ pub(super) fn rat_mul(a: &Rational, b: &Rational) -> Rational {
 pub(super) fn rat_div(a: &Rational, b: &Rational) -> Rational {
     match Q::of(b) {
         Q::Small(n, d) if n != 0 && n != i64::MIN => {
-            let inv = if n < 0 { Q::Small(-d, -n) } else { Q::Small(d, n) };
+            let inv = if n < 0 {
+                Q::Small(-d, -n)
+            } else {
+                Q::Small(d, n)
+            };
             Q::of(a).mul(&inv).to_rational()
         }
         _ => a / b,
