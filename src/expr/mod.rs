@@ -29,6 +29,7 @@ mod small;
 pub use eval::{Compiled, EvalError, Scalar};
 pub use number::{parse_decimal, NumberError};
 pub use ops::{OpError, Polynomial};
+pub(crate) use small::{rat_add, rat_mul, rat_sub};
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -851,24 +852,36 @@ impl Expr {
         Expr::from_node(Node::Mul(v))
     }
 
-    /// `c * m` for a coefficient and a coefficient-free term, without re-canonicalising `m`.
-    fn with_coeff(c: Rational, m: Expr) -> Expr {
+    /// `k * t` for a term `t` of a canonical sum and a nonzero number `k`: `t`'s coefficient
+    /// times `k`, in front of `t`'s other factors, which stay canonical as they are.
+    fn scaled_term(t: &Expr, k: &Q) -> Expr {
+        let (c, rest, whole): (Q, &[Expr], bool) = match t.node() {
+            Node::Num(q) => return Expr::num_q(&Q::of(q).mul(k)),
+            Node::Mul(fs) => match fs[0].node() {
+                Node::Num(q) => (Q::of(q), &fs[1..], false),
+                _ => (Q::one(), fs, true),
+            },
+            _ => (Q::one(), std::slice::from_ref(t), true),
+        };
+        let c = c.mul(k);
         if c.is_one() {
-            return m;
+            return if rest.len() == 1 {
+                rest[0].clone()
+            } else if whole {
+                t.clone()
+            } else {
+                Expr::from_node(Node::Mul(rest.to_vec()))
+            };
         }
-        if m.is_one() {
-            return Expr::num(c);
-        }
-        match m.node() {
-            Node::Mul(fs) => {
-                let mut v = Vec::with_capacity(fs.len() + 1);
-                v.push(Expr::num(c));
-                v.extend(fs.iter().cloned());
-                Expr::from_node(Node::Mul(v))
+        if let [only] = rest {
+            if let Node::Add(_) = only.node() {
+                return Expr::mul([Expr::num_q(&c), only.clone()]);
             }
-            Node::Add(_) => Expr::mul([Expr::num(c), m]),
-            _ => Expr::from_node(Node::Mul(vec![Expr::num(c), m])),
         }
+        let mut v = Vec::with_capacity(rest.len() + 1);
+        v.push(Expr::num_q(&c));
+        v.extend(rest.iter().cloned());
+        Expr::from_node(Node::Mul(v))
     }
 
     /// The canonical product of `factors`.
@@ -1145,15 +1158,9 @@ impl Expr {
         if out.len() == 1 {
             if let Node::Add(ts) = out[0].node() {
                 // A number times a sum is distributed, so that -(a - b) is b - a.
-                let coeff = coeff.to_rational();
-                return Expr::add(
-                    ts.iter()
-                        .map(|t| {
-                            let (c, m) = t.split_coeff();
-                            Expr::with_coeff(c * &coeff, m)
-                        })
-                        .collect::<Vec<_>>(),
-                );
+                let terms: SmallVec<[Expr; 8]> =
+                    ts.iter().map(|t| Expr::scaled_term(t, &coeff)).collect();
+                return Expr::add_slice(&terms);
             }
         }
         if !coeff.is_one() {

@@ -196,8 +196,21 @@ pub(super) fn ratio(n: BigInt, d: BigInt) -> Rational {
 }
 
 /// `a * b`, exactly.
-pub(super) fn rat_mul(a: &Rational, b: &Rational) -> Rational {
+pub(crate) fn rat_mul(a: &Rational, b: &Rational) -> Rational {
     Q::of(a).mul(&Q::of(b)).to_rational()
+}
+
+/// `a + b`, exactly.
+pub(crate) fn rat_add(a: &Rational, b: &Rational) -> Rational {
+    Q::of(a).add(&Q::of(b)).to_rational()
+}
+
+/// `a - b`, exactly.
+pub(crate) fn rat_sub(a: &Rational, b: &Rational) -> Rational {
+    match Q::of(b) {
+        Q::Small(n, d) if n != i64::MIN => Q::of(a).add(&Q::Small(-n, d)).to_rational(),
+        _ => a - b,
+    }
 }
 
 /// `a / b` (`b != 0`), exactly.

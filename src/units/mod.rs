@@ -12,7 +12,7 @@ mod parse;
 
 pub use parse::{parse_unit, UnitError, KNOWN_UNITS};
 
-use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use crate::expr::{rat_add, rat_mul, rat_sub, Expr, Func, Node, Rational, Symbol};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 use std::fmt;
@@ -72,7 +72,11 @@ impl Dimension {
 
     /// This dimension raised to the power `q`: every exponent times `q`.
     pub fn pow(&self, q: &Rational) -> Dimension {
-        Dimension::from_exponents(&self.m * q, &self.l * q, &self.t * q)
+        Dimension::from_exponents(
+            rat_mul(&self.m, q),
+            rat_mul(&self.l, q),
+            rat_mul(&self.t, q),
+        )
     }
 
     /// This dimension raised to the integer power `n`.
@@ -89,14 +93,22 @@ impl Dimension {
 impl Mul<&Dimension> for &Dimension {
     type Output = Dimension;
     fn mul(self, rhs: &Dimension) -> Dimension {
-        Dimension::from_exponents(&self.m + &rhs.m, &self.l + &rhs.l, &self.t + &rhs.t)
+        Dimension::from_exponents(
+            rat_add(&self.m, &rhs.m),
+            rat_add(&self.l, &rhs.l),
+            rat_add(&self.t, &rhs.t),
+        )
     }
 }
 
 impl Div<&Dimension> for &Dimension {
     type Output = Dimension;
     fn div(self, rhs: &Dimension) -> Dimension {
-        Dimension::from_exponents(&self.m - &rhs.m, &self.l - &rhs.l, &self.t - &rhs.t)
+        Dimension::from_exponents(
+            rat_sub(&self.m, &rhs.m),
+            rat_sub(&self.l, &rhs.l),
+            rat_sub(&self.t, &rhs.t),
+        )
     }
 }
 
