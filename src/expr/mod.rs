@@ -177,6 +177,9 @@ struct Inner {
     /// One bit per symbol that occurs (a bit chosen by the symbol's hash): a clear bit proves
     /// the absence of every symbol that maps to it.
     symbols: u64,
+    /// For a number whose numerator and denominator fit machine words, the two (the
+    /// denominator is positive); `(0, 0)` otherwise.
+    small: (i64, i64),
 }
 
 /// `expand` would return the value unchanged.
@@ -288,11 +291,22 @@ impl Inner {
                 )
             }
         };
+        let small = match &node {
+            Node::Num(q) => {
+                use num_traits::ToPrimitive;
+                match (q.numer().to_i64(), q.denom().to_i64()) {
+                    (Some(n), Some(d)) => (n, d),
+                    _ => (0, 0),
+                }
+            }
+            _ => (0, 0),
+        };
         Inner {
             node,
             hash: h,
             flags,
             symbols,
+            small,
         }
     }
 }
@@ -491,6 +505,18 @@ pub const MAX_FOLDED_BITS: u64 = 1 << 16;
 impl Expr {
     fn from_node(node: Node) -> Expr {
         Expr(Arc::new(Inner::new(node)))
+    }
+
+    /// The value of a number as an accumulator (machine words when it fits). Only for `Num`.
+    fn q(&self) -> Q {
+        match (self.0.small, self.node()) {
+            ((n, d), _) if d != 0 => Q::Small(n, d),
+            (_, Node::Num(q)) => Q::of(q),
+            _ => {
+                debug_assert!(false, "q() of a non-number");
+                Q::zero()
+            }
+        }
     }
 
     /// The node at the root.
@@ -758,14 +784,14 @@ impl Expr {
             };
             for u in inner {
                 match u.node() {
-                    Node::Num(q) => {
+                    Node::Num(_) => {
                         constants += 1;
                         constant_term = Some(u);
-                        constant = constant.add(&Q::of(q));
+                        constant = constant.add(&u.q());
                     }
                     Node::Mul(fs) => match fs[0].node() {
-                        Node::Num(q) => items.push(Collected {
-                            coeff: Q::of(q),
+                        Node::Num(_) => items.push(Collected {
+                            coeff: fs[0].q(),
                             rest: &fs[1..],
                             term: u,
                         }),
@@ -856,9 +882,9 @@ impl Expr {
     /// times `k`, in front of `t`'s other factors, which stay canonical as they are.
     fn scaled_term(t: &Expr, k: &Q) -> Expr {
         let (c, rest, whole): (Q, &[Expr], bool) = match t.node() {
-            Node::Num(q) => return Expr::num_q(&Q::of(q).mul(k)),
+            Node::Num(_) => return Expr::num_q(&t.q().mul(k)),
             Node::Mul(fs) => match fs[0].node() {
-                Node::Num(q) => (Q::of(q), &fs[1..], false),
+                Node::Num(_) => (fs[0].q(), &fs[1..], false),
                 _ => (Q::one(), fs, true),
             },
             _ => (Q::one(), std::slice::from_ref(t), true),
@@ -941,10 +967,10 @@ impl Expr {
             };
             for g in inner {
                 match g.node() {
-                    Node::Num(q) => {
+                    Node::Num(_) => {
                         numbers += 1;
                         coeff_factor = Some(g);
-                        coeff = coeff.mul(&Q::of(q));
+                        coeff = coeff.mul(&g.q());
                     }
                     _ => out.push(g),
                 }
@@ -1002,8 +1028,11 @@ impl Expr {
             return Some(out[0].clone());
         }
         if out.len() == 1 {
-            if let Node::Add(_) = out[0].node() {
-                return None;
+            if let Node::Add(ts) = out[0].node() {
+                // A number times a sum is distributed, as on the general path.
+                let terms: SmallVec<[Expr; 8]> =
+                    ts.iter().map(|t| Expr::scaled_term(t, &coeff)).collect();
+                return Some(Expr::add_slice(&terms));
             }
         }
         let mut v = Vec::with_capacity(out.len() + 1);
@@ -1024,7 +1053,7 @@ impl Expr {
     fn merge_powers(factors: &[&Expr]) -> Option<SmallVec<[Expr; 12]>> {
         fn split(f: &Expr) -> Option<(&Expr, Q)> {
             let (b, q) = match f.node() {
-                Node::Pow(b, e) => (b, Q::of(e.as_num()?)),
+                Node::Pow(b, e) => (b, e.as_num().map(|_| e.q())?),
                 _ => (f, Q::one()),
             };
             let mergeable = matches!(
@@ -1070,7 +1099,7 @@ impl Expr {
         let mut coeff = Q::one();
         let mut bases: BTreeMap<Expr, Vec<Expr>> = BTreeMap::new();
         let mut push = |f: &Expr, coeff: &mut Q| match f.node() {
-            Node::Num(q) => *coeff = coeff.mul(&Q::of(q)),
+            Node::Num(_) => *coeff = coeff.mul(&f.q()),
             _ => {
                 let (b, e) = f.split_pow();
                 bases.entry(b).or_default().push(e);
@@ -1107,7 +1136,7 @@ impl Expr {
             }
             let p = Expr::pow(b, e);
             match p.node() {
-                Node::Num(q) => coeff = coeff.mul(&Q::of(q)),
+                Node::Num(_) => coeff = coeff.mul(&p.q()),
                 Node::Mul(fs) => {
                     renormalise = true;
                     out.extend(fs.iter().cloned());
@@ -1121,7 +1150,7 @@ impl Expr {
         for (e, b) in radicals {
             let p = Expr::pow(Expr::num(Rational::from_integer(b)), e);
             match p.node() {
-                Node::Num(q) => coeff = coeff.mul(&Q::of(q)),
+                Node::Num(_) => coeff = coeff.mul(&p.q()),
                 Node::Mul(fs) => {
                     renormalise = true;
                     out.extend(fs.iter().cloned());

@@ -130,6 +130,40 @@ fn extract_root(n: &BigInt, q: u32) -> (BigInt, BigInt) {
 /// perfect powers taken out of radicals and denominators rationalised:
 /// `sqrt(100) = 10`, `sqrt(553/25) = sqrt(553)/5`, `2^(-1/2) = sqrt(2)/2`.
 pub(super) fn numeric_pow(base: &Rational, exp: &Rational) -> Expr {
+    use std::collections::HashMap;
+    type Key = (i64, i64, i64, i64);
+    thread_local! {
+        /// Powers of numbers that fit machine words, computed once per thread (taking out the
+        /// perfect powers of a radical factors integers).
+        static POWERS: std::cell::RefCell<HashMap<Key, Expr>> = std::cell::RefCell::new(HashMap::new());
+    }
+    /// The most powers the table keeps before it starts over.
+    const LIMIT: usize = 1024;
+    let key = match (
+        base.numer().to_i64(),
+        base.denom().to_i64(),
+        exp.numer().to_i64(),
+        exp.denom().to_i64(),
+    ) {
+        (Some(a), Some(b), Some(c), Some(d)) => (a, b, c, d),
+        _ => return numeric_pow_uncached(base, exp),
+    };
+    if let Some(e) = POWERS.with(|t| t.borrow().get(&key).cloned()) {
+        return e;
+    }
+    let e = numeric_pow_uncached(base, exp);
+    POWERS.with(|t| {
+        let mut t = t.borrow_mut();
+        if t.len() >= LIMIT {
+            t.clear();
+        }
+        t.insert(key, e.clone());
+    });
+    e
+}
+
+/// [`numeric_pow`] without the table.
+fn numeric_pow_uncached(base: &Rational, exp: &Rational) -> Expr {
     if exp.is_zero() {
         return Expr::one();
     }

@@ -1,7 +1,7 @@
 //! Exact solution of small linear systems over expressions (Gaussian elimination).
 
 use super::SolveError;
-use crate::expr::{Expr, Symbol};
+use crate::expr::{Expr, Node, Symbol};
 
 /// Solves `equations[i] = 0` for `unknowns`, where each equation is linear in the unknowns.
 /// Pivots are entries that are not identically zero; results are expanded.
@@ -61,8 +61,14 @@ pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>
 /// term for every product of one term of each other denominator, so it grows exponentially
 /// and cannot be the shortest.
 pub fn simplest(e: &Expr) -> Expr {
+    // A number is its own simplest form, and so is a sum's common denominator when there is
+    // none to take: a polynomial with integer coefficients over one denominator is its
+    // expansion, already a candidate.
+    if e.as_num().is_some() {
+        return e.clone();
+    }
     let mut candidates = vec![e.clone(), e.expand()];
-    if symbolic_denominators(e) <= MAX_COMBINED_DENOMINATORS {
+    if !integer_polynomial(e) && symbolic_denominators(e) <= MAX_COMBINED_DENOMINATORS {
         candidates.push(e.together());
     }
     let mut best = candidates[0].clone();
@@ -83,6 +89,22 @@ pub fn simplest(e: &Expr) -> Expr {
 
 /// See [`simplest`].
 const MAX_COMBINED_DENOMINATORS: usize = 3;
+
+/// True if `e` is a polynomial in its atoms with integer coefficients (no denominator at all),
+/// so that `together(e)` is `expand(e)`.
+fn integer_polynomial(e: &Expr) -> bool {
+    fn integral(e: &Expr) -> bool {
+        match e.node() {
+            Node::Num(q) => q.is_integer(),
+            Node::Add(cs) | Node::Mul(cs) => cs.iter().all(integral),
+            Node::Pow(b, x) => integral(b) && x.as_num().is_some(),
+            _ => true,
+        }
+    }
+    let yes = e.is_polynomial_form() && integral(e);
+    debug_assert!(!yes || e.together() == e.expand(), "together of {e:?}");
+    yes
+}
 
 /// The number of distinct sums raised to a negative power among the factors of the terms
 /// of `e`: the symbolic denominators that bringing `e` over one denominator would multiply.
