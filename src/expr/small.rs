@@ -126,6 +126,7 @@ impl Q {
     /// `self * other`.
     pub(super) fn mul(&self, other: &Q) -> Q {
         match (self, other) {
+            (Q::Small(1, 1), q) | (q, Q::Small(1, 1)) => q.clone(),
             (Q::Small(a, b), Q::Small(c, d)) => {
                 if *b == 1 && *d == 1 {
                     return match a.checked_mul(*c) {
