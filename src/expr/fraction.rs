@@ -9,6 +9,7 @@ use super::small::{gcd_int, lcm_int, rat_div, rat_mul, ratio};
 use super::{Expr, Node, Rational};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, ToPrimitive, Zero};
+use smallvec::SmallVec;
 use std::collections::BTreeMap;
 
 /// `coeff * prod(base ^ exponent)` with `coeff > 0` and positive integer exponents.
@@ -182,23 +183,40 @@ fn as_denom(e: &Expr) -> (Rational, Denom) {
 
 /// The numerator (expanded) and the factored denominator of `e`, cancelled.
 pub(super) fn numer_denom(e: &Expr) -> (Expr, Denom) {
+    numer_denom_in(e, &mut Memo::new())
+}
+
+/// The results for the powers and function applications met in one `numer_denom`: the terms
+/// of a sum often share a denominator (one node, shared), which is then taken apart once.
+type Memo = SmallVec<[(Expr, (Expr, Denom)); 8]>;
+
+/// [`numer_denom`] with the results so far.
+fn numer_denom_in(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
     // A polynomial has the denominator 1 before its numeric content is taken out: the
     // recursion below would build the same expanded numerator term by term.
     if e.is_polynomial_form() && matches!(e.node(), Node::Add(_) | Node::Mul(_) | Node::Pow(..)) {
         let fast = cancel(e.expand(), Denom::one());
         #[cfg(debug_assertions)]
         {
-            let (n, d) = numer_denom_general(e);
+            let (n, d) = numer_denom_general(e, &mut Memo::new());
             debug_assert_eq!(fast.0, n, "numerator of the polynomial {e:?}");
             debug_assert_eq!(fast.1.to_expr(), d.to_expr(), "denominator of {e:?}");
         }
         return fast;
     }
-    numer_denom_general(e)
+    if matches!(e.node(), Node::Pow(..) | Node::Func(..)) {
+        if let Some((_, found)) = memo.iter().find(|(k, _)| k == e) {
+            return found.clone();
+        }
+        let found = numer_denom_general(e, memo);
+        memo.push((e.clone(), found.clone()));
+        return found;
+    }
+    numer_denom_general(e, memo)
 }
 
 /// [`numer_denom`] by the recursion over the structure.
-fn numer_denom_general(e: &Expr) -> (Expr, Denom) {
+fn numer_denom_general(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
     if e.is_undefined() {
         // A division by zero stays visible rather than being cancelled away.
         return (e.clone(), Denom::one());
@@ -215,12 +233,12 @@ fn numer_denom_general(e: &Expr) -> (Expr, Denom) {
         Node::Func(f, u) => (Expr::func(*f, u.together()), Denom::one()),
         Node::Pow(b, x) => match x.as_num() {
             Some(q) if q.is_integer() && q.is_positive() => {
-                let (n, d) = numer_denom(b);
+                let (n, d) = numer_denom_in(b, memo);
                 (Expr::pow(n, x.clone()).expand(), d.pow(q.numer()))
             }
             Some(q) if q.is_integer() => {
                 let k = -q.to_integer();
-                let (n, d) = numer_denom(b);
+                let (n, d) = numer_denom_in(b, memo);
                 if n.is_zero() {
                     return (e.clone(), Denom::one());
                 }
@@ -242,14 +260,14 @@ fn numer_denom_general(e: &Expr) -> (Expr, Denom) {
             let mut numer = Vec::with_capacity(fs.len());
             let mut denom = Denom::one();
             for f in fs {
-                let (n, d) = numer_denom(f);
+                let (n, d) = numer_denom_in(f, memo);
                 numer.push(n);
                 denom = denom.mul(&d);
             }
             cancel(Expr::mul(numer).expand(), denom)
         }
         Node::Add(ts) => {
-            let parts: Vec<(Expr, Denom)> = ts.iter().map(numer_denom).collect();
+            let parts: Vec<(Expr, Denom)> = ts.iter().map(|t| numer_denom_in(t, memo)).collect();
             let common = parts.iter().fold(Denom::one(), |acc, (_, d)| acc.lcm(d));
             let numer = Expr::add(
                 parts

@@ -599,7 +599,11 @@ impl Expr {
 
     /// Time, `t`.
     pub fn time() -> Expr {
-        Expr::var("t")
+        thread_local! {
+            /// One node for `t` per thread: equality with it is then a pointer comparison.
+            static TIME: Expr = Expr::var("t");
+        }
+        TIME.with(Expr::clone)
     }
 
     // ----- queries -----------------------------------------------------------------------

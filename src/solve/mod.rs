@@ -180,7 +180,10 @@ pub struct Case {
 
 /// The symbol `t`.
 pub fn time() -> Symbol {
-    Symbol::new("t")
+    match Expr::time().node() {
+        Node::Sym(t) => t.clone(),
+        _ => Symbol::new("t"),
+    }
 }
 
 /// Solves the problem. With symbolic parameters the result holds one case per resonance
@@ -564,14 +567,14 @@ fn particular_for_group(
             .collect::<Vec<_>>(),
     );
     let xp_name = format!("{}_p", p.coordinate);
-    let plain = basis
-        .iter()
-        .zip(&unknowns)
-        .map(|(&(k, kind), u)| {
-            Expr::mul([Expr::sym(u.clone()), basis_function(k - s, kind, &g.freq)])
-        })
-        .collect::<Vec<_>>();
     if s > 0 {
+        let plain = basis
+            .iter()
+            .zip(&unknowns)
+            .map(|(&(k, kind), u)| {
+                Expr::mul([Expr::sym(u.clone()), basis_function(k - s, kind, &g.freq)])
+            })
+            .collect::<Vec<_>>();
         log.push_cited(
             Rule::ModificationRule,
             format!(
