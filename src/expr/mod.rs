@@ -29,6 +29,7 @@ mod small;
 pub use eval::{Compiled, EvalError, Scalar};
 pub use number::{parse_decimal, NumberError};
 pub use ops::{OpError, Polynomial};
+pub(crate) use small::{rat_add, rat_mul, rat_sub};
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -171,11 +172,14 @@ struct Inner {
     node: Node,
     /// A structural hash: equal nodes have equal hashes.
     hash: u64,
-    /// `EXPANDED`, `HAS_FUNC`, `UNDEFINED`.
+    /// `EXPANDED`, `HAS_FUNC`, `UNDEFINED`, `HAS_DENOMINATOR`.
     flags: u8,
     /// One bit per symbol that occurs (a bit chosen by the symbol's hash): a clear bit proves
     /// the absence of every symbol that maps to it.
     symbols: u64,
+    /// For a number whose numerator and denominator fit machine words, the two (the
+    /// denominator is positive); `(0, 0)` otherwise.
+    small: (i64, i64),
 }
 
 /// `expand` would return the value unchanged.
@@ -184,6 +188,10 @@ const EXPANDED: u8 = 1;
 const HAS_FUNC: u8 = 2;
 /// `is_undefined` holds.
 const UNDEFINED: u8 = 4;
+/// A power whose exponent is not a positive number occurs (a denominator, or an exponent
+/// `numer_denom` treats as an atom): without it and without functions, the value is a
+/// polynomial in its atoms with rational coefficients.
+const HAS_DENOMINATOR: u8 = 8;
 
 fn mix(h: u64, x: u64) -> u64 {
     (h.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95)
@@ -243,7 +251,7 @@ impl Inner {
                 let is_mul = matches!(node, Node::Mul(_));
                 for c in cs {
                     h = mix(h, c.0.hash);
-                    flags |= c.0.flags & (HAS_FUNC | UNDEFINED);
+                    flags |= c.0.flags & (HAS_FUNC | UNDEFINED | HAS_DENOMINATOR);
                     flags &= c.0.flags | !EXPANDED;
                     symbols |= c.0.symbols;
                     if is_mul && matches!(c.node(), Node::Add(_)) {
@@ -254,7 +262,10 @@ impl Inner {
             }
             Node::Pow(b, e) => {
                 h = mix(mix(h, b.0.hash), e.0.hash);
-                let mut flags = (b.0.flags | e.0.flags) & (HAS_FUNC | UNDEFINED);
+                let mut flags = (b.0.flags | e.0.flags) & (HAS_FUNC | UNDEFINED | HAS_DENOMINATOR);
+                if !e.as_num().is_some_and(Signed::is_positive) {
+                    flags |= HAS_DENOMINATOR;
+                }
                 flags |= b.0.flags & e.0.flags & EXPANDED;
                 let int = e.as_num().filter(|q| q.is_integer());
                 let expands = match b.node() {
@@ -274,14 +285,28 @@ impl Inner {
             }
             Node::Func(f, u) => {
                 h = mix(mix(h, *f as u64), u.0.hash);
-                (HAS_FUNC | (u.0.flags & (EXPANDED | UNDEFINED)), u.0.symbols)
+                (
+                    HAS_FUNC | (u.0.flags & (EXPANDED | UNDEFINED | HAS_DENOMINATOR)),
+                    u.0.symbols,
+                )
             }
+        };
+        let small = match &node {
+            Node::Num(q) => {
+                use num_traits::ToPrimitive;
+                match (q.numer().to_i64(), q.denom().to_i64()) {
+                    (Some(n), Some(d)) => (n, d),
+                    _ => (0, 0),
+                }
+            }
+            _ => (0, 0),
         };
         Inner {
             node,
             hash: h,
             flags,
             symbols,
+            small,
         }
     }
 }
@@ -482,6 +507,18 @@ impl Expr {
         Expr(Arc::new(Inner::new(node)))
     }
 
+    /// The value of a number as an accumulator (machine words when it fits). Only for `Num`.
+    fn q(&self) -> Q {
+        match (self.0.small, self.node()) {
+            ((n, d), _) if d != 0 => Q::Small(n, d),
+            (_, Node::Num(q)) => Q::of(q),
+            _ => {
+                debug_assert!(false, "q() of a non-number");
+                Q::zero()
+            }
+        }
+    }
+
     /// The node at the root.
     pub fn node(&self) -> &Node {
         &self.0.node
@@ -495,6 +532,13 @@ impl Expr {
     /// True if a function application occurs.
     pub(crate) fn has_func(&self) -> bool {
         self.0.flags & HAS_FUNC != 0
+    }
+
+    /// True if the value is a polynomial in its atoms (symbols, pi, powers with positive
+    /// exponents that are not integers) with rational coefficients: no function application,
+    /// no power with a negative or symbolic exponent, nothing undefined.
+    pub(crate) fn is_polynomial_form(&self) -> bool {
+        self.0.flags & (HAS_FUNC | UNDEFINED | HAS_DENOMINATOR) == 0
     }
 
     // ----- atoms -------------------------------------------------------------------------
@@ -555,7 +599,11 @@ impl Expr {
 
     /// Time, `t`.
     pub fn time() -> Expr {
-        Expr::var("t")
+        thread_local! {
+            /// One node for `t` per thread: equality with it is then a pointer comparison.
+            static TIME: Expr = Expr::var("t");
+        }
+        TIME.with(Expr::clone)
     }
 
     // ----- queries -----------------------------------------------------------------------
@@ -740,14 +788,14 @@ impl Expr {
             };
             for u in inner {
                 match u.node() {
-                    Node::Num(q) => {
+                    Node::Num(_) => {
                         constants += 1;
                         constant_term = Some(u);
-                        constant = constant.add(&Q::of(q));
+                        constant = constant.add(&u.q());
                     }
                     Node::Mul(fs) => match fs[0].node() {
-                        Node::Num(q) => items.push(Collected {
-                            coeff: Q::of(q),
+                        Node::Num(_) => items.push(Collected {
+                            coeff: fs[0].q(),
                             rest: &fs[1..],
                             term: u,
                         }),
@@ -834,24 +882,36 @@ impl Expr {
         Expr::from_node(Node::Mul(v))
     }
 
-    /// `c * m` for a coefficient and a coefficient-free term, without re-canonicalising `m`.
-    fn with_coeff(c: Rational, m: Expr) -> Expr {
+    /// `k * t` for a term `t` of a canonical sum and a nonzero number `k`: `t`'s coefficient
+    /// times `k`, in front of `t`'s other factors, which stay canonical as they are.
+    fn scaled_term(t: &Expr, k: &Q) -> Expr {
+        let (c, rest, whole): (Q, &[Expr], bool) = match t.node() {
+            Node::Num(_) => return Expr::num_q(&t.q().mul(k)),
+            Node::Mul(fs) => match fs[0].node() {
+                Node::Num(_) => (fs[0].q(), &fs[1..], false),
+                _ => (Q::one(), fs, true),
+            },
+            _ => (Q::one(), std::slice::from_ref(t), true),
+        };
+        let c = c.mul(k);
         if c.is_one() {
-            return m;
+            return if rest.len() == 1 {
+                rest[0].clone()
+            } else if whole {
+                t.clone()
+            } else {
+                Expr::from_node(Node::Mul(rest.to_vec()))
+            };
         }
-        if m.is_one() {
-            return Expr::num(c);
-        }
-        match m.node() {
-            Node::Mul(fs) => {
-                let mut v = Vec::with_capacity(fs.len() + 1);
-                v.push(Expr::num(c));
-                v.extend(fs.iter().cloned());
-                Expr::from_node(Node::Mul(v))
+        if let [only] = rest {
+            if let Node::Add(_) = only.node() {
+                return Expr::mul([Expr::num_q(&c), only.clone()]);
             }
-            Node::Add(_) => Expr::mul([Expr::num(c), m]),
-            _ => Expr::from_node(Node::Mul(vec![Expr::num(c), m])),
         }
+        let mut v = Vec::with_capacity(rest.len() + 1);
+        v.push(Expr::num_q(&c));
+        v.extend(rest.iter().cloned());
+        Expr::from_node(Node::Mul(v))
     }
 
     /// The canonical product of `factors`.
@@ -884,10 +944,13 @@ impl Expr {
         }
     }
 
-    /// The product when no two factors share a base and at most one factor is a power of a
-    /// number: then every factor is already its own canonical power, and the product is the
-    /// coefficient times the sorted factors. `None` when the general path is needed.
+    /// The product when at most one factor is a power of a number and repeated bases are of
+    /// the kinds `merge_powers` merges: then every factor is (or merges into) its own
+    /// canonical power, and the product is the coefficient times the sorted factors. `None`
+    /// when the general path is needed.
     fn mul_fast(factors: &[Expr]) -> Option<Expr> {
+        // Repeated bases merged (declared first: `out` may borrow from it).
+        let merged: SmallVec<[Expr; 12]>;
         let mut coeff = Q::one();
         // The only numeric factor different from one, reused when it is the coefficient.
         let mut coeff_factor: Option<&Expr> = None;
@@ -908,10 +971,10 @@ impl Expr {
             };
             for g in inner {
                 match g.node() {
-                    Node::Num(q) => {
+                    Node::Num(_) => {
                         numbers += 1;
                         coeff_factor = Some(g);
-                        coeff = coeff.mul(&Q::of(q));
+                        coeff = coeff.mul(&g.q());
                     }
                     _ => out.push(g),
                 }
@@ -930,6 +993,7 @@ impl Expr {
             return None;
         }
         let mut radicals = 0;
+        let mut repeated = false;
         for (i, f) in out.iter().enumerate() {
             let b = match f.node() {
                 Node::Pow(b, _) => b,
@@ -947,10 +1011,16 @@ impl Expr {
                     _ => *g,
                 };
                 if b == c {
-                    return None;
+                    repeated = true;
                 }
             }
         }
+        let mut out: SmallVec<[&Expr; 12]> = if repeated {
+            merged = Expr::merge_powers(&out)?;
+            merged.iter().collect()
+        } else {
+            out
+        };
         out.sort();
         if out.is_empty() {
             return Some(match (numbers, coeff_factor) {
@@ -962,8 +1032,11 @@ impl Expr {
             return Some(out[0].clone());
         }
         if out.len() == 1 {
-            if let Node::Add(_) = out[0].node() {
-                return None;
+            if let Node::Add(ts) = out[0].node() {
+                // A number times a sum is distributed, as on the general path.
+                let terms: SmallVec<[Expr; 8]> =
+                    ts.iter().map(|t| Expr::scaled_term(t, &coeff)).collect();
+                return Some(Expr::add_slice(&terms));
             }
         }
         let mut v = Vec::with_capacity(out.len() + 1);
@@ -977,11 +1050,60 @@ impl Expr {
         Some(Expr::from_node(Node::Mul(v)))
     }
 
+    /// Factors with the same base merged by adding their exponents, for the bases whose
+    /// powers with a number exponent never fold into anything else (symbols, pi, sums, sine,
+    /// cosine and tangent): what the general path does for them. `None` when a repeated base
+    /// is of another kind (numbers, exponentials) or has a symbolic exponent.
+    fn merge_powers(factors: &[&Expr]) -> Option<SmallVec<[Expr; 12]>> {
+        fn split(f: &Expr) -> Option<(&Expr, Q)> {
+            let (b, q) = match f.node() {
+                Node::Pow(b, e) => (b, e.as_num().map(|_| e.q())?),
+                _ => (f, Q::one()),
+            };
+            let mergeable = matches!(
+                b.node(),
+                Node::Sym(_)
+                    | Node::Pi
+                    | Node::Add(_)
+                    | Node::Func(Func::Sin | Func::Cos | Func::Tan, _)
+            );
+            mergeable.then_some((b, q))
+        }
+        // (base, exponent sum if every factor so far has a mergeable base and a number
+        // exponent, the factor itself while it is alone)
+        let mut groups: SmallVec<[(&Expr, Option<Q>, Option<&Expr>); 12]> = SmallVec::new();
+        for f in factors {
+            let base = match f.node() {
+                Node::Pow(b, _) => b,
+                _ => *f,
+            };
+            let exponent = split(f).map(|(_, q)| q);
+            match groups.iter_mut().find(|(b, _, _)| *b == base) {
+                Some(slot) => {
+                    let sum = slot.1.as_ref()?.add(&exponent?);
+                    slot.1 = Some(sum);
+                    slot.2 = None;
+                }
+                None => groups.push((base, exponent, Some(*f))),
+            }
+        }
+        let mut out = SmallVec::new();
+        for (base, q, alone) in groups {
+            match (alone, q) {
+                (Some(f), _) => out.push(f.clone()),
+                (None, Some(q)) if q.is_zero() => {}
+                (None, Some(q)) => out.push(Expr::pow(base.clone(), Expr::num_q(&q))),
+                (None, None) => return None,
+            }
+        }
+        Some(out)
+    }
+
     fn mul_depth(factors: impl IntoIterator<Item = Expr>, depth: u8) -> Expr {
         let mut coeff = Q::one();
         let mut bases: BTreeMap<Expr, Vec<Expr>> = BTreeMap::new();
         let mut push = |f: &Expr, coeff: &mut Q| match f.node() {
-            Node::Num(q) => *coeff = coeff.mul(&Q::of(q)),
+            Node::Num(_) => *coeff = coeff.mul(&f.q()),
             _ => {
                 let (b, e) = f.split_pow();
                 bases.entry(b).or_default().push(e);
@@ -1018,7 +1140,7 @@ impl Expr {
             }
             let p = Expr::pow(b, e);
             match p.node() {
-                Node::Num(q) => coeff = coeff.mul(&Q::of(q)),
+                Node::Num(_) => coeff = coeff.mul(&p.q()),
                 Node::Mul(fs) => {
                     renormalise = true;
                     out.extend(fs.iter().cloned());
@@ -1032,7 +1154,7 @@ impl Expr {
         for (e, b) in radicals {
             let p = Expr::pow(Expr::num(Rational::from_integer(b)), e);
             match p.node() {
-                Node::Num(q) => coeff = coeff.mul(&Q::of(q)),
+                Node::Num(_) => coeff = coeff.mul(&p.q()),
                 Node::Mul(fs) => {
                     renormalise = true;
                     out.extend(fs.iter().cloned());
@@ -1069,15 +1191,9 @@ impl Expr {
         if out.len() == 1 {
             if let Node::Add(ts) = out[0].node() {
                 // A number times a sum is distributed, so that -(a - b) is b - a.
-                let coeff = coeff.to_rational();
-                return Expr::add(
-                    ts.iter()
-                        .map(|t| {
-                            let (c, m) = t.split_coeff();
-                            Expr::with_coeff(c * &coeff, m)
-                        })
-                        .collect::<Vec<_>>(),
-                );
+                let terms: SmallVec<[Expr; 8]> =
+                    ts.iter().map(|t| Expr::scaled_term(t, &coeff)).collect();
+                return Expr::add_slice(&terms);
             }
         }
         if !coeff.is_one() {

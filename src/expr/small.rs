@@ -126,6 +126,7 @@ impl Q {
     /// `self * other`.
     pub(super) fn mul(&self, other: &Q) -> Q {
         match (self, other) {
+            (Q::Small(1, 1), q) | (q, Q::Small(1, 1)) => q.clone(),
             (Q::Small(a, b), Q::Small(c, d)) => {
                 if *b == 1 && *d == 1 {
                     return match a.checked_mul(*c) {
@@ -196,15 +197,32 @@ pub(super) fn ratio(n: BigInt, d: BigInt) -> Rational {
 }
 
 /// `a * b`, exactly.
-pub(super) fn rat_mul(a: &Rational, b: &Rational) -> Rational {
+pub(crate) fn rat_mul(a: &Rational, b: &Rational) -> Rational {
     Q::of(a).mul(&Q::of(b)).to_rational()
+}
+
+/// `a + b`, exactly.
+pub(crate) fn rat_add(a: &Rational, b: &Rational) -> Rational {
+    Q::of(a).add(&Q::of(b)).to_rational()
+}
+
+/// `a - b`, exactly.
+pub(crate) fn rat_sub(a: &Rational, b: &Rational) -> Rational {
+    match Q::of(b) {
+        Q::Small(n, d) if n != i64::MIN => Q::of(a).add(&Q::Small(-n, d)).to_rational(),
+        _ => a - b,
+    }
 }
 
 /// `a / b` (`b != 0`), exactly.
 pub(super) fn rat_div(a: &Rational, b: &Rational) -> Rational {
     match Q::of(b) {
         Q::Small(n, d) if n != 0 && n != i64::MIN => {
-            let inv = if n < 0 { Q::Small(-d, -n) } else { Q::Small(d, n) };
+            let inv = if n < 0 {
+                Q::Small(-d, -n)
+            } else {
+                Q::Small(d, n)
+            };
             Q::of(a).mul(&inv).to_rational()
         }
         _ => a / b,
