@@ -1069,9 +1069,10 @@ impl Expr {
             );
             mergeable.then_some((b, q))
         }
-        // (base, exponent sum if every factor so far has a mergeable base and a number
-        // exponent, the factor itself while it is alone)
-        let mut groups: SmallVec<[(&Expr, Option<Q>, Option<&Expr>); 12]> = SmallVec::new();
+        /// A base, its exponent sum if every factor so far has a mergeable base and a number
+        /// exponent, and the factor itself while it is alone.
+        type Group<'a> = (&'a Expr, Option<Q>, Option<&'a Expr>);
+        let mut groups: SmallVec<[Group<'_>; 12]> = SmallVec::new();
         for f in factors {
             let base = match f.node() {
                 Node::Pow(b, _) => b,
