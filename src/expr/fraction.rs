@@ -195,14 +195,19 @@ fn numer_denom_in(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
     // A polynomial has the denominator 1 before its numeric content is taken out: the
     // recursion below would build the same expanded numerator term by term.
     if e.is_polynomial_form() && matches!(e.node(), Node::Add(_) | Node::Mul(_) | Node::Pow(..)) {
-        let fast = cancel(e.expand(), Denom::one());
-        #[cfg(debug_assertions)]
-        {
-            let (n, d) = numer_denom_general(e, &mut Memo::new());
-            debug_assert_eq!(fast.0, n, "numerator of the polynomial {e:?}");
-            debug_assert_eq!(fast.1.to_expr(), d.to_expr(), "denominator of {e:?}");
+        let x = e.expand();
+        // A power of a sum beyond `expand`'s limit stays a power, and the recursion would
+        // write it with the common denominator of its base instead.
+        if !has_power_of_sum(&x) {
+            let fast = cancel(x, Denom::one());
+            #[cfg(debug_assertions)]
+            {
+                let (n, d) = numer_denom_general(e, &mut Memo::new());
+                debug_assert_eq!(fast.0, n, "numerator of the polynomial {e:?}");
+                debug_assert_eq!(fast.1.to_expr(), d.to_expr(), "denominator of {e:?}");
+            }
+            return fast;
         }
-        return fast;
     }
     if matches!(e.node(), Node::Pow(..) | Node::Func(..)) {
         if let Some((_, found)) = memo.iter().find(|(k, _)| k == e) {
@@ -213,6 +218,18 @@ fn numer_denom_in(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
         return found;
     }
     numer_denom_general(e, memo)
+}
+
+/// True if a power of a sum occurs in `e`.
+fn has_power_of_sum(e: &Expr) -> bool {
+    match e.node() {
+        Node::Pow(b, x) => {
+            matches!(b.node(), Node::Add(_)) || has_power_of_sum(b) || has_power_of_sum(x)
+        }
+        Node::Add(cs) | Node::Mul(cs) => cs.iter().any(has_power_of_sum),
+        Node::Func(_, u) => has_power_of_sum(u),
+        Node::Num(_) | Node::Pi | Node::Sym(_) => false,
+    }
 }
 
 /// [`numer_denom`] by the recursion over the structure.
