@@ -295,32 +295,52 @@ fn power_of(e: &Rational) -> Power {
 impl Compiled {
     /// Evaluates with `values[i]` for the symbol in slot `i` (missing slots read as NaN).
     pub fn eval(&self, values: &[f64]) -> Result<f64, EvalError> {
-        let mut stack: smallvec::SmallVec<[f64; 16]> =
-            smallvec::SmallVec::with_capacity(self.depth);
+        // `depth` is the most values the program ever holds, so the stack never grows.
+        const INLINE: usize = 16;
+        if self.depth <= INLINE {
+            self.run(&mut [0.0; INLINE], values)
+        } else {
+            self.run(&mut vec![0.0; self.depth], values)
+        }
+    }
+
+    /// Runs the program on `stack` (at least `depth` long).
+    fn run(&self, stack: &mut [f64], values: &[f64]) -> Result<f64, EvalError> {
+        let mut sp = 0;
         for op in &self.ops {
             match *op {
-                Op::Const(c) => stack.push(c),
-                Op::Var(i) => stack.push(values.get(i).copied().unwrap_or(f64::NAN)),
-                Op::Add(n) | Op::Mul(n) => {
-                    let base = stack.len() - n;
+                Op::Const(c) => {
+                    stack[sp] = c;
+                    sp += 1;
+                }
+                Op::Var(i) => {
+                    stack[sp] = values.get(i).copied().unwrap_or(f64::NAN);
+                    sp += 1;
+                }
+                Op::Add(n) => {
+                    let base = sp - n;
                     let mut acc = stack[base];
-                    for &v in &stack[base + 1..] {
-                        acc = if matches!(op, Op::Add(_)) {
-                            acc + v
-                        } else {
-                            acc * v
-                        };
+                    for &v in &stack[base + 1..sp] {
+                        acc += v;
                     }
-                    stack.truncate(base);
-                    stack.push(acc);
+                    stack[base] = acc;
+                    sp = base + 1;
+                }
+                Op::Mul(n) => {
+                    let base = sp - n;
+                    let mut acc = stack[base];
+                    for &v in &stack[base + 1..sp] {
+                        acc *= v;
+                    }
+                    stack[base] = acc;
+                    sp = base + 1;
                 }
                 Op::Pow { power, negative } => {
-                    let top = stack.len() - 1;
-                    let b = stack[top];
+                    let b = stack[sp - 1];
                     if negative && b == 0.0 {
                         return Err(EvalError::DivisionByZero);
                     }
-                    stack[top] = match power {
+                    stack[sp - 1] = match power {
                         Power::Int(n) => b.powi(n),
                         Power::Sqrt => b.sqrt(),
                         Power::InvSqrt => 1.0 / b.sqrt(),
@@ -328,17 +348,14 @@ impl Compiled {
                     };
                 }
                 Op::PowDyn => {
-                    let e = stack.pop().unwrap_or(f64::NAN);
-                    let top = stack.len() - 1;
-                    stack[top] = stack[top].powf(e);
+                    sp -= 1;
+                    let e = stack[sp];
+                    stack[sp - 1] = stack[sp - 1].powf(e);
                 }
-                Op::Func(f) => {
-                    let top = stack.len() - 1;
-                    stack[top] = stack[top].apply(f);
-                }
+                Op::Func(f) => stack[sp - 1] = stack[sp - 1].apply(f),
             }
         }
-        let v = stack.pop().unwrap_or(f64::NAN);
+        let v = if sp > 0 { stack[sp - 1] } else { f64::NAN };
         if v.is_finite() {
             Ok(v)
         } else {
