@@ -2461,43 +2461,10 @@ mod tests {
         }
     }
 
-    /// `decimal_parts_sig` as it was before the shortcut of [`sci_digits`], verbatim: the
-    /// reference the fast path is checked against.
-    fn original_decimal_parts_sig(x: f64, sig: usize) -> (String, Option<i32>) {
-        let sig = sig.max(1);
-        if !x.is_finite() {
-            return ("NaN".into(), None);
-        }
-        if x == 0.0 {
-            return ("0".into(), None);
-        }
-        let sci = format!("{:.*e}", sig - 1, x);
-        let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
-        let exp: i32 = exp.parse().unwrap_or(0);
-        if (-4..6).contains(&exp) {
-            let (sign, digits) = match mantissa.strip_prefix('-') {
-                Some(m) => ("-", m.replace('.', "")),
-                None => ("", mantissa.replace('.', "")),
-            };
-            let fixed = match usize::try_from(exp) {
-                Ok(e) if e < digits.len() => {
-                    format!("{sign}{}.{}", &digits[..=e], &digits[e + 1..])
-                }
-                Ok(_) => {
-                    let decimals = usize::try_from(sig as i32 - 1 - exp).unwrap_or(0);
-                    format!("{x:.decimals$}")
-                }
-                Err(_) => format!("{sign}0.{}{digits}", "0".repeat((-exp - 1) as usize)),
-            };
-            (trim_zeros(&fixed), None)
-        } else {
-            (trim_zeros(mantissa), Some(exp))
-        }
-    }
-
-    /// `plot_number` as it was before the shortcut, verbatim.
+    /// `plot_number` as it was before the shortcut, on `decimal_parts_slow` (the original
+    /// `decimal_parts_sig`, kept unchanged as the fallback).
     fn original_plot_number(x: f64) -> String {
-        match original_decimal_parts_sig(x, 7) {
+        match decimal_parts_slow(x, 7) {
             (m, None) => m,
             (m, Some(e)) => format!("{m}e{e}"),
         }
@@ -2597,7 +2564,7 @@ mod tests {
             for sig in [sig, SIGNIFICANT_DIGITS, 2] {
                 assert_eq!(
                     decimal_parts_sig(x, sig),
-                    original_decimal_parts_sig(x, sig),
+                    decimal_parts_slow(x, sig),
                     "{x:e} ({:#x}) at {sig}",
                     x.to_bits()
                 );

@@ -885,33 +885,23 @@ impl Expr {
     /// `k * t` for a term `t` of a canonical sum and a nonzero number `k`: `t`'s coefficient
     /// times `k`, in front of `t`'s other factors, which stay canonical as they are.
     fn scaled_term(t: &Expr, k: &Q) -> Expr {
-        let (c, rest, whole): (Q, &[Expr], bool) = match t.node() {
+        let (coeff, rest): (Q, &[Expr]) = match t.node() {
             Node::Num(_) => return Expr::num_q(&t.q().mul(k)),
             Node::Mul(fs) => match fs[0].node() {
-                Node::Num(_) => (fs[0].q(), &fs[1..], false),
-                _ => (Q::one(), fs, true),
+                Node::Num(_) => (fs[0].q(), &fs[1..]),
+                _ => (Q::one(), fs),
             },
-            _ => (Q::one(), std::slice::from_ref(t), true),
+            _ => (Q::one(), std::slice::from_ref(t)),
         };
-        let c = c.mul(k);
-        if c.is_one() {
-            return if rest.len() == 1 {
-                rest[0].clone()
-            } else if whole {
-                t.clone()
-            } else {
-                Expr::from_node(Node::Mul(rest.to_vec()))
-            };
-        }
-        if let [only] = rest {
-            if let Node::Add(_) = only.node() {
-                return Expr::mul([Expr::num_q(&c), only.clone()]);
-            }
-        }
-        let mut v = Vec::with_capacity(rest.len() + 1);
-        v.push(Expr::num_q(&c));
-        v.extend(rest.iter().cloned());
-        Expr::from_node(Node::Mul(v))
+        let coeff = coeff.mul(k);
+        Expr::with_coeff_rest(
+            &coeff,
+            &Collected {
+                coeff: coeff.clone(),
+                rest,
+                term: t,
+            },
+        )
     }
 
     /// The canonical product of `factors`.
