@@ -14,6 +14,7 @@ pub use damping::{Damping, SteadyState};
 use crate::expr::{Expr, Symbol};
 use crate::model::{Approximation, Model, Motion, System, Term};
 use crate::parse::Span;
+use crate::solve::quasi::QuasiPolynomial;
 use crate::solve::{self, Case, Problem, SolveError};
 use crate::steps::{Equation, Rule, Stage, StepLog};
 use serde::Serialize;
@@ -658,6 +659,29 @@ fn abbreviate_forcing(f_t: &Expr, model: &Model) -> (Expr, Vec<Equation>) {
     (Expr::add(generic), defs)
 }
 
+/// The check by basis functions: the response, its velocity and the forcing read as
+/// quasi-polynomials (sums of `c t^k exp(a t) cos/sin(w t)`), the residual of the equation of
+/// motion is formed coefficient by coefficient, and the initial values are the coefficients
+/// at `t = 0`. `true` proves every residual zero (each coefficient vanishes); `false` only
+/// means that this route could not show it (a response of another shape, or one basis
+/// function written two ways), and the caller then simplifies the whole residual.
+fn quasi_check(p: &Problem, case: &Case, x: &Expr, v: &Expr, omega2: &Expr) -> bool {
+    let (Some(xq), Some(vq), Some(fq)) = (
+        QuasiPolynomial::parse(&x.expand()),
+        QuasiPolynomial::parse(&v.expand()),
+        QuasiPolynomial::parse(&case.forcing.expand()),
+    ) else {
+        return false;
+    };
+    let mut residual = vq.derivative();
+    residual.add_scaled(&vq, &p.damping);
+    residual.add_scaled(&xq, omega2);
+    residual.add_scaled(&fq, &Expr::int(-1));
+    residual.coefficients_vanish()
+        && Expr::sub(&xq.at_zero(), &p.x0).is_identically_zero()
+        && Expr::sub(&vq.at_zero(), &p.v0).is_identically_zero()
+}
+
 /// Substitutes the solution into the equation of motion and the initial conditions; the
 /// residuals must vanish identically. Records the `check` step.
 fn check(
@@ -673,24 +697,26 @@ fn check(
     // would compute again; the aliases are constants, so substituting them commutes with
     // d/dt. The acceleration is differentiated from it.
     let v = case.velocity.subs(aliases);
-    let acc = v.diff(&t)?;
     let omega2 = Expr::powi(&p.omega_n, 2);
-    let residual = Expr::add([
-        acc,
-        Expr::mul([p.damping.clone(), v.clone()]),
-        Expr::mul([omega2, x.clone()]),
-        Expr::neg(&case.forcing),
-    ]);
-    let at0: BTreeMap<Symbol, Expr> = [(t, Expr::zero())].into_iter().collect();
-    let r0 = Expr::sub(&x.subs(&at0), &p.x0);
-    let r1 = Expr::sub(&v.subs(&at0), &p.v0);
-    for (what, r) in [
-        ("the equation of motion", &residual),
-        ("q(0)", &r0),
-        ("q'(0)", &r1),
-    ] {
-        if !r.is_identically_zero() {
-            return Err(DeriveError::CheckFailed(format!("{what} (residual {r})")));
+    if !quasi_check(p, case, x, &v, &omega2) {
+        let acc = v.diff(&t)?;
+        let residual = Expr::add([
+            acc,
+            Expr::mul([p.damping.clone(), v.clone()]),
+            Expr::mul([omega2, x.clone()]),
+            Expr::neg(&case.forcing),
+        ]);
+        let at0: BTreeMap<Symbol, Expr> = [(t, Expr::zero())].into_iter().collect();
+        let r0 = Expr::sub(&x.subs(&at0), &p.x0);
+        let r1 = Expr::sub(&v.subs(&at0), &p.v0);
+        for (what, r) in [
+            ("the equation of motion", &residual),
+            ("q(0)", &r0),
+            ("q'(0)", &r1),
+        ] {
+            if !r.is_identically_zero() {
+                return Err(DeriveError::CheckFailed(format!("{what} (residual {r})")));
+            }
         }
     }
     let q = &p.coordinate;
@@ -710,4 +736,85 @@ fn check(
         )],
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `x'' + 9 x = 2 cos(5 t)` with `x(0) = 1/10`, `x'(0) = 0`, solved.
+    fn solved() -> (Problem, Case) {
+        let t = Expr::time();
+        let p = Problem::undamped(
+            "x",
+            Expr::int(3),
+            Expr::mul([Expr::int(2), Expr::cos(Expr::mul([Expr::int(5), t]))]),
+            Expr::ratio(1, 10),
+            Expr::zero(),
+        );
+        let mut cases = solve::solve(&p, &mut StepLog::new()).expect("solves");
+        (p, cases.remove(0))
+    }
+
+    /// `c cos(w t)` and its derivative.
+    fn wave(c: Expr, w: i64) -> (Expr, Expr) {
+        let arg = Expr::mul([Expr::int(w), Expr::time()]);
+        (
+            Expr::mul([c.clone(), Expr::cos(arg.clone())]),
+            Expr::mul([Expr::int(-w), c, Expr::sin(arg)]),
+        )
+    }
+
+    fn checked(p: &Problem, case: &Case) -> Result<(), DeriveError> {
+        check(p, case, &BTreeMap::new(), &mut StepLog::new(), true)
+    }
+
+    fn perturbed(case: &Case, (dx, dv): (Expr, Expr)) -> Case {
+        Case {
+            response: Expr::add([case.response.clone(), dx]).expand(),
+            velocity: Expr::add([case.velocity.clone(), dv]).expand(),
+            ..case.clone()
+        }
+    }
+
+    #[test]
+    fn the_solution_passes_its_check() {
+        let (p, case) = solved();
+        assert!(checked(&p, &case).is_ok());
+    }
+
+    #[test]
+    fn a_response_off_the_equation_fails_the_check() {
+        let (p, case) = solved();
+        // A forced-frequency term too many: x(0) changes too, but the equation fails first.
+        let wrong = perturbed(&case, wave(Expr::ratio(1, 1000), 5));
+        match checked(&p, &wrong) {
+            Err(DeriveError::CheckFailed(what)) => {
+                assert!(what.starts_with("the equation of motion"), "{what}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_homogeneous_term_too_many_fails_on_the_initial_position() {
+        let (p, case) = solved();
+        // cos(3 t) solves the homogeneous equation, so only x(0) is wrong.
+        let wrong = perturbed(&case, wave(Expr::ratio(1, 1000), 3));
+        match checked(&p, &wrong) {
+            Err(DeriveError::CheckFailed(what)) => assert!(what.starts_with("q(0)"), "{what}"),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_wrong_velocity_fails_the_check() {
+        let (p, case) = solved();
+        let (_, dv) = wave(Expr::ratio(1, 1000), 3);
+        let wrong = perturbed(&case, (Expr::zero(), dv));
+        assert!(matches!(
+            checked(&p, &wrong),
+            Err(DeriveError::CheckFailed(_))
+        ));
+    }
 }

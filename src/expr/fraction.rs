@@ -405,6 +405,67 @@ fn contains_func(e: &Expr) -> bool {
     e.has_func()
 }
 
+/// True if the expanded sum `x` is shown to be zero by multiplying it through by a common
+/// multiple of its denominators: when every denominator is a positive integer power of a
+/// polynomial sum, `x = sum_i n_i / prod_j b_j^e_ij` times `prod_j b_j^E_j` (with `E_j` the
+/// largest `e_ij`) is the polynomial `sum_i n_i prod_j b_j^(E_j - e_ij)`, and if that expands
+/// to 0, so is `x`. `false` proves nothing: the caller then takes the general route.
+fn vanishes_over_common_multiple(x: &Expr) -> bool {
+    let Node::Add(terms) = x.node() else {
+        return false;
+    };
+    /// A term's factors other than its denominators, and its denominators (base, power).
+    type Split<'a> = (Vec<Expr>, SmallVec<[(&'a Expr, i64); 2]>);
+    // Each term split; and the largest power of each base.
+    let mut split: Vec<Split<'_>> = Vec::with_capacity(terms.len());
+    let mut largest: SmallVec<[(&Expr, i64); 4]> = SmallVec::new();
+    for t in terms {
+        let mut numer = Vec::new();
+        let mut denoms = SmallVec::new();
+        for f in t.factors() {
+            if let Node::Pow(b, k) = f.node() {
+                if matches!(b.node(), Node::Add(_)) {
+                    let Some(k) = k
+                        .as_num()
+                        .filter(|q| q.is_integer() && q.is_negative())
+                        .and_then(|q| (-q.to_integer()).to_i64())
+                        .filter(|&k| k <= 8)
+                    else {
+                        return false;
+                    };
+                    if !b.is_polynomial_form() {
+                        return false;
+                    }
+                    match largest.iter_mut().find(|(c, _)| *c == b) {
+                        Some(slot) => slot.1 = slot.1.max(k),
+                        None => largest.push((b, k)),
+                    }
+                    denoms.push((b, k));
+                    continue;
+                }
+            }
+            numer.push(f.clone());
+        }
+        split.push((numer, denoms));
+    }
+    if largest.is_empty() {
+        return false;
+    }
+    let products: Vec<Expr> = split
+        .into_iter()
+        .map(|(mut numer, denoms)| {
+            for (b, e) in &largest {
+                let own = denoms.iter().find(|(c, _)| c == b).map_or(0, |(_, k)| *k);
+                if *e > own {
+                    numer.push(Expr::powi(b, *e - own));
+                }
+            }
+            Expr::mul(numer)
+        })
+        .collect();
+    Expr::add(products).expand().is_zero()
+}
+
 /// True if `e` is zero as a rational function of its atoms: the numerator of
 /// [`numer_denom`] of the expanded value vanishes.
 ///
@@ -423,6 +484,14 @@ pub(super) fn is_identically_zero(e: &Expr) -> bool {
         Node::Num(q) => return q.is_zero(),
         Node::Pi | Node::Sym(_) => return false,
         _ => {}
+    }
+    if !x.is_undefined() && vanishes_over_common_multiple(&x) {
+        #[cfg(debug_assertions)]
+        {
+            let (n, _) = numer_denom(&x);
+            debug_assert!(n.is_zero(), "fast zero of {x:?}, numerator {n:?}");
+        }
+        return true;
     }
     if x.is_undefined() || !contains_func(&x) {
         return numer_denom(&x).0.is_zero();
@@ -451,7 +520,7 @@ pub(super) fn is_identically_zero(e: &Expr) -> bool {
         let key = if shape.is_empty() {
             Expr::one()
         } else {
-            numer_denom(&Expr::mul(shape)).0.split_coeff().1
+            function_part(shape)
         };
         groups.entry(key).or_default().push(term.clone());
     }
@@ -461,4 +530,80 @@ pub(super) fn is_identically_zero(e: &Expr) -> bool {
     groups
         .into_values()
         .all(|terms| numer_denom(&Expr::add(terms)).0.is_zero())
+}
+
+/// The function part of a term (function applications and positive integer powers of them)
+/// normalised as `numer_denom` normalises it. When every argument is a monomial in numbers,
+/// symbols and pi (the usual `omega*t`), `together` leaves each argument as it is, so the
+/// normal form is the product itself.
+fn function_part(shape: Vec<Expr>) -> Expr {
+    fn plain(f: &Expr) -> bool {
+        matches!(f.node(), Node::Num(_) | Node::Sym(_) | Node::Pi)
+            || matches!(f.node(), Node::Pow(b, x) if match b.node() {
+                Node::Sym(_) | Node::Pi => x.as_num().is_some(),
+                Node::Num(_) => x.as_num().is_some_and(Signed::is_positive),
+                _ => false,
+            })
+    }
+    let monomial_arguments = shape.iter().all(|f| {
+        let func = match f.node() {
+            Node::Pow(b, _) => b,
+            _ => f,
+        };
+        match func.node() {
+            Node::Func(_, u) => u.factors().iter().all(plain),
+            _ => false,
+        }
+    });
+    if monomial_arguments {
+        let key = Expr::mul(shape);
+        debug_assert_eq!(
+            key,
+            numer_denom(&key).0.split_coeff().1,
+            "function part with monomial arguments"
+        );
+        return key;
+    }
+    numer_denom(&Expr::mul(shape)).0.split_coeff().1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::parse::parse_expr;
+
+    fn expanded(s: &str) -> Expr {
+        parse_expr(s).expect("parses").expand()
+    }
+
+    #[test]
+    fn common_multiple_shows_zeros() {
+        for s in [
+            "8000*pi^2/(400*pi^2 - 553) - 11060/(400*pi^2 - 553) - 20",
+            "f0*omega^2/(omega_n^2 - omega^2) - f0*omega_n^2/(omega_n^2 - omega^2) + f0",
+            "a/(x + 1) + b/(x + 1)^2 - (a*x + a + b)/(x + 1)^2",
+            "1/(a - b) + 1/(b - a)",
+            "cos(w*t)/(w^2 - 1) - cos(w*t)*w^2/(w^2 - 1) + cos(w*t)",
+        ] {
+            let x = expanded(s);
+            assert!(vanishes_over_common_multiple(&x), "{s}");
+            assert!(numer_denom(&x).0.is_zero(), "{s}");
+            assert!(x.is_identically_zero(), "{s}");
+        }
+    }
+
+    #[test]
+    fn common_multiple_proves_nothing_else() {
+        for s in [
+            "8000*pi^2/(400*pi^2 - 553) - 11060/(400*pi^2 - 553) - 21",
+            "1/(a - b) - 1/(b - a)",
+            "a/(x + 1)^2 - a/(x + 1)",
+            // No sum in a denominator: the general route decides.
+            "x/y - x/y^2",
+        ] {
+            let x = expanded(s);
+            assert!(!vanishes_over_common_multiple(&x), "{s}");
+            assert!(!x.is_identically_zero(), "{s}");
+        }
+    }
 }

@@ -12,6 +12,7 @@
 //! with symbolic parameters it returns one [`Case`] per outcome, each with its condition.
 
 mod linear;
+pub mod quasi;
 mod resonance;
 
 pub use resonance::Decision;

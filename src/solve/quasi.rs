@@ -1,0 +1,277 @@
+//! Quasi-polynomials in `t`: sums of `c * t^k * exp(a t) * cos(w t)` (or `sin`, or neither),
+//! with coefficients `c` free of `t`, kept as a map from the basis function to its coefficient
+//! terms.
+//!
+//! The responses of the solver are such sums. Differentiating one term by term and evaluating
+//! it at `t = 0` need no canonical rebuilding of the whole expression, which is what makes the
+//! self-check cheap: the residual of the equation of motion vanishes when the coefficient of
+//! every basis function does.
+
+use super::Trig;
+use crate::expr::{Expr, Func, Node};
+use num_traits::{Signed, ToPrimitive};
+use std::collections::BTreeMap;
+
+/// A basis function `t^k * exp(rate t) * trig(freq t)`.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Basis {
+    /// The power of `t`.
+    pub k: u32,
+    /// The exponential rate, if there is an exponential factor.
+    pub rate: Option<Expr>,
+    /// The trigonometric factor and its frequency, if there is one.
+    pub trig: Option<(Trig, Expr)>,
+}
+
+/// A quasi-polynomial: each basis function with the terms of its coefficient (their sum).
+#[derive(Clone, Debug, Default)]
+pub struct QuasiPolynomial {
+    /// Coefficient terms by basis function.
+    pub terms: BTreeMap<Basis, Vec<Expr>>,
+}
+
+/// `u = c * t` with `c` free of `t` (a sum of such terms included): returns `c`.
+fn linear_coefficient(u: &Expr) -> Option<Expr> {
+    if let Node::Add(ts) = u.node() {
+        let cs: Option<Vec<Expr>> = ts.iter().map(monomial_coefficient).collect();
+        return Some(Expr::add(cs?));
+    }
+    monomial_coefficient(u)
+}
+
+/// `u = c * t` for a product `u` (or `t` itself): returns `c`.
+fn monomial_coefficient(u: &Expr) -> Option<Expr> {
+    let t = Expr::time();
+    if *u == t {
+        return Some(Expr::one());
+    }
+    let fs = u.factors();
+    let at = fs.iter().position(|f| *f == t)?;
+    let rest: Vec<Expr> = fs
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != at)
+        .map(|(_, f)| f.clone())
+        .collect();
+    if rest.iter().any(|f| f.contains(&crate::solve::time())) {
+        return None;
+    }
+    Some(Expr::mul(rest))
+}
+
+impl QuasiPolynomial {
+    /// Reads an expanded sum; `None` if a term depends on `t` in another way (a power of a
+    /// trigonometric function, a product of two of them, an argument not linear in `t`...).
+    pub fn parse(e: &Expr) -> Option<QuasiPolynomial> {
+        let t_sym = crate::solve::time();
+        let t = Expr::time();
+        let mut out = QuasiPolynomial::default();
+        if e.is_zero() {
+            return Some(out);
+        }
+        for term in e.terms() {
+            let mut basis = Basis {
+                k: 0,
+                rate: None,
+                trig: None,
+            };
+            let mut coeff = Vec::new();
+            for f in term.factors() {
+                if !f.contains(&t_sym) {
+                    coeff.push(f.clone());
+                    continue;
+                }
+                match f.node() {
+                    _ if *f == t => basis.k += 1,
+                    Node::Pow(b, x) if *b == t => {
+                        let n = x
+                            .as_num()
+                            .filter(|q| q.is_integer() && q.is_positive())
+                            .and_then(|q| q.to_integer().to_u32())?;
+                        basis.k = basis.k.checked_add(n)?;
+                    }
+                    Node::Func(Func::Exp, u) if basis.rate.is_none() => {
+                        basis.rate = Some(linear_coefficient(u)?);
+                    }
+                    Node::Func(g @ (Func::Cos | Func::Sin), u) if basis.trig.is_none() => {
+                        let kind = if *g == Func::Cos {
+                            Trig::Cos
+                        } else {
+                            Trig::Sin
+                        };
+                        basis.trig = Some((kind, linear_coefficient(u)?));
+                    }
+                    _ => return None,
+                }
+            }
+            out.terms.entry(basis).or_default().push(Expr::mul(coeff));
+        }
+        Some(out)
+    }
+
+    /// Adds `factor * other` (with `factor` free of `t`).
+    pub fn add_scaled(&mut self, other: &QuasiPolynomial, factor: &Expr) {
+        if factor.is_zero() {
+            return;
+        }
+        for (b, cs) in &other.terms {
+            let slot = self.terms.entry(b.clone()).or_default();
+            slot.extend(cs.iter().map(|c| Expr::mul([factor.clone(), c.clone()])));
+        }
+    }
+
+    /// The time derivative, term by term:
+    /// `d/dt [t^k e^(a t) cos(w t)] = k t^(k-1) e cos + a t^k e cos - w t^k e sin`, and
+    /// `d/dt [t^k e^(a t) sin(w t)] = k t^(k-1) e sin + a t^k e sin + w t^k e cos`.
+    pub fn derivative(&self) -> QuasiPolynomial {
+        let mut out = QuasiPolynomial::default();
+        for (b, cs) in &self.terms {
+            let coeff = Expr::add(cs.iter().cloned());
+            if coeff.is_zero() {
+                continue;
+            }
+            let mut push = |basis: Basis, c: Expr| out.terms.entry(basis).or_default().push(c);
+            if b.k > 0 {
+                push(
+                    Basis {
+                        k: b.k - 1,
+                        ..b.clone()
+                    },
+                    Expr::mul([Expr::int(i64::from(b.k)), coeff.clone()]),
+                );
+            }
+            if let Some(a) = &b.rate {
+                push(b.clone(), Expr::mul([a.clone(), coeff.clone()]));
+            }
+            if let Some((kind, w)) = &b.trig {
+                let (other, sign) = match kind {
+                    Trig::Cos => (Trig::Sin, -1),
+                    Trig::Sin => (Trig::Cos, 1),
+                };
+                push(
+                    Basis {
+                        trig: Some((other, w.clone())),
+                        ..b.clone()
+                    },
+                    Expr::mul([Expr::int(sign), w.clone(), coeff]),
+                );
+            }
+        }
+        out
+    }
+
+    /// The value at `t = 0`: the coefficients of the basis functions without a power of `t`
+    /// and without a sine (`exp(0) = cos(0) = 1`).
+    pub fn at_zero(&self) -> Expr {
+        Expr::add(
+            self.terms
+                .iter()
+                .filter(|(b, _)| b.k == 0 && !matches!(b.trig, Some((Trig::Sin, _))))
+                .flat_map(|(_, cs)| cs.iter().cloned())
+                .collect::<Vec<_>>(),
+        )
+    }
+
+    /// True if the coefficient of every basis function is identically zero. (`false` does
+    /// not prove the sum nonzero: two basis functions written differently may be equal.)
+    pub fn coefficients_vanish(&self) -> bool {
+        self.terms
+            .values()
+            .all(|cs| Expr::add(cs.iter().cloned()).is_identically_zero())
+    }
+
+    /// The sum as an expression (for tests).
+    #[cfg(test)]
+    pub fn to_expr(&self) -> Expr {
+        let t = Expr::time();
+        Expr::add(
+            self.terms
+                .iter()
+                .map(|(b, cs)| {
+                    let mut fs = vec![
+                        Expr::add(cs.iter().cloned()),
+                        Expr::powi(&t, i64::from(b.k)),
+                    ];
+                    if let Some(a) = &b.rate {
+                        fs.push(Expr::func(Func::Exp, Expr::mul([a.clone(), t.clone()])));
+                    }
+                    if let Some((kind, w)) = &b.trig {
+                        let arg = Expr::mul([w.clone(), t.clone()]);
+                        fs.push(match kind {
+                            Trig::Cos => Expr::cos(arg),
+                            Trig::Sin => Expr::sin(arg),
+                        });
+                    }
+                    Expr::mul(fs)
+                })
+                .collect::<Vec<_>>(),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::parse::parse_expr;
+
+    fn qp(s: &str) -> QuasiPolynomial {
+        QuasiPolynomial::parse(&parse_expr(s).unwrap().expand()).unwrap()
+    }
+
+    #[test]
+    fn derivative_agrees_with_diff() {
+        let t = crate::solve::time();
+        for s in [
+            "3*cos(2*t) - a*sin(w*t)/b",
+            "x0*cos(omega_n*t) + f0*t*sin(omega_n*t)/(2*omega_n)",
+            "exp(-z*w*t)*(A*cos(wd*t) + B*sin(wd*t)) + t^3*exp(-2*t) + 7",
+            "exp(-15*t - 5*t*sqrt(5))/3 - exp(-15*t + 5*t*sqrt(5))*sqrt(5) + sin(204*t/25)",
+            "500*cos(t*sqrt(553)/5)/(400*pi^2 - 553) - 500*cos(4*pi*t)/(400*pi^2 - 553)",
+        ] {
+            let e = parse_expr(s).unwrap().expand();
+            let d = qp(s).derivative().to_expr();
+            let want = e.diff(&t).unwrap();
+            assert!(
+                Expr::sub(&d, &want).is_identically_zero(),
+                "{s}: {d} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn value_at_zero_agrees_with_substitution() {
+        let at0 = [(crate::solve::time(), Expr::zero())].into_iter().collect();
+        for s in [
+            "3*cos(2*t) - a*sin(w*t)/b + c",
+            "exp(-z*w*t)*(A*cos(wd*t) + B*sin(wd*t)) + t^3*exp(-2*t) + exp(3*t)",
+        ] {
+            let e = parse_expr(s).unwrap().expand();
+            assert_eq!(qp(s).at_zero(), e.subs(&at0), "{s}");
+        }
+    }
+
+    #[test]
+    fn other_dependence_on_t_is_refused() {
+        for s in [
+            "cos(t)^2",
+            "cos(t)*sin(2*t)",
+            "cos(t^2)",
+            "exp(t + 1)",
+            "exp(t + t^2)",
+            "1/t",
+            "t^(1/2)",
+            "exp(t)*exp(t*a)",
+        ] {
+            let e = parse_expr(s).unwrap().expand();
+            assert!(QuasiPolynomial::parse(&e).is_none(), "{s}");
+        }
+    }
+
+    #[test]
+    fn nonzero_coefficients_are_seen() {
+        let mut q = qp("cos(w*t) + t");
+        assert!(!q.coefficients_vanish());
+        q.add_scaled(&qp("cos(w*t) + t"), &Expr::int(-1));
+        assert!(q.coefficients_vanish());
+    }
+}
