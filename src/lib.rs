@@ -330,4 +330,20 @@ mod tests {
         d.numeric.as_mut().unwrap().response = parse::parse_expr("1/(t - 2)").unwrap();
         assert!(evaluate_positions(&d, &times).is_err());
     }
+
+    /// With the `sync` feature a derivation is made on one thread and used on another.
+    #[cfg(feature = "sync")]
+    #[test]
+    fn derivations_cross_threads_with_the_sync_feature() {
+        let (name, d) = std::thread::spawn(|| {
+            derivations()
+                .into_iter()
+                .find(|(n, _)| n.ends_with("spring_mass.toml"))
+                .expect("bundled")
+        })
+        .join()
+        .expect("thread");
+        assert!(name.ends_with("spring_mass.toml"));
+        assert!(evaluate(&d, &[0.0, 1.0]).is_ok());
+    }
 }

@@ -39,7 +39,13 @@ use smallvec::SmallVec;
 use std::cmp::Ordering;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
-use std::sync::{Arc, OnceLock};
+/// The shared pointer of expression nodes: `Rc` by default (one thread owns an expression and
+/// its reference counts are plain integers), `Arc` with the `sync` feature (expressions and
+/// derivations can then be sent between threads, at the cost of atomic counts).
+#[cfg(not(feature = "sync"))]
+use std::rc::Rc as Shared;
+#[cfg(feature = "sync")]
+use std::sync::Arc as Shared;
 
 /// An exact rational number.
 pub type Rational = BigRational;
@@ -49,7 +55,7 @@ pub type Rational = BigRational;
 /// `primes` counts time derivatives: `x` has 0, `x'` has 1 and `x''` has 2.
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
 pub struct Symbol {
-    name: Arc<str>,
+    name: Shared<str>,
     primes: u8,
 }
 
@@ -57,7 +63,7 @@ impl Symbol {
     /// A symbol without primes.
     pub fn new(name: &str) -> Symbol {
         Symbol {
-            name: Arc::from(name),
+            name: Shared::from(name),
             primes: 0,
         }
     }
@@ -65,7 +71,7 @@ impl Symbol {
     /// A symbol with `primes` time derivatives.
     pub fn with_primes(name: &str, primes: u8) -> Symbol {
         Symbol {
-            name: Arc::from(name),
+            name: Shared::from(name),
             primes,
         }
     }
@@ -165,7 +171,7 @@ pub enum Node {
 /// Equality, order and hashing are those of the [`Node`] (structural); shared subtrees compare
 /// equal without being walked.
 #[derive(Clone)]
-pub struct Expr(Arc<Inner>);
+pub struct Expr(Shared<Inner>);
 
 /// A node with facts about its subtree, computed once when it is built.
 struct Inner {
@@ -319,7 +325,7 @@ impl std::hash::Hash for Expr {
 
 impl PartialEq for Expr {
     fn eq(&self, other: &Expr) -> bool {
-        Arc::ptr_eq(&self.0, &other.0)
+        Shared::ptr_eq(&self.0, &other.0)
             || (self.0.hash == other.0.hash && self.0.node == other.0.node)
     }
 }
@@ -334,7 +340,7 @@ impl PartialOrd for Expr {
 
 impl Ord for Expr {
     fn cmp(&self, other: &Expr) -> Ordering {
-        if Arc::ptr_eq(&self.0, &other.0) {
+        if Shared::ptr_eq(&self.0, &other.0) {
             Ordering::Equal
         } else {
             self.0.node.cmp(&other.0.node)
@@ -461,20 +467,20 @@ fn shared_number(n: i64, d: i64, make: impl FnOnce() -> Rational) -> Expr {
     })
 }
 
-/// The small integers, built once and shared.
+/// The small integers, built once per thread and shared.
 fn small_int(n: i64) -> Option<Expr> {
     const LOW: i64 = -2;
     const HIGH: i64 = 4;
-    static CACHE: OnceLock<Vec<Expr>> = OnceLock::new();
+    thread_local! {
+        static CACHE: Vec<Expr> = (LOW..=HIGH)
+            .map(|k| Expr::from_node(Node::Num(Rational::from_integer(BigInt::from(k)))))
+            .collect();
+    }
     if !(LOW..=HIGH).contains(&n) {
         return None;
     }
-    let cache = CACHE.get_or_init(|| {
-        (LOW..=HIGH)
-            .map(|k| Expr::from_node(Node::Num(Rational::from_integer(BigInt::from(k)))))
-            .collect()
-    });
-    cache.get(usize::try_from(n - LOW).ok()?).cloned()
+    let i = usize::try_from(n - LOW).ok()?;
+    CACHE.with(|cache| cache.get(i).cloned())
 }
 
 /// One term of a sum being collected: its coefficient, its factors without the coefficient,
@@ -504,7 +510,7 @@ pub const MAX_FOLDED_BITS: u64 = 1 << 16;
 
 impl Expr {
     fn from_node(node: Node) -> Expr {
-        Expr(Arc::new(Inner::new(node)))
+        Expr(Shared::new(Inner::new(node)))
     }
 
     /// The value of a number as an accumulator (machine words when it fits). Only for `Num`.
@@ -1333,8 +1339,9 @@ impl Expr {
     /// When `f` returns every child unchanged, the value itself is returned (rebuilding a
     /// canonical value from its own children gives it back).
     pub fn map_children(&self, f: &mut dyn FnMut(&Expr) -> Expr) -> Expr {
-        let same =
-            |old: &[Expr], new: &[Expr]| old.iter().zip(new).all(|(a, b)| Arc::ptr_eq(&a.0, &b.0));
+        let same = |old: &[Expr], new: &[Expr]| {
+            old.iter().zip(new).all(|(a, b)| Shared::ptr_eq(&a.0, &b.0))
+        };
         let rebuilt = match self.node() {
             Node::Num(_) | Node::Pi | Node::Sym(_) => return self.clone(),
             Node::Add(ts) => {
@@ -1355,7 +1362,7 @@ impl Expr {
             }
             Node::Pow(b, e) => {
                 let (nb, ne) = (f(b), f(e));
-                if Arc::ptr_eq(&nb.0, &b.0) && Arc::ptr_eq(&ne.0, &e.0) {
+                if Shared::ptr_eq(&nb.0, &b.0) && Shared::ptr_eq(&ne.0, &e.0) {
                     None
                 } else {
                     Some(Expr::pow(nb, ne))
@@ -1363,7 +1370,7 @@ impl Expr {
             }
             Node::Func(g, u) => {
                 let nu = f(u);
-                if Arc::ptr_eq(&nu.0, &u.0) {
+                if Shared::ptr_eq(&nu.0, &u.0) {
                     None
                 } else {
                     Some(Expr::func(*g, nu))
