@@ -157,14 +157,20 @@ pub enum Node {
     /// A symbol.
     Sym(Symbol),
     /// A sum of at least two terms.
-    Add(Vec<Expr>),
+    Add(Children),
     /// A product of at least two factors.
-    Mul(Vec<Expr>),
+    Mul(Children),
     /// A power `base ^ exponent`.
     Pow(Expr, Expr),
     /// A function application.
     Func(Func, Expr),
 }
+
+/// The terms of a sum or the factors of a product: up to six are stored in the node itself
+/// (as many as fit in the space a number takes), so most nodes are one allocation.
+pub type Children = SmallVec<[Expr; 6]>;
+
+const _: () = assert!(std::mem::size_of::<Node>() <= 72, "Node grew");
 
 /// A canonical, immutable, cheaply clonable expression.
 ///
@@ -665,7 +671,7 @@ impl Expr {
                     let rest = if fs.len() == 2 {
                         fs[1].clone()
                     } else {
-                        Expr::from_node(Node::Mul(fs[1..].to_vec()))
+                        Expr::from_node(Node::Mul(fs[1..].iter().cloned().collect()))
                     };
                     (q.clone(), rest)
                 }
@@ -820,7 +826,7 @@ impl Expr {
             }
         }
         items.sort_by(|a, b| rest_cmp(a.rest, b.rest));
-        let mut out = Vec::with_capacity(items.len() + 1);
+        let mut out = Children::with_capacity(items.len() + 1);
         if !constant.is_zero() {
             out.push(match (constants, constant_term) {
                 (1, Some(c)) => c.clone(),
@@ -869,7 +875,7 @@ impl Expr {
             } else if whole {
                 item.term.clone()
             } else {
-                Expr::from_node(Node::Mul(rest.to_vec()))
+                Expr::from_node(Node::Mul(rest.iter().cloned().collect()))
             };
         }
         if let Node::Mul(fs) = item.term.node() {
@@ -882,7 +888,7 @@ impl Expr {
                 return Expr::mul([Expr::num_q(c), rest[0].clone()]);
             }
         }
-        let mut v = Vec::with_capacity(rest.len() + 1);
+        let mut v = Children::with_capacity(rest.len() + 1);
         v.push(Expr::num_q(c));
         v.extend(rest.iter().cloned());
         Expr::from_node(Node::Mul(v))
@@ -1035,7 +1041,7 @@ impl Expr {
                 return Some(Expr::add_slice(&terms));
             }
         }
-        let mut v = Vec::with_capacity(out.len() + 1);
+        let mut v = Children::with_capacity(out.len() + 1);
         if !coeff.is_one() {
             v.push(match (numbers, coeff_factor) {
                 (1, Some(c)) => c.clone(),
@@ -1117,7 +1123,7 @@ impl Expr {
         }
         // Powers of positive integers with one exponent are merged: sqrt(2)*sqrt(3) = sqrt(6).
         let mut radicals: BTreeMap<Expr, BigInt> = BTreeMap::new();
-        let mut out: Vec<Expr> = Vec::new();
+        let mut out = Children::new();
         let mut renormalise = false;
         for (b, es) in bases {
             let e = if es.len() == 1 {

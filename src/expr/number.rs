@@ -234,7 +234,7 @@ fn numeric_pow_uncached(base: &Rational, exp: &Rational) -> Expr {
         coeff /= Rational::from_integer(denom.clone());
     }
     // Build directly: the pieces are canonical powers of distinct positive integers.
-    let mut all: Vec<Expr> = vec![Expr::num(coeff)];
+    let mut all: super::Children = smallvec::smallvec![Expr::num(coeff)];
     all.retain(|f| !f.is_one());
     let mut radicals = merge_same_exponent(factors);
     radicals.sort();
