@@ -64,13 +64,13 @@ impl Expr {
                 if du.is_zero() {
                     return Ok(Expr::zero());
                 }
-                let outer = match f {
-                    Func::Sin => Expr::cos(u.clone()),
-                    Func::Cos => Expr::neg(&Expr::sin(u.clone())),
-                    Func::Tan => Expr::powi(&Expr::cos(u.clone()), -2),
-                    Func::Exp => self.clone(),
-                };
-                Expr::mul([outer, du])
+                // One product of the outer derivative's factors and the inner derivative.
+                match f {
+                    Func::Sin => Expr::mul([Expr::cos(u.clone()), du]),
+                    Func::Cos => Expr::mul([Expr::int(-1), Expr::sin(u.clone()), du]),
+                    Func::Tan => Expr::mul([Expr::powi(&Expr::cos(u.clone()), -2), du]),
+                    Func::Exp => Expr::mul([self.clone(), du]),
+                }
             }
         })
     }

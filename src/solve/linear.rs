@@ -67,6 +67,12 @@ pub fn simplest(e: &Expr) -> Expr {
     if e.as_num().is_some() {
         return e.clone();
     }
+    // Nor has a monomial (a product of powers of atoms) another form: it is expanded, and
+    // over a common denominator it is itself.
+    if is_monomial(e) {
+        debug_assert_eq!(e.together(), *e, "together of the monomial {e:?}");
+        return e.clone();
+    }
     let mut candidates = vec![e.clone(), e.expand()];
     if !integer_polynomial(e) && symbolic_denominators(e) <= MAX_COMBINED_DENOMINATORS {
         candidates.push(e.together());
@@ -85,6 +91,18 @@ pub fn simplest(e: &Expr) -> Expr {
         }
     }
     best
+}
+
+/// True if no sum occurs in `e`, and every power has a number exponent and a base that is an
+/// atom (a symbol, pi or a number).
+fn is_monomial(e: &Expr) -> bool {
+    e.factors().iter().all(|f| match f.node() {
+        Node::Num(_) | Node::Sym(_) | Node::Pi => true,
+        Node::Pow(b, x) => {
+            x.as_num().is_some() && matches!(b.node(), Node::Num(_) | Node::Sym(_) | Node::Pi)
+        }
+        _ => false,
+    })
 }
 
 /// See [`simplest`].
