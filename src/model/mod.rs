@@ -7,6 +7,7 @@
 
 mod error;
 mod load;
+mod quick_toml;
 mod raw;
 
 pub use error::ModelError;

@@ -9,7 +9,7 @@ use std::fmt;
 use toml::Spanned;
 
 /// The whole file.
-#[derive(Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawFile {
     pub name: Option<Spanned<String>>,
@@ -25,7 +25,7 @@ pub(super) struct RawFile {
 }
 
 /// `[coordinate]`.
-#[derive(Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawCoordinate {
     pub symbol: Option<Spanned<String>>,
@@ -34,7 +34,7 @@ pub(super) struct RawCoordinate {
 }
 
 /// One entry of `[parameters]`.
-#[derive(Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(
     deny_unknown_fields,
     expecting = "a parameter table such as { value = \"1000\", unit = \"N/m\" }"
@@ -46,7 +46,7 @@ pub(super) struct RawParameter {
 }
 
 /// `[initial]`.
-#[derive(Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawInitial {
     pub position: Option<Spanned<Text>>,
@@ -54,7 +54,7 @@ pub(super) struct RawInitial {
 }
 
 /// `[balance]`.
-#[derive(Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawBalance {
     pub inertia: Option<Spanned<String>>,
@@ -62,7 +62,7 @@ pub(super) struct RawBalance {
 }
 
 /// `[energy]`.
-#[derive(Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawEnergy {
     pub kinetic: Option<Spanned<String>>,
@@ -72,7 +72,7 @@ pub(super) struct RawEnergy {
 }
 
 /// `{ label = "...", expr = "..." }`.
-#[derive(Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(
     deny_unknown_fields,
     expecting = "a term table such as { label = \"spring\", expr = \"-k*x\" }"
@@ -83,6 +83,7 @@ pub(super) struct RawTerm {
 }
 
 /// A value written as a string expression or as a TOML number.
+#[derive(Debug)]
 pub(super) enum Text {
     /// A string, to be parsed as an expression.
     Expr(String),
