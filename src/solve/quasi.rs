@@ -59,51 +59,87 @@ fn monomial_coefficient(u: &Expr) -> Option<Expr> {
     Some(Expr::mul(rest))
 }
 
+/// A term `c * t^k * exp(a t) * trig(w t)` as its basis function and the factors of `c`.
+fn split_term(term: &Expr) -> Option<(Basis, Vec<Expr>)> {
+    let t_sym = crate::solve::time();
+    let t = Expr::time();
+    let mut basis = Basis {
+        k: 0,
+        rate: None,
+        trig: None,
+    };
+    let mut coeff = Vec::new();
+    for f in term.factors() {
+        if !f.contains(&t_sym) {
+            coeff.push(f.clone());
+            continue;
+        }
+        match f.node() {
+            _ if *f == t => basis.k += 1,
+            Node::Pow(b, x) if *b == t => {
+                let n = x
+                    .as_num()
+                    .filter(|q| q.is_integer() && q.is_positive())
+                    .and_then(|q| q.to_integer().to_u32())?;
+                basis.k = basis.k.checked_add(n)?;
+            }
+            Node::Func(Func::Exp, u) if basis.rate.is_none() => {
+                basis.rate = Some(linear_coefficient(u)?);
+            }
+            Node::Func(g @ (Func::Cos | Func::Sin), u) if basis.trig.is_none() => {
+                let kind = if *g == Func::Cos {
+                    Trig::Cos
+                } else {
+                    Trig::Sin
+                };
+                basis.trig = Some((kind, linear_coefficient(u)?));
+            }
+            _ => return None,
+        }
+    }
+    Some((basis, coeff))
+}
+
+/// The value and the time derivative at `t = 0` of a sum of terms
+/// `c * t^k * exp(a t) * trig(w t)`, term by term: the value is `c` for `k = 0` without a sine;
+/// the derivative is `c` for `k = 1` without a sine, and for `k = 0` it is `a c` (with an
+/// exponential, without a sine) plus `w c` (with a sine). Each is the product and the sum that
+/// substituting `t = 0` into the expression and into its derivative builds. `None` if a term
+/// is of another shape.
+pub fn value_and_slope_at_zero(e: &Expr) -> Option<(Expr, Expr)> {
+    let mut value = Vec::new();
+    let mut slope = Vec::new();
+    for term in e.terms() {
+        let (basis, coeff) = split_term(term)?;
+        let sine = matches!(basis.trig, Some((Trig::Sin, _)));
+        match basis.k {
+            0 => {
+                if !sine {
+                    value.push(Expr::mul(coeff.iter().cloned()));
+                    if let Some(a) = &basis.rate {
+                        slope.push(Expr::mul(coeff.iter().chain([a]).cloned()));
+                    }
+                } else if let Some((_, w)) = &basis.trig {
+                    slope.push(Expr::mul(coeff.iter().chain([w]).cloned()));
+                }
+            }
+            1 if !sine => slope.push(Expr::mul(coeff)),
+            _ => {}
+        }
+    }
+    Some((Expr::add(value), Expr::add(slope)))
+}
+
 impl QuasiPolynomial {
     /// Reads an expanded sum; `None` if a term depends on `t` in another way (a power of a
     /// trigonometric function, a product of two of them, an argument not linear in `t`...).
     pub fn parse(e: &Expr) -> Option<QuasiPolynomial> {
-        let t_sym = crate::solve::time();
-        let t = Expr::time();
         let mut out = QuasiPolynomial::default();
         if e.is_zero() {
             return Some(out);
         }
         for term in e.terms() {
-            let mut basis = Basis {
-                k: 0,
-                rate: None,
-                trig: None,
-            };
-            let mut coeff = Vec::new();
-            for f in term.factors() {
-                if !f.contains(&t_sym) {
-                    coeff.push(f.clone());
-                    continue;
-                }
-                match f.node() {
-                    _ if *f == t => basis.k += 1,
-                    Node::Pow(b, x) if *b == t => {
-                        let n = x
-                            .as_num()
-                            .filter(|q| q.is_integer() && q.is_positive())
-                            .and_then(|q| q.to_integer().to_u32())?;
-                        basis.k = basis.k.checked_add(n)?;
-                    }
-                    Node::Func(Func::Exp, u) if basis.rate.is_none() => {
-                        basis.rate = Some(linear_coefficient(u)?);
-                    }
-                    Node::Func(g @ (Func::Cos | Func::Sin), u) if basis.trig.is_none() => {
-                        let kind = if *g == Func::Cos {
-                            Trig::Cos
-                        } else {
-                            Trig::Sin
-                        };
-                        basis.trig = Some((kind, linear_coefficient(u)?));
-                    }
-                    _ => return None,
-                }
-            }
+            let (basis, coeff) = split_term(term)?;
             out.terms.entry(basis).or_default().push(Expr::mul(coeff));
         }
         Some(out)
@@ -248,6 +284,24 @@ mod tests {
             let e = parse_expr(s).unwrap().expand();
             assert_eq!(qp(s).at_zero(), e.subs(&at0), "{s}");
         }
+    }
+
+    #[test]
+    fn value_and_slope_at_zero_agree_with_substitution() {
+        let t = crate::solve::time();
+        let at0 = [(t.clone(), Expr::zero())].into_iter().collect();
+        for s in [
+            "3*cos(2*t) - a*sin(w*t)/b + c + t*sin(t) + t*cos(w*t)/2 + t^2",
+            "A_1*sin(omega_n*t) + A_2*cos(omega_n*t) + f0*t*sin(omega_n*t)/(2*omega_n)",
+            "exp(-z*w*t)*(A*cos(wd*t) + B*sin(wd*t)) + t^3*exp(-2*t) + exp(3*t)*t",
+            "A*exp(-15*t - 5*t*sqrt(5)) + B*exp(-15*t + 5*t*sqrt(5)) + sin(204*t/25)",
+        ] {
+            let e = parse_expr(s).unwrap().expand();
+            let (value, slope) = value_and_slope_at_zero(&e).unwrap();
+            assert_eq!(value, e.subs(&at0), "{s}");
+            assert_eq!(slope, e.diff(&t).unwrap().subs(&at0), "{s}");
+        }
+        assert!(value_and_slope_at_zero(&parse_expr("cos(t)^2").unwrap()).is_none());
     }
 
     #[test]
