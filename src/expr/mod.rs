@@ -916,6 +916,27 @@ impl Expr {
         )
     }
 
+    /// The product of some of the factors of one canonical product, in their order: `Expr::mul`
+    /// of them, built directly, since what remains of a canonical product is canonical (except
+    /// a number times a sum, which is distributed).
+    pub fn mul_of_factors<'a>(factors: impl IntoIterator<Item = &'a Expr>) -> Expr {
+        let factors: Children = factors.into_iter().cloned().collect();
+        match factors.as_slice() {
+            [] => return Expr::one(),
+            [one] => return one.clone(),
+            [n, s] if n.as_num().is_some() && matches!(s.node(), Node::Add(_)) => {
+                return Expr::mul_slice(&factors)
+            }
+            _ => {}
+        }
+        #[cfg(debug_assertions)]
+        let general = Expr::mul_slice(&factors);
+        let e = Expr::from_node(Node::Mul(factors));
+        #[cfg(debug_assertions)]
+        debug_assert_eq!(e, general, "factors of a canonical product");
+        e
+    }
+
     /// The canonical product of `factors`.
     pub fn mul(factors: impl IntoIterator<Item = Expr>) -> Expr {
         let factors: SmallVec<[Expr; 8]> = factors.into_iter().collect();

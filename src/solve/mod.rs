@@ -19,7 +19,7 @@ pub use resonance::Decision;
 
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use crate::steps::{Equation, Rule, StepLog};
-use num_traits::{Signed, ToPrimitive};
+use num_traits::Signed;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -675,43 +675,13 @@ fn decompose(e: &Expr, freq: &Expr) -> Result<BTreeMap<(u32, Trig), Expr>, Solve
 
 /// `c * t^k * cos(w t)` -> `(k, Cos, w, c)`; a term free of trig functions has frequency 0.
 fn split_term(term: &Expr) -> Result<(u32, Trig, Expr, Expr), SolveError> {
-    let t = time();
     let unsupported = || SolveError::UnsupportedForcing(term.to_string());
-    let mut k = 0u32;
-    let mut trig: Option<(Trig, Expr)> = None;
-    let mut rest = Vec::new();
-    for f in term.factors() {
-        if !f.contains(&t) {
-            rest.push(f.clone());
-            continue;
-        }
-        match f.node() {
-            Node::Sym(_) => k += 1,
-            Node::Pow(b, e) if b.as_sym() == Some(&t) => {
-                let n = e
-                    .as_num()
-                    .filter(|q| q.is_integer() && q.is_positive())
-                    .and_then(|q| q.to_integer().to_u32())
-                    .ok_or_else(unsupported)?;
-                k += n;
-            }
-            Node::Func(func @ (Func::Cos | Func::Sin), arg) if trig.is_none() => {
-                let poly = arg.polynomial_in(&t).map_err(|_| unsupported())?;
-                if poly.degree() != 1 || !poly.coeff(0).is_zero() {
-                    return Err(unsupported());
-                }
-                let kind = if *func == Func::Cos {
-                    Trig::Cos
-                } else {
-                    Trig::Sin
-                };
-                trig = Some((kind, poly.coeff(1)));
-            }
-            _ => return Err(unsupported()),
-        }
+    let (basis, coeff) = quasi::split_term(term).ok_or_else(unsupported)?;
+    if basis.rate.is_some() {
+        return Err(unsupported());
     }
-    let (kind, freq) = trig.unwrap_or((Trig::Cos, Expr::zero()));
-    Ok((k, kind, freq, Expr::mul(rest)))
+    let (kind, freq) = basis.trig.unwrap_or((Trig::Cos, Expr::zero()));
+    Ok((basis.k, kind, freq, Expr::mul_of_factors(coeff)))
 }
 
 /// Checks that undetermined coefficients can handle a forcing term.

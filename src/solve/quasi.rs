@@ -30,16 +30,31 @@ pub struct QuasiPolynomial {
     pub terms: BTreeMap<Basis, Vec<Expr>>,
 }
 
-/// `u = c * t` with `c` free of `t` (a sum of such terms included): returns `c`.
+/// `u = c * t` with `c` free of `t`: returns `c` (as `polynomial_in` finds it, which is the
+/// general route; a product with the factor `t`, or a sum of such, is read directly).
 fn linear_coefficient(u: &Expr) -> Option<Expr> {
-    if let Node::Add(ts) = u.node() {
-        let cs: Option<Vec<Expr>> = ts.iter().map(monomial_coefficient).collect();
-        return Some(Expr::add(cs?));
+    let direct = match u.node() {
+        Node::Add(ts) => ts
+            .iter()
+            .map(monomial_coefficient)
+            .collect::<Option<Vec<_>>>()
+            .map(Expr::add),
+        _ => monomial_coefficient(u),
+    };
+    if let Some(c) = direct {
+        #[cfg(debug_assertions)]
+        {
+            let p = u.polynomial_in(&crate::solve::time()).expect("linear");
+            debug_assert!(p.degree() == 1 && p.coeff(0).is_zero() && p.coeff(1) == c);
+        }
+        return Some(c);
     }
-    monomial_coefficient(u)
+    let p = u.polynomial_in(&crate::solve::time()).ok()?;
+    (p.degree() == 1 && p.coeff(0).is_zero()).then(|| p.coeff(1))
 }
 
-/// `u = c * t` for a product `u` (or `t` itself): returns `c`.
+/// `u = c * t` for a product `u` (or `t` itself) with one factor `t` and the others free of
+/// it: returns `c`.
 fn monomial_coefficient(u: &Expr) -> Option<Expr> {
     let t = Expr::time();
     if *u == t {
@@ -47,20 +62,24 @@ fn monomial_coefficient(u: &Expr) -> Option<Expr> {
     }
     let fs = u.factors();
     let at = fs.iter().position(|f| *f == t)?;
-    let rest: Vec<Expr> = fs
+    let t_sym = crate::solve::time();
+    if fs
         .iter()
         .enumerate()
-        .filter(|&(i, _)| i != at)
-        .map(|(_, f)| f.clone())
-        .collect();
-    if rest.iter().any(|f| f.contains(&crate::solve::time())) {
+        .any(|(i, f)| i != at && f.contains(&t_sym))
+    {
         return None;
     }
-    Some(Expr::mul(rest))
+    Some(Expr::mul_of_factors(
+        fs.iter()
+            .enumerate()
+            .filter(|&(i, _)| i != at)
+            .map(|(_, f)| f),
+    ))
 }
 
 /// A term `c * t^k * exp(a t) * trig(w t)` as its basis function and the factors of `c`.
-fn split_term(term: &Expr) -> Option<(Basis, Vec<Expr>)> {
+pub fn split_term(term: &Expr) -> Option<(Basis, Vec<&Expr>)> {
     let t_sym = crate::solve::time();
     let t = Expr::time();
     let mut basis = Basis {
@@ -71,7 +90,7 @@ fn split_term(term: &Expr) -> Option<(Basis, Vec<Expr>)> {
     let mut coeff = Vec::new();
     for f in term.factors() {
         if !f.contains(&t_sym) {
-            coeff.push(f.clone());
+            coeff.push(f);
             continue;
         }
         match f.node() {
@@ -115,15 +134,15 @@ pub fn value_and_slope_at_zero(e: &Expr) -> Option<(Expr, Expr)> {
         match basis.k {
             0 => {
                 if !sine {
-                    value.push(Expr::mul(coeff.iter().cloned()));
+                    value.push(Expr::mul_of_factors(coeff.iter().copied()));
                     if let Some(a) = &basis.rate {
-                        slope.push(Expr::mul(coeff.iter().chain([a]).cloned()));
+                        slope.push(Expr::mul(coeff.iter().copied().chain([a]).cloned()));
                     }
                 } else if let Some((_, w)) = &basis.trig {
-                    slope.push(Expr::mul(coeff.iter().chain([w]).cloned()));
+                    slope.push(Expr::mul(coeff.iter().copied().chain([w]).cloned()));
                 }
             }
-            1 if !sine => slope.push(Expr::mul(coeff)),
+            1 if !sine => slope.push(Expr::mul_of_factors(coeff)),
             _ => {}
         }
     }
@@ -140,7 +159,10 @@ impl QuasiPolynomial {
         }
         for term in e.terms() {
             let (basis, coeff) = split_term(term)?;
-            out.terms.entry(basis).or_default().push(Expr::mul(coeff));
+            out.terms
+                .entry(basis)
+                .or_default()
+                .push(Expr::mul_of_factors(coeff));
         }
         Some(out)
     }
