@@ -53,19 +53,49 @@ pub type Rational = BigRational;
 /// A named quantity: a parameter, time `t`, or the coordinate and its time derivatives.
 ///
 /// `primes` counts time derivatives: `x` has 0, `x'` has 1 and `x''` has 2.
-#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+#[derive(Clone, Debug)]
 pub struct Symbol {
     name: Shared<str>,
     primes: u8,
+    /// The hash of the name, computed once (for the structural hash and the symbol bit).
+    name_hash: u64,
+}
+
+/// Equal names and primes; the stored hashes decide most inequalities at once.
+impl PartialEq for Symbol {
+    fn eq(&self, other: &Symbol) -> bool {
+        self.name_hash == other.name_hash && self.primes == other.primes && self.name == other.name
+    }
+}
+
+impl Eq for Symbol {}
+
+/// By name, then by primes (the hash plays no part in the order).
+impl Ord for Symbol {
+    fn cmp(&self, other: &Symbol) -> Ordering {
+        self.name
+            .cmp(&other.name)
+            .then_with(|| self.primes.cmp(&other.primes))
+    }
+}
+
+impl PartialOrd for Symbol {
+    fn partial_cmp(&self, other: &Symbol) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl std::hash::Hash for Symbol {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.name.hash(state);
+        self.primes.hash(state);
+    }
 }
 
 impl Symbol {
     /// A symbol without primes.
     pub fn new(name: &str) -> Symbol {
-        Symbol {
-            name: Shared::from(name),
-            primes: 0,
-        }
+        Symbol::with_primes(name, 0)
     }
 
     /// A symbol with `primes` time derivatives.
@@ -73,6 +103,7 @@ impl Symbol {
         Symbol {
             name: Shared::from(name),
             primes,
+            name_hash: hash_bytes(0x5eed, name.as_bytes()),
         }
     }
 
@@ -91,6 +122,7 @@ impl Symbol {
         Symbol {
             name: self.name.clone(),
             primes,
+            name_hash: self.name_hash,
         }
     }
 
@@ -210,10 +242,18 @@ fn mix(h: u64, x: u64) -> u64 {
 }
 
 fn hash_bytes(mut h: u64, bytes: &[u8]) -> u64 {
-    for chunk in bytes.chunks(8) {
-        let mut w = [0u8; 8];
-        w[..chunk.len()].copy_from_slice(chunk);
-        h = mix(h, u64::from_le_bytes(w));
+    let mut chunks = bytes.chunks_exact(8);
+    for chunk in &mut chunks {
+        h = mix(h, u64::from_le_bytes(chunk.try_into().expect("8 bytes")));
+    }
+    let rest = chunks.remainder();
+    if !rest.is_empty() {
+        // The last bytes little-endian in one word, as if padded with zeros.
+        let w = rest
+            .iter()
+            .rev()
+            .fold(0u64, |w, &b| (w << 8) | u64::from(b));
+        h = mix(h, w);
     }
     mix(h, bytes.len() as u64)
 }
@@ -235,10 +275,7 @@ fn hash_bigint(h: u64, n: &BigInt) -> u64 {
 
 impl Symbol {
     fn structural_hash(&self) -> u64 {
-        mix(
-            hash_bytes(0x5eed, self.name.as_bytes()),
-            u64::from(self.primes),
-        )
+        mix(self.name_hash, u64::from(self.primes))
     }
 }
 
