@@ -239,6 +239,7 @@ fn numer_denom_general(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
         return (e.clone(), Denom::one());
     }
     match e.node() {
+        Node::Num(q) if q.is_integer() => (e.clone(), Denom::one()),
         Node::Num(q) => (
             Expr::num(Rational::from_integer(q.numer().clone())),
             Denom {
@@ -386,6 +387,11 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
         let c = t.split_coeff().0;
         g = gcd_int(&g, c.numer());
         l = lcm_int(&l, c.denom());
+    }
+    // Already coprime integers over an integer denominator that shares nothing with them:
+    // nothing to move (the general step below would multiply by 1 twice).
+    if g.is_one() && l.is_one() {
+        return (numer, denom);
     }
     if !g.is_zero() {
         let content = ratio(g, l);

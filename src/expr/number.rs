@@ -61,6 +61,20 @@ pub fn parse_decimal(text: &str) -> Result<Rational, NumberError> {
         }
         exp10 = if neg { -v } else { v };
     }
+    // Up to 18 digits and a small power of ten: machine words, the same reduced value.
+    if int_part.len() + frac_part.len() <= 18
+        && (-18..=0).contains(&(exp10 - frac_part.len() as i64))
+    {
+        let mantissa = int_part
+            .bytes()
+            .chain(frac_part.bytes())
+            .fold(0i64, |m, b| m * 10 + i64::from(b - b'0'));
+        let shift = u32::try_from(frac_part.len() as i64 - exp10).unwrap_or(0);
+        return Ok(super::small::ratio(
+            BigInt::from(mantissa),
+            BigInt::from(10i64.pow(shift)),
+        ));
+    }
     let all_digits = format!("{int_part}{frac_part}");
     let mantissa: BigInt = if all_digits.is_empty() {
         BigInt::zero()
@@ -288,4 +302,45 @@ fn merge_same_exponent(radicals: Vec<Expr>) -> Vec<Expr> {
         )));
     }
     other
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The value of a decimal by the definition: its digits over a power of ten.
+    fn by_definition(digits: &str, frac_len: usize, exp10: i64) -> Rational {
+        let m: BigInt = digits.parse().unwrap();
+        let e = exp10 - frac_len as i64;
+        let ten = BigInt::from(10);
+        if e >= 0 {
+            Rational::from_integer(m * Pow::pow(&ten, e.unsigned_abs()))
+        } else {
+            Rational::new(m, Pow::pow(&ten, e.unsigned_abs()))
+        }
+    }
+
+    #[test]
+    fn decimals_are_exact_on_both_sides_of_the_machine_word_route() {
+        for (text, digits, frac, exp) in [
+            ("0.01", "001", 2, 0),
+            ("9.81", "981", 2, 0),
+            ("1000", "1000", 0, 0),
+            ("0.175", "0175", 3, 0),
+            ("2.5e-3", "25", 1, -3),
+            ("1e3", "1", 0, 3),
+            ("123456789012345678", "123456789012345678", 0, 0),
+            ("1234567890123456789", "1234567890123456789", 0, 0),
+            ("0.123456789012345678", "0123456789012345678", 18, 0),
+            ("5e-18", "5", 0, -18),
+            ("5e-19", "5", 0, -19),
+            ("10.000", "10000", 3, 0),
+        ] {
+            assert_eq!(
+                parse_decimal(text).unwrap(),
+                by_definition(digits, frac, exp),
+                "{text}"
+            );
+        }
+    }
 }
