@@ -60,9 +60,17 @@ fn bracket_from(out: &mut String, start: usize, prec: Prec, min: Prec) -> Prec {
     }
 }
 
-/// Writes an integer.
+/// Writes an integer (through `u64` when it fits: the same digits, without `BigInt`'s
+/// conversion to a digit vector).
 fn int(out: &mut String, n: &BigInt) {
-    let _ = write!(out, "{n}");
+    match num_traits::ToPrimitive::to_u64(n) {
+        Some(v) => {
+            let _ = write!(out, "{v}");
+        }
+        None => {
+            let _ = write!(out, "{n}");
+        }
+    }
 }
 
 impl TextPrinter {
