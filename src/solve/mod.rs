@@ -312,16 +312,18 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         );
         // Initial conditions: q(0) = x0, q'(0) = v0, linear in A_1, A_2.
         let at0: BTreeMap<Symbol, Expr> = [(time(), Expr::zero())].into_iter().collect();
+        let by_substitution =
+            || -> Result<_, SolveError> { Ok((total.subs(&at0), total.diff(&time())?.subs(&at0))) };
         let (x_at0, v_at0) = match quasi::value_and_slope_at_zero(&total.expand()) {
             Some(found) => {
                 debug_assert_eq!(
-                    found,
-                    (total.subs(&at0), total.diff(&time())?.subs(&at0)),
+                    Some(&found),
+                    by_substitution().ok().as_ref(),
                     "initial values of {total:?}"
                 );
                 found
             }
-            None => (total.subs(&at0), total.diff(&time())?.subs(&at0)),
+            None => by_substitution()?,
         };
         let eq_pos = Equation::new(x_at0, p.x0.clone());
         let eq_vel = Equation::new(v_at0, p.v0.clone());

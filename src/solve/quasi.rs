@@ -33,6 +33,10 @@ pub struct QuasiPolynomial {
 /// `u = c * t` with `c` free of `t`: returns `c` (as `polynomial_in` finds it, which is the
 /// general route; a product with the factor `t`, or a sum of such, is read directly).
 fn linear_coefficient(u: &Expr) -> Option<Expr> {
+    let general = || {
+        let p = u.polynomial_in(&crate::solve::time()).ok()?;
+        (p.degree() == 1 && p.coeff(0).is_zero()).then(|| p.coeff(1))
+    };
     let direct = match u.node() {
         Node::Add(ts) => ts
             .iter()
@@ -41,16 +45,13 @@ fn linear_coefficient(u: &Expr) -> Option<Expr> {
             .map(Expr::add),
         _ => monomial_coefficient(u),
     };
-    if let Some(c) = direct {
-        #[cfg(debug_assertions)]
-        {
-            let p = u.polynomial_in(&crate::solve::time()).expect("linear");
-            debug_assert!(p.degree() == 1 && p.coeff(0).is_zero() && p.coeff(1) == c);
+    match direct {
+        Some(c) => {
+            debug_assert_eq!(Some(&c), general().as_ref(), "coefficient of t in {u:?}");
+            Some(c)
         }
-        return Some(c);
+        None => general(),
     }
-    let p = u.polynomial_in(&crate::solve::time()).ok()?;
-    (p.degree() == 1 && p.coeff(0).is_zero()).then(|| p.coeff(1))
 }
 
 /// `u = c * t` for a product `u` (or `t` itself) with one factor `t` and the others free of
