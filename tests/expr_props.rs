@@ -170,9 +170,14 @@ proptest! {
 
 fn analytic() -> impl Strategy<Value = Raw> {
     // Functions of theta alone, without division: analytic at 0.
+    analytic_in(Just(2usize))
+}
+
+/// Expressions without division in the variables that `var` picks: analytic at 0.
+fn analytic_in(var: impl Strategy<Value = usize> + 'static) -> impl Strategy<Value = Raw> {
     let leaf = prop_oneof![
         (-5i64..6, 1i64..4).prop_map(|(n, d)| Raw::Num(n, d)),
-        Just(Raw::Var(2)),
+        var.prop_map(Raw::Var),
     ];
     leaf.prop_recursive(3, 12, 2, |inner| {
         prop_oneof![
@@ -200,6 +205,40 @@ proptest! {
             let m: BTreeMap<Symbol, f64> = [(th.clone(), h)].into_iter().collect();
             match (e.eval_f64(&m), s.eval_f64(&m)) {
                 (Ok(a), Ok(b)) => Some((a - b).abs()),
+                _ => None,
+            }
+        };
+        let (Some(e1), Some(e2)) = (err(2e-2), err(1e-2)) else { return Ok(()) };
+        prop_assume!(e1.is_finite() && e1 < 1e3);
+        if e1 > 1e-11 {
+            let ratio = e1 / e2.max(1e-300);
+            let expected = f64::from(1u32 << (n + 1));
+            prop_assert!(ratio > 0.6 * expected, "{e} ~ {s}: errors {e1:e}, {e2:e}, ratio {ratio}");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+
+    /// Jointly in x and theta: along the ray (h a, h b), halving h divides the error of the
+    /// Taylor polynomial of total degree n by about 2^(n+1). (In debug builds the direct
+    /// Taylor polynomial is also compared with the one by scaling both variables.)
+    #[test]
+    fn joint_taylor_error_has_the_expected_order(
+        r in analytic_in(prop_oneof![Just(0usize), Just(2usize)]),
+        n in 1u32..3,
+        a in 0.3f64..1.0,
+        b in -1.0f64..-0.3,
+    ) {
+        let vars = [Symbol::new("x"), Symbol::new("theta")];
+        let e = r.build();
+        let s = e.series(&vars, n).expect("analytic");
+        let err = |h: f64| {
+            let m: BTreeMap<Symbol, f64> =
+                [(vars[0].clone(), a * h), (vars[1].clone(), b * h)].into_iter().collect();
+            match (e.eval_f64(&m), s.eval_f64(&m)) {
+                (Ok(u), Ok(w)) => Some((u - w).abs()),
                 _ => None,
             }
         };

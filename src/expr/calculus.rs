@@ -107,11 +107,69 @@ impl Expr {
         })
     }
 
-    /// The Taylor polynomial of total degree `order` about 0, jointly in `vars`.
+    /// The Taylor polynomial of total degree `order` about 0, jointly in `vars`:
+    /// `sum over |alpha| <= order of d^alpha f(0) / alpha! * vars^alpha`.
     ///
-    /// Each variable `v` is scaled as `eps * v`, the result is expanded in `eps` to `order`,
-    /// and `eps` is set back to 1: terms of joint degree up to `order` are kept.
+    /// Each mixed partial derivative is taken once, in nondecreasing order of the variables
+    /// (`d_x d_y f`, never also `d_y d_x f`), and a branch stops where the derivative is 0.
+    /// A variable the value does not contain costs one symbol test.
     pub fn series(&self, vars: &[Symbol], order: u32) -> Result<Expr, OpError> {
+        let at_zero: BTreeMap<Symbol, Expr> =
+            vars.iter().map(|v| (v.clone(), Expr::zero())).collect();
+        let mut terms = Vec::new();
+        // (derivative, index of the last variable it was taken by, multi-index)
+        let mut stack = vec![(self.clone(), 0usize, vec![0u32; vars.len()])];
+        while let Some((g, first, alpha)) = stack.pop() {
+            let c = g.subs(&at_zero);
+            if c.is_undefined() {
+                return Err(OpError::NotAnalytic(self.to_string()));
+            }
+            let degree: u32 = alpha.iter().sum();
+            if !c.is_zero() {
+                let mut factors = vec![c];
+                let mut factorial = BigInt::from(1);
+                for (v, &k) in vars.iter().zip(&alpha) {
+                    for j in 2..=k {
+                        factorial *= BigInt::from(j);
+                    }
+                    if k > 0 {
+                        factors.push(Expr::powi(&Expr::sym(v.clone()), i64::from(k)));
+                    }
+                }
+                factors.push(Expr::num(Rational::new(BigInt::from(1), factorial)));
+                terms.push(Expr::mul(factors));
+            }
+            if degree == order {
+                continue;
+            }
+            for (j, v) in vars.iter().enumerate().skip(first) {
+                if !g.contains(v) {
+                    continue;
+                }
+                let dg = g.diff(v)?;
+                if dg.is_zero() {
+                    continue;
+                }
+                let mut next = alpha.clone();
+                next[j] += 1;
+                stack.push((dg, j, next));
+            }
+        }
+        let direct = Expr::add(terms).expand();
+        #[cfg(debug_assertions)]
+        {
+            if let Ok(scaled) = self.series_by_scaling(vars, order) {
+                debug_assert_eq!(direct, scaled, "Taylor polynomial of {self:?}");
+            }
+        }
+        Ok(direct)
+    }
+
+    /// The Taylor polynomial by another route, which the direct one is checked against in
+    /// debug builds: each variable `v` is scaled as `eps * v`, the result is expanded in
+    /// `eps` to `order`, and `eps` is set back to 1.
+    #[cfg(debug_assertions)]
+    fn series_by_scaling(&self, vars: &[Symbol], order: u32) -> Result<Expr, OpError> {
         let eps = Symbol::new("\u{3b5}");
         let eps_e = Expr::sym(eps.clone());
         let scale: BTreeMap<Symbol, Expr> = vars

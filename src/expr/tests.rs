@@ -241,6 +241,43 @@ fn series_linearises() {
     assert!((n(1) / t.clone()).series(&[th], 1).is_err());
 }
 
+/// Joint Taylor polynomials with mixed terms, against the known expansions: the mixed
+/// partial derivatives are each taken once and divided by `alpha!`.
+#[test]
+fn series_is_joint_in_several_variables() {
+    let (x, y) = (Symbol::new("x"), Symbol::new("y"));
+    let (xe, ye) = (Expr::sym(x.clone()), Expr::sym(y.clone()));
+    let vars = [x.clone(), y.clone()];
+    // cos(x) exp(y) = 1 + y + y^2/2 - x^2/2 + ... to total degree 2.
+    same(
+        (Expr::cos(xe.clone()) * Expr::func(Func::Exp, ye.clone()))
+            .series(&vars, 2)
+            .expect("series"),
+        (n(1) + ye.clone() + Expr::powi(&ye, 2) / n(2) - Expr::powi(&xe, 2) / n(2)).expand(),
+    );
+    // sin(x + y) = (x + y) - (x + y)^3/6 + ... to total degree 3 (the mixed terms x^2 y / 2
+    // and x y^2 / 2 need the divisions by 2! 1!).
+    let s = xe.clone() + ye.clone();
+    same(
+        Expr::sin(s.clone()).series(&vars, 3).expect("series"),
+        (s.clone() - Expr::powi(&s, 3) / n(6)).expand(),
+    );
+    // exp(x y) = 1 + x y + x^2 y^2 / 2 + ...: degree 3 keeps only 1 + x y.
+    same(
+        Expr::func(Func::Exp, xe.clone() * ye.clone())
+            .series(&vars, 3)
+            .expect("series"),
+        n(1) + xe.clone() * ye.clone(),
+    );
+    // Order 0 is the value at 0; a variable the value lacks changes nothing.
+    same(
+        Expr::cos(xe.clone() + n(1))
+            .series(&vars, 0)
+            .expect("series"),
+        Expr::cos(n(1)),
+    );
+}
+
 #[test]
 fn evaluation_errors_are_values() {
     let env: BTreeMap<Symbol, f64> = [(Symbol::new("x"), 0.0)].into_iter().collect();
