@@ -61,12 +61,10 @@ fn bracket_from(out: &mut String, start: usize, prec: Prec, min: Prec) -> Prec {
 }
 
 /// Writes an integer (through `u64` when it fits: the same digits, without `BigInt`'s
-/// conversion to a digit vector).
+/// conversion to a digit vector or the formatting machinery).
 fn int(out: &mut String, n: &BigInt) {
     match num_traits::ToPrimitive::to_u64(n) {
-        Some(v) => {
-            let _ = write!(out, "{v}");
-        }
+        Some(v) => out.push_str(itoa::Buffer::new().format(v)),
         None => {
             let _ = write!(out, "{n}");
         }
