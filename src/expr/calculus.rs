@@ -2,6 +2,7 @@
 
 use super::{Expr, Func, Node, OpError, Rational, Symbol};
 use num_bigint::BigInt;
+use smallvec::SmallVec;
 use std::collections::BTreeMap;
 
 impl Expr {
@@ -27,16 +28,16 @@ impl Expr {
             Node::Add(ts) => Expr::add(
                 ts.iter()
                     .map(|t| t.diff_where(d, varies))
-                    .collect::<Result<Vec<_>, _>>()?,
+                    .collect::<Result<SmallVec<[Expr; 8]>, _>>()?,
             ),
             Node::Mul(fs) => {
-                let mut terms = Vec::with_capacity(fs.len());
+                let mut terms: SmallVec<[Expr; 8]> = SmallVec::new();
                 for (i, f) in fs.iter().enumerate() {
                     let df = f.diff_where(d, varies)?;
                     if df.is_zero() {
                         continue;
                     }
-                    let mut prod = Vec::with_capacity(fs.len());
+                    let mut prod: SmallVec<[Expr; 8]> = SmallVec::with_capacity(fs.len());
                     prod.extend(fs[..i].iter().cloned());
                     prod.push(df);
                     prod.extend(fs[i + 1..].iter().cloned());

@@ -81,7 +81,7 @@ impl Expr {
     fn expand_full(&self) -> Expr {
         match self.node() {
             Node::Num(_) | Node::Pi | Node::Sym(_) => self.clone(),
-            Node::Add(ts) => Expr::add(ts.iter().map(Expr::expand).collect::<Vec<_>>()),
+            Node::Add(ts) => Expr::add(ts.iter().map(Expr::expand)),
             Node::Mul(fs) => distribute(fs.iter().map(Expr::expand).collect()),
             Node::Pow(b, e) => {
                 let b = b.expand();
@@ -164,6 +164,25 @@ impl Expr {
 }
 
 fn distribute(factors: Vec<Expr>) -> Expr {
+    // Factors that are not sums multiply out to their product, at once rather than one
+    // partial product per factor.
+    if factors.iter().all(|f| !matches!(f.node(), Node::Add(_))) {
+        let p = Expr::mul(factors.iter().cloned());
+        let fast = if p.factors().iter().any(|f| matches!(f.node(), Node::Add(_))) {
+            p.expand()
+        } else {
+            p
+        };
+        #[cfg(debug_assertions)]
+        debug_assert_eq!(fast, distribute_stepwise(factors), "expanded product");
+        return fast;
+    }
+    distribute_stepwise(factors)
+}
+
+/// [`distribute`] one factor at a time: each partial product's terms times each term of the
+/// next factor.
+fn distribute_stepwise(factors: Vec<Expr>) -> Expr {
     let mut acc: Vec<Expr> = vec![Expr::one()];
     for f in factors {
         let fterms = f.terms();
