@@ -59,6 +59,9 @@ pub struct Symbol {
     primes: u8,
     /// The hash of the name, computed once (for the structural hash and the symbol bit).
     name_hash: u64,
+    /// The first eight bytes of the name, big-endian and padded with zero bytes: where two
+    /// prefixes differ they order the names as the whole names do (see [`Symbol::cmp`]).
+    prefix: u64,
 }
 
 /// Equal names and primes; the stored hashes decide most inequalities at once.
@@ -71,11 +74,21 @@ impl PartialEq for Symbol {
 impl Eq for Symbol {}
 
 /// By name, then by primes (the hash plays no part in the order).
+///
+/// The padded prefixes decide first: if they differ at byte `i`, the names agree before `i`
+/// and, at `i`, either both have a byte (which the prefixes compare) or one has ended (its
+/// zero padding is below the other's byte, a shorter name before a longer one, or the other
+/// has a zero byte there and the prefixes would not differ). Equal prefixes compare the names.
 impl Ord for Symbol {
     fn cmp(&self, other: &Symbol) -> Ordering {
-        self.name
-            .cmp(&other.name)
-            .then_with(|| self.primes.cmp(&other.primes))
+        let by_name = match self.prefix.cmp(&other.prefix) {
+            Ordering::Equal => self.name.cmp(&other.name),
+            decided => {
+                debug_assert_eq!(decided, self.name.cmp(&other.name), "{self:?} {other:?}");
+                decided
+            }
+        };
+        by_name.then_with(|| self.primes.cmp(&other.primes))
     }
 }
 
@@ -100,10 +113,14 @@ impl Symbol {
 
     /// A symbol with `primes` time derivatives.
     pub fn with_primes(name: &str, primes: u8) -> Symbol {
+        let mut prefix = [0u8; 8];
+        let head = &name.as_bytes()[..name.len().min(8)];
+        prefix[..head.len()].copy_from_slice(head);
         Symbol {
             name: Shared::from(name),
             primes,
             name_hash: hash_bytes(0x5eed, name.as_bytes()),
+            prefix: u64::from_be_bytes(prefix),
         }
     }
 
@@ -123,6 +140,7 @@ impl Symbol {
             name: self.name.clone(),
             primes,
             name_hash: self.name_hash,
+            prefix: self.prefix,
         }
     }
 

@@ -335,3 +335,43 @@ fn a_power_folding_into_another_factor_is_collected() {
         assert_eq!(bases.len(), unique.len(), "{term}");
     }
 }
+
+/// Symbols order by name as strings do, whatever the padded prefixes say first: names
+/// shorter and longer than the eight bytes of the prefix, sharing it, ending inside it, with
+/// a zero byte, and beyond ASCII.
+#[test]
+fn symbols_order_by_name_as_strings_do() {
+    let names = [
+        "",
+        "a",
+        "a\0",
+        "a\0b",
+        "ab",
+        "omega",
+        "omega_n",
+        "omega_n2",
+        "omega_nn",
+        "omega_n_1",
+        "omega_n_10",
+        "omega_n_2",
+        "theta",
+        "theta0",
+        "x",
+        "xx",
+        "\u{3b5}",
+        "\u{3b5}\u{3b5}",
+        "zzzzzzzz",
+        "zzzzzzzza",
+        "zzzzzzz",
+    ];
+    for a in names {
+        for b in names {
+            for (pa, pb) in [(0, 0), (0, 1), (2, 1)] {
+                let (sa, sb) = (Symbol::with_primes(a, pa), Symbol::with_primes(b, pb));
+                let expected = a.cmp(b).then(pa.cmp(&pb));
+                assert_eq!(sa.cmp(&sb), expected, "{a:?}{pa} vs {b:?}{pb}");
+                assert_eq!(sa.derivative(pb).cmp(&sb), a.cmp(b), "{a:?} vs {b:?}");
+            }
+        }
+    }
+}
