@@ -6,10 +6,12 @@ use harmonic::report::Failure;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod alloc;
+
 /// The symbolic core allocates many small, short-lived nodes; mimalloc serves them faster
 /// than the system allocator (about 10-15 % of a derivation; see README, Performance).
 #[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+static ALLOCATOR: alloc::Allocator = alloc::Allocator;
 
 #[derive(Parser)]
 #[command(
