@@ -33,6 +33,9 @@ impl BinOp {
     }
 }
 
+/// The children of a node, in source order (inline for up to four).
+pub type Children<'a> = smallvec::SmallVec<[&'a AstNode; 4]>;
+
 /// One node of the syntax tree with the span of its source text.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct AstNode {
@@ -86,16 +89,16 @@ pub enum AstKind {
 
 impl AstNode {
     /// The direct subexpressions, left to right.
-    pub fn children(&self) -> Vec<&AstNode> {
+    pub fn children(&self) -> Children<'_> {
         match &self.kind {
-            AstKind::Number(_) | AstKind::Ident { .. } => Vec::new(),
-            AstKind::Neg(u) | AstKind::Paren(u) => vec![&**u],
+            AstKind::Number(_) | AstKind::Ident { .. } => Children::new(),
+            AstKind::Neg(u) | AstKind::Paren(u) => smallvec::smallvec![&**u],
             AstKind::Chain { first, rest } => {
-                let mut v = vec![&**first];
+                let mut v: Children<'_> = smallvec::smallvec![&**first];
                 v.extend(rest.iter().map(|(_, u)| u));
                 v
             }
-            AstKind::Pow { base, exp } => vec![&**base, &**exp],
+            AstKind::Pow { base, exp } => smallvec::smallvec![&**base, &**exp],
             AstKind::Call { args, .. } => args.iter().collect(),
         }
     }

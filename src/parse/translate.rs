@@ -27,8 +27,10 @@ pub fn translate(ast: &AstNode) -> Result<Expr, ParseError> {
             todo.extend(children.into_iter().rev().map(|c| (c, None)));
             continue;
         };
-        let values = done.split_off(done.len().saturating_sub(arity));
-        done.push(build(node, &values, &mut budget)?);
+        let start = done.len().saturating_sub(arity);
+        let value = build(node, &done[start..], &mut budget)?;
+        done.truncate(start);
+        done.push(value);
     }
     done.pop()
         .ok_or_else(|| ParseError::new("internal error: nothing translated", ast.span, "here"))
