@@ -113,8 +113,15 @@ impl Expr {
     ///
     /// Each mixed partial derivative is taken once, in nondecreasing order of the variables
     /// (`d_x d_y f`, never also `d_y d_x f`), and a branch stops where the derivative is 0.
-    /// A variable the value does not contain costs one symbol test.
+    /// A variable the value does not contain costs one symbol test. There are
+    /// `C(order + m, m)` multi-indices for `m` variables (4 for the small-angle approximation:
+    /// three variables to first order); beyond [`MAX_TAYLOR_DERIVATIVES`] the polynomial comes
+    /// from scaling every variable by one `eps` instead, which takes `order` derivatives.
     pub fn series(&self, vars: &[Symbol], order: u32) -> Result<Expr, OpError> {
+        let present = vars.iter().filter(|v| self.contains(v)).count();
+        if multi_indices(order, present) > MAX_TAYLOR_DERIVATIVES {
+            return self.series_by_scaling(vars, order);
+        }
         let at_zero: BTreeMap<Symbol, Expr> =
             vars.iter().map(|v| (v.clone(), Expr::zero())).collect();
         let mut terms = Vec::new();
@@ -166,10 +173,9 @@ impl Expr {
         Ok(direct)
     }
 
-    /// The Taylor polynomial by another route, which the direct one is checked against in
-    /// debug builds: each variable `v` is scaled as `eps * v`, the result is expanded in
-    /// `eps` to `order`, and `eps` is set back to 1.
-    #[cfg(debug_assertions)]
+    /// The Taylor polynomial by the other route (for many variables or a high order, and to
+    /// check the direct one in debug builds): each variable `v` is scaled as `eps * v`, the
+    /// result is expanded in `eps` to `order`, and `eps` is set back to 1.
     fn series_by_scaling(&self, vars: &[Symbol], order: u32) -> Result<Expr, OpError> {
         let eps = Symbol::new("\u{3b5}");
         let eps_e = Expr::sym(eps.clone());
@@ -197,4 +203,17 @@ impl Expr {
         }
         Ok(Expr::add(terms).expand())
     }
+}
+
+/// The most partial derivatives [`Expr::series`] takes one by one (see there).
+const MAX_TAYLOR_DERIVATIVES: u64 = 64;
+
+/// `C(order + m, m)`, the number of multi-indices of `m` variables with a sum of at most
+/// `order` (saturating).
+pub(super) fn multi_indices(order: u32, m: usize) -> u64 {
+    let mut c: u64 = 1;
+    for i in 1..=m as u64 {
+        c = c.saturating_mul(u64::from(order) + i) / i;
+    }
+    c
 }

@@ -276,6 +276,17 @@ fn series_is_joint_in_several_variables() {
             .expect("series"),
         Expr::cos(n(1)),
     );
+    // Five variables to order 5 have 252 multi-indices, more than are taken one by one:
+    // the route by scaling gives sin(s) = s - s^3/6 + s^5/120 for their sum s.
+    let five: Vec<Symbol> = ["a", "b", "c", "d", "e"]
+        .iter()
+        .map(|v| Symbol::new(v))
+        .collect();
+    let s = Expr::add(five.iter().cloned().map(Expr::sym));
+    same(
+        Expr::sin(s.clone()).series(&five, 5).expect("series"),
+        (s.clone() - Expr::powi(&s, 3) / n(6) + Expr::powi(&s, 5) / n(120)).expand(),
+    );
 }
 
 #[test]
@@ -372,6 +383,27 @@ fn symbols_order_by_name_as_strings_do() {
                 assert_eq!(sa.cmp(&sb), expected, "{a:?}{pa} vs {b:?}{pb}");
                 assert_eq!(sa.derivative(pb).cmp(&sb), a.cmp(b), "{a:?} vs {b:?}");
             }
+        }
+    }
+}
+
+/// The number of multi-indices, against counting them.
+#[test]
+fn multi_indices_are_binomials() {
+    for order in 0..6u32 {
+        for m in 0..5usize {
+            let count = (0..(order as usize + 1).pow(m as u32))
+                .filter(|&i| {
+                    let digits = (0..m)
+                        .map(|j| i / (order as usize + 1).pow(j as u32) % (order as usize + 1));
+                    digits.sum::<usize>() <= order as usize
+                })
+                .count();
+            assert_eq!(
+                super::calculus::multi_indices(order, m),
+                count as u64,
+                "{order} {m}"
+            );
         }
     }
 }
