@@ -75,10 +75,11 @@ impl Eq for Symbol {}
 
 /// By name, then by primes (the hash plays no part in the order).
 ///
-/// The padded prefixes decide first: if they differ at byte `i`, the names agree before `i`
-/// and, at `i`, either both have a byte (which the prefixes compare) or one has ended (its
-/// zero padding is below the other's byte, a shorter name before a longer one, or the other
-/// has a zero byte there and the prefixes would not differ). Equal prefixes compare the names.
+/// The padded prefixes decide first. Where they first differ, at byte `i`, the names agree
+/// on the bytes before `i`, and either both names have a byte at `i`, which orders them in
+/// both comparisons alike, or one name has ended before `i`: then the other has zero bytes up
+/// to `i` and a nonzero byte at `i`, so the ended name is a prefix of it and comes first in
+/// both comparisons. Equal prefixes leave the decision to the whole names.
 impl Ord for Symbol {
     fn cmp(&self, other: &Symbol) -> Ordering {
         let by_name = match self.prefix.cmp(&other.prefix) {
