@@ -77,9 +77,9 @@ impl Eq for Symbol {}
 ///
 /// The padded prefixes decide first. Where they first differ, at byte `i`, the names agree
 /// on the bytes before `i`, and either both names have a byte at `i`, which orders them in
-/// both comparisons alike, or one name has ended before `i`: then the other has zero bytes up
-/// to `i` and a nonzero byte at `i`, so the ended name is a prefix of it and comes first in
-/// both comparisons. Equal prefixes leave the decision to the whole names.
+/// both comparisons alike, or one name has ended at or before `i`: then the other has zero
+/// bytes from there up to `i` and a nonzero byte at `i`, so the ended name is a prefix of it
+/// and comes first in both comparisons. Equal prefixes leave the decision to the whole names.
 impl Ord for Symbol {
     fn cmp(&self, other: &Symbol) -> Ordering {
         let by_name = match self.prefix.cmp(&other.prefix) {
