@@ -191,39 +191,54 @@ fn analytic_in(var: impl Strategy<Value = usize> + 'static) -> impl Strategy<Val
     })
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
-
-    /// The Taylor polynomial of order n leaves an error of order n + 1: halving the distance
-    /// from 0 divides the error by about 2^(n+1) (or the error is at rounding level).
-    #[test]
-    fn taylor_error_has_the_expected_order(r in analytic(), n in 1u32..3) {
-        let th = Symbol::new("theta");
-        let e = r.build();
-        let s = e.series(std::slice::from_ref(&th), n).expect("analytic");
-        let err = |h: f64| {
-            let m: BTreeMap<Symbol, f64> = [(th.clone(), h)].into_iter().collect();
-            match (e.eval_f64(&m), s.eval_f64(&m)) {
-                (Ok(a), Ok(b)) => Some((a - b).abs()),
-                _ => None,
-            }
-        };
-        let (Some(e1), Some(e2)) = (err(2e-2), err(1e-2)) else { return Ok(()) };
-        prop_assume!(e1.is_finite() && e1 < 1e3);
-        if e1 > 1e-11 {
-            let ratio = e1 / e2.max(1e-300);
-            let expected = f64::from(1u32 << (n + 1));
-            prop_assert!(ratio > 0.6 * expected, "{e} ~ {s}: errors {e1:e}, {e2:e}, ratio {ratio}");
+/// Along the ray `h * direction` (one component per variable), halving `h` divides the error
+/// of the Taylor polynomial of total degree `n` about 0 by about 2^(n+1), unless the error is
+/// at rounding level.
+fn taylor_error_has_order(
+    r: &Raw,
+    vars: &[Symbol],
+    direction: &[f64],
+    n: u32,
+) -> Result<(), TestCaseError> {
+    let e = r.build();
+    let s = e.series(vars, n).expect("analytic");
+    let err = |h: f64| {
+        let m: BTreeMap<Symbol, f64> = vars
+            .iter()
+            .cloned()
+            .zip(direction.iter().map(|d| d * h))
+            .collect();
+        match (e.eval_f64(&m), s.eval_f64(&m)) {
+            (Ok(u), Ok(w)) => Some((u - w).abs()),
+            _ => None,
         }
+    };
+    let (Some(e1), Some(e2)) = (err(2e-2), err(1e-2)) else {
+        return Ok(());
+    };
+    prop_assume!(e1.is_finite() && e1 < 1e3);
+    if e1 > 1e-11 {
+        let ratio = e1 / e2.max(1e-300);
+        let expected = f64::from(1u32 << (n + 1));
+        prop_assert!(
+            ratio > 0.6 * expected,
+            "{e} ~ {s}: errors {e1:e}, {e2:e}, ratio {ratio}"
+        );
     }
+    Ok(())
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
 
-    /// Jointly in x and theta: along the ray (h a, h b), halving h divides the error of the
-    /// Taylor polynomial of total degree n by about 2^(n+1). (In debug builds the direct
-    /// Taylor polynomial is also compared with the one by scaling both variables.)
+    /// The Taylor polynomial of order n in theta leaves an error of order n + 1.
+    #[test]
+    fn taylor_error_has_the_expected_order(r in analytic(), n in 1u32..3) {
+        taylor_error_has_order(&r, &[Symbol::new("theta")], &[1.0], n)?;
+    }
+
+    /// Jointly in x and theta, along the ray (h a, h b). (In debug builds the direct Taylor
+    /// polynomial is also compared with the one by scaling both variables.)
     #[test]
     fn joint_taylor_error_has_the_expected_order(
         r in analytic_in(prop_oneof![Just(0usize), Just(2usize)]),
@@ -231,23 +246,6 @@ proptest! {
         a in 0.3f64..1.0,
         b in -1.0f64..-0.3,
     ) {
-        let vars = [Symbol::new("x"), Symbol::new("theta")];
-        let e = r.build();
-        let s = e.series(&vars, n).expect("analytic");
-        let err = |h: f64| {
-            let m: BTreeMap<Symbol, f64> =
-                [(vars[0].clone(), a * h), (vars[1].clone(), b * h)].into_iter().collect();
-            match (e.eval_f64(&m), s.eval_f64(&m)) {
-                (Ok(u), Ok(w)) => Some((u - w).abs()),
-                _ => None,
-            }
-        };
-        let (Some(e1), Some(e2)) = (err(2e-2), err(1e-2)) else { return Ok(()) };
-        prop_assume!(e1.is_finite() && e1 < 1e3);
-        if e1 > 1e-11 {
-            let ratio = e1 / e2.max(1e-300);
-            let expected = f64::from(1u32 << (n + 1));
-            prop_assert!(ratio > 0.6 * expected, "{e} ~ {s}: errors {e1:e}, {e2:e}, ratio {ratio}");
-        }
+        taylor_error_has_order(&r, &[Symbol::new("x"), Symbol::new("theta")], &[a, b], n)?;
     }
 }
