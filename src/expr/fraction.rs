@@ -12,35 +12,80 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 use smallvec::SmallVec;
 use std::collections::BTreeMap;
 
-/// `coeff * prod(base ^ exponent)` with `coeff > 0` and positive integer exponents.
+/// `coeff * prod(base ^ exponent)` with `coeff > 0` and positive integer exponents, the
+/// bases distinct and in ascending order (the order a `BTreeMap` would keep).
 #[derive(Clone, Debug)]
 pub(super) struct Denom {
     coeff: BigInt,
-    bases: BTreeMap<Expr, BigInt>,
+    bases: Bases,
+}
+
+/// The bases of a [`Denom`] with their exponents, sorted by base. A handful at most in
+/// practice, so a sorted inline vector beats a map.
+type Bases = SmallVec<[(Expr, u64); 4]>;
+
+/// The largest exponent a [`Denom`] keeps. Beyond it (only a power of a power of a power …
+/// written by hand gets there) `numer_denom` leaves the expression as it is, which is exact;
+/// below it the sums and products of exponents fit `u64` with room to spare.
+const MAX_EXPONENT: u64 = u32::MAX as u64;
+
+/// An exponent as a [`Denom`] keeps it, if it is within [`MAX_EXPONENT`].
+fn exponent(k: &BigInt) -> Option<u64> {
+    k.to_u64().filter(|&k| k <= MAX_EXPONENT)
 }
 
 impl Denom {
     fn one() -> Denom {
         Denom {
             coeff: BigInt::one(),
-            bases: BTreeMap::new(),
+            bases: Bases::new(),
         }
     }
 
-    fn mul(mut self, other: &Denom) -> Denom {
+    /// The exponent of `b` (0 if it is not a base).
+    fn get(&self, b: &Expr) -> u64 {
+        match self.bases.binary_search_by(|(c, _)| c.cmp(b)) {
+            Ok(i) => self.bases[i].1,
+            Err(_) => 0,
+        }
+    }
+
+    /// Multiplies by `b ^ k`; `None` if the exponent would pass [`MAX_EXPONENT`].
+    fn add(&mut self, b: Expr, k: u64) -> Option<()> {
+        match self.bases.binary_search_by(|(c, _)| c.cmp(&b)) {
+            Ok(i) => {
+                let e = self.bases[i].1 + k;
+                (e <= MAX_EXPONENT).then(|| self.bases[i].1 = e)
+            }
+            Err(i) => (k <= MAX_EXPONENT).then(|| self.bases.insert(i, (b, k))),
+        }
+    }
+
+    /// Sets the exponent of the base `b`, which is present, removing it at 0.
+    fn set(&mut self, b: &Expr, k: u64) {
+        if let Ok(i) = self.bases.binary_search_by(|(c, _)| c.cmp(b)) {
+            if k == 0 {
+                self.bases.remove(i);
+            } else {
+                self.bases[i].1 = k;
+            }
+        }
+    }
+
+    fn mul(mut self, other: &Denom) -> Option<Denom> {
         self.coeff *= &other.coeff;
         for (b, e) in &other.bases {
-            *self.bases.entry(b.clone()).or_insert_with(BigInt::zero) += e;
+            self.add(b.clone(), *e)?;
         }
-        self
+        Some(self)
     }
 
     fn lcm(mut self, other: &Denom) -> Denom {
         self.coeff = lcm_int(&self.coeff, &other.coeff);
         for (b, e) in &other.bases {
-            let slot = self.bases.entry(b.clone()).or_insert_with(BigInt::zero);
-            if e > slot {
-                *slot = e.clone();
+            match self.bases.binary_search_by(|(c, _)| c.cmp(b)) {
+                Ok(i) => self.bases[i].1 = self.bases[i].1.max(*e),
+                Err(i) => self.bases.insert(i, (b.clone(), *e)),
             }
         }
         self
@@ -50,25 +95,26 @@ impl Denom {
     fn quotient(&self, other: &Denom) -> Expr {
         let mut factors = vec![Expr::num(ratio(self.coeff.clone(), other.coeff.clone()))];
         for (b, e) in &self.bases {
-            let left = e - other.bases.get(b).cloned().unwrap_or_else(BigInt::zero);
-            if !left.is_zero() {
-                factors.push(Expr::pow(
-                    b.clone(),
-                    Expr::num(Rational::from_integer(left)),
-                ));
+            let left = e - other.get(b);
+            if left != 0 {
+                factors.push(Expr::pow(b.clone(), Expr::int(left as i64)));
             }
         }
         Expr::mul(factors)
     }
 
-    fn pow(&self, k: &BigInt) -> Denom {
-        let Some(k32) = k.to_u32() else {
-            return self.clone();
-        };
-        Denom {
-            coeff: num_traits::Pow::pow(&self.coeff, k32),
-            bases: self.bases.iter().map(|(b, e)| (b.clone(), e * k)).collect(),
-        }
+    /// `self ^ k`; `None` if an exponent would pass [`MAX_EXPONENT`].
+    fn pow(&self, k: &BigInt) -> Option<Denom> {
+        let k = exponent(k)?;
+        let bases = self
+            .bases
+            .iter()
+            .map(|(b, e)| Some((b.clone(), e.checked_mul(k).filter(|&x| x <= MAX_EXPONENT)?)))
+            .collect::<Option<Bases>>()?;
+        Some(Denom {
+            coeff: num_traits::Pow::pow(&self.coeff, k as u32),
+            bases,
+        })
     }
 
     /// The denominator as an expression (for output only: a number times a single sum is
@@ -78,7 +124,7 @@ impl Denom {
         factors.extend(
             self.bases
                 .iter()
-                .map(|(b, e)| Expr::pow(b.clone(), Expr::num(Rational::from_integer(e.clone())))),
+                .map(|(b, e)| Expr::pow(b.clone(), Expr::int(*e as i64))),
         );
         Expr::mul(factors)
     }
@@ -105,22 +151,30 @@ fn primitive(e: &Expr) -> (Rational, Expr) {
     (content, Expr::mul([inv, e.clone()]))
 }
 
-/// The powers of atoms common to every term of a sum, and the sum divided by them.
-fn monomial_content(e: &Expr) -> (BTreeMap<Expr, BigInt>, Expr) {
-    let powers = |t: &Expr| -> BTreeMap<Expr, BigInt> {
-        t.factors()
+/// The powers of atoms common to every term of a sum (ascending by base), and the sum
+/// divided by them.
+fn monomial_content(e: &Expr) -> (Bases, Expr) {
+    // A term's powers of atoms with positive integer exponents, ascending by base (the
+    // factors of a product are sorted, and a base occurs in one factor only).
+    let powers = |t: &Expr| -> Bases {
+        let mut p: Bases = t
+            .factors()
             .iter()
             .filter_map(|f| {
                 let (b, x) = f.split_pow();
-                let k = x.as_num().filter(|q| q.is_integer() && q.is_positive())?;
-                (b.as_num().is_none() && !matches!(b.node(), Node::Add(_)))
-                    .then(|| (b, k.to_integer()))
+                let k = x
+                    .as_num()
+                    .filter(|q| q.is_integer() && q.is_positive())
+                    .and_then(|q| exponent(q.numer()))?;
+                (b.as_num().is_none() && !matches!(b.node(), Node::Add(_))).then_some((b, k))
             })
-            .collect()
+            .collect();
+        p.sort_by(|x, y| x.0.cmp(&y.0));
+        p
     };
     let mut terms = e.terms().iter();
     let Some(first) = terms.next() else {
-        return (BTreeMap::new(), e.clone());
+        return (Bases::new(), e.clone());
     };
     let mut common = powers(first);
     for t in terms {
@@ -128,10 +182,13 @@ fn monomial_content(e: &Expr) -> (BTreeMap<Expr, BigInt>, Expr) {
             break;
         }
         let p = powers(t);
-        common = common
-            .into_iter()
-            .filter_map(|(b, k)| p.get(&b).map(|j| (b, k.min(j.clone()))))
-            .collect();
+        common.retain(|(b, k)| match p.binary_search_by(|(c, _)| c.cmp(b)) {
+            Ok(i) => {
+                *k = (*k).min(p[i].1);
+                true
+            }
+            Err(_) => false,
+        });
     }
     if common.is_empty() {
         return (common, e.clone());
@@ -140,58 +197,60 @@ fn monomial_content(e: &Expr) -> (BTreeMap<Expr, BigInt>, Expr) {
     factors.extend(
         common
             .iter()
-            .map(|(b, k)| Expr::pow(b.clone(), Expr::num(Rational::from_integer(-k.clone())))),
+            .map(|(b, k)| Expr::pow(b.clone(), Expr::int(-(*k as i64)))),
     );
     (common, Expr::mul(factors).expand())
 }
 
-/// Writes `e` (a numerator about to become a denominator) as `r * D`.
-fn as_denom(e: &Expr) -> (Rational, Denom) {
+/// Writes `e` (a numerator about to become a denominator) as `r * D`; `None` if an exponent
+/// would pass [`MAX_EXPONENT`].
+fn as_denom(e: &Expr) -> Option<(Rational, Denom)> {
     let (mut c, rest) = e.split_coeff();
     let mut d = Denom::one();
     if rest.is_one() {
-        return (c, d);
+        return Some((c, d));
     }
     for f in rest.factors() {
         let (b, x) = f.split_pow();
         let k = x
             .as_num()
             .filter(|q| q.is_integer() && q.is_positive())
-            .map(|q| q.to_integer());
+            .map(|q| exponent(q.numer()));
         match (b.node(), k) {
-            (Node::Add(_), Some(k)) => {
+            (Node::Add(_), Some(Some(k))) => {
                 // A monomial common to every term is a factor of its own, so that
                 // `omega_n^2 P` and `P` share the base `P`.
                 let (monomial, b) = monomial_content(&b);
                 let (pc, p) = primitive(&b);
-                if let Some(k32) = k.to_u32() {
-                    c = rat_mul(&c, &num_traits::Pow::pow(&pc, k32));
-                    *d.bases.entry(p).or_insert_with(BigInt::zero) += &k;
-                    for (base, e) in monomial {
-                        *d.bases.entry(base).or_insert_with(BigInt::zero) += e * &k;
-                    }
-                } else {
-                    *d.bases.entry(f.clone()).or_insert_with(BigInt::zero) += BigInt::one();
+                c = rat_mul(&c, &num_traits::Pow::pow(&pc, k as u32));
+                d.add(p, k)?;
+                for (base, e) in monomial {
+                    d.add(base, e.checked_mul(k)?)?;
                 }
             }
-            (_, Some(k)) => *d.bases.entry(b).or_insert_with(BigInt::zero) += k,
-            _ => *d.bases.entry(f.clone()).or_insert_with(BigInt::zero) += BigInt::one(),
+            (_, Some(Some(k))) => d.add(b, k)?,
+            // A power of a sum beyond the limit stays a base of its own.
+            (Node::Add(_), Some(None)) => d.add(f.clone(), 1)?,
+            (_, Some(None)) => return None,
+            _ => d.add(f.clone(), 1)?,
         }
     }
-    (c, d)
+    Some((c, d))
 }
 
-/// The numerator (expanded) and the factored denominator of `e`, cancelled.
+/// The numerator (expanded) and the factored denominator of `e`, cancelled. An expression
+/// whose denominator would need an exponent beyond [`MAX_EXPONENT`] is its own numerator.
 pub(super) fn numer_denom(e: &Expr) -> (Expr, Denom) {
-    numer_denom_in(e, &mut Memo::new())
+    numer_denom_in(e, &mut Memo::new()).unwrap_or_else(|| (e.clone(), Denom::one()))
 }
 
 /// The results for the powers and function applications met in one `numer_denom`: the terms
 /// of a sum often share a denominator (one node, shared), which is then taken apart once.
-type Memo = SmallVec<[(Expr, (Expr, Denom)); 8]>;
+type Memo = SmallVec<[(Expr, Option<(Expr, Denom)>); 8]>;
 
-/// [`numer_denom`] with the results so far.
-fn numer_denom_in(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
+/// [`numer_denom`] with the results so far; `None` if an exponent would pass
+/// [`MAX_EXPONENT`].
+fn numer_denom_in(e: &Expr, memo: &mut Memo) -> Option<(Expr, Denom)> {
     // A polynomial has the denominator 1 before its numeric content is taken out: the
     // recursion below would build the same expanded numerator term by term.
     if e.is_polynomial_form() && matches!(e.node(), Node::Add(_) | Node::Mul(_) | Node::Pow(..)) {
@@ -201,12 +260,11 @@ fn numer_denom_in(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
         if !has_power_of_sum(&x) {
             let fast = cancel(x, Denom::one());
             #[cfg(debug_assertions)]
-            {
-                let (n, d) = numer_denom_general(e, &mut Memo::new());
+            if let Some((n, d)) = numer_denom_general(e, &mut Memo::new()) {
                 debug_assert_eq!(fast.0, n, "numerator of the polynomial {e:?}");
                 debug_assert_eq!(fast.1.to_expr(), d.to_expr(), "denominator of {e:?}");
             }
-            return fast;
+            return Some(fast);
         }
     }
     if matches!(e.node(), Node::Pow(..) | Node::Func(..)) {
@@ -233,43 +291,43 @@ fn has_power_of_sum(e: &Expr) -> bool {
 }
 
 /// [`numer_denom`] by the recursion over the structure.
-fn numer_denom_general(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
+fn numer_denom_general(e: &Expr, memo: &mut Memo) -> Option<(Expr, Denom)> {
     if e.is_undefined() {
         // A division by zero stays visible rather than being cancelled away.
-        return (e.clone(), Denom::one());
+        return Some((e.clone(), Denom::one()));
     }
-    match e.node() {
+    Some(match e.node() {
         Node::Num(q) if q.is_integer() => (e.clone(), Denom::one()),
         Node::Num(q) => (
             Expr::num(Rational::from_integer(q.numer().clone())),
             Denom {
                 coeff: q.denom().clone(),
-                bases: BTreeMap::new(),
+                bases: Bases::new(),
             },
         ),
         Node::Pi | Node::Sym(_) => (e.clone(), Denom::one()),
         Node::Func(f, u) => (Expr::func(*f, u.together()), Denom::one()),
         Node::Pow(b, x) => match x.as_num() {
             Some(q) if q.is_integer() && q.is_positive() => {
-                let (n, d) = numer_denom_in(b, memo);
-                (Expr::pow(n, x.clone()).expand(), d.pow(q.numer()))
+                let (n, d) = numer_denom_in(b, memo)?;
+                (Expr::pow(n, x.clone()).expand(), d.pow(q.numer())?)
             }
             Some(q) if q.is_integer() => {
-                let k = -q.to_integer();
-                let (n, d) = numer_denom_in(b, memo);
+                let k = -q.numer();
+                let (n, d) = numer_denom_in(b, memo)?;
                 if n.is_zero() {
-                    return (e.clone(), Denom::one());
+                    return Some((e.clone(), Denom::one()));
                 }
-                let (r, nd) = as_denom(&n);
+                let (r, nd) = as_denom(&n)?;
                 let kq = Expr::num(Rational::from_integer(k.clone()));
                 let numer = Expr::mul([
                     Expr::pow(d.to_expr(), kq.clone()),
                     Expr::pow(Expr::num(r), -kq),
                 ]);
-                cancel(numer.expand(), nd.pow(&k))
+                cancel(numer.expand(), nd.pow(&k)?)
             }
             Some(q) if q.is_negative() => {
-                let (r, d) = as_denom(&Expr::pow(b.clone(), -x));
+                let (r, d) = as_denom(&Expr::pow(b.clone(), -x))?;
                 (Expr::num(r.recip()), d)
             }
             _ => (e.clone(), Denom::one()),
@@ -278,14 +336,17 @@ fn numer_denom_general(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
             let mut numer = Vec::with_capacity(fs.len());
             let mut denom = Denom::one();
             for f in fs {
-                let (n, d) = numer_denom_in(f, memo);
+                let (n, d) = numer_denom_in(f, memo)?;
                 numer.push(n);
-                denom = denom.mul(&d);
+                denom = denom.mul(&d)?;
             }
             cancel(Expr::mul(numer).expand(), denom)
         }
         Node::Add(ts) => {
-            let parts: Vec<(Expr, Denom)> = ts.iter().map(|t| numer_denom_in(t, memo)).collect();
+            let parts = ts
+                .iter()
+                .map(|t| numer_denom_in(t, memo))
+                .collect::<Option<Vec<(Expr, Denom)>>>()?;
             let common = parts.iter().fold(Denom::one(), |acc, (_, d)| acc.lcm(d));
             let numer = Expr::add(
                 parts
@@ -296,7 +357,7 @@ fn numer_denom_general(e: &Expr, memo: &mut Memo) -> (Expr, Denom) {
             .expand();
             cancel(numer, common)
         }
-    }
+    })
 }
 
 /// If `n == r * b` for a rational `r`, returns `r`.
@@ -321,38 +382,39 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
         return (Expr::zero(), Denom::one());
     }
     // Identical factors: the numerator is a rational multiple of a sum in the denominator.
-    let sums: Vec<Expr> = denom
+    let sums: SmallVec<[Expr; 4]> = denom
         .bases
-        .keys()
-        .filter(|b| matches!(b.node(), Node::Add(_)))
-        .cloned()
+        .iter()
+        .filter(|(b, _)| matches!(b.node(), Node::Add(_)))
+        .map(|(b, _)| b.clone())
         .collect();
     for b in sums {
         let bx = b.expand();
         while let Some(r) = rational_multiple(&numer, &bx) {
-            let Some(k) = denom.bases.get_mut(&b) else {
+            let k = denom.get(&b);
+            if k == 0 {
                 break;
-            };
+            }
             numer = Expr::num(r);
-            *k -= 1;
-            if k.is_zero() {
-                denom.bases.remove(&b);
+            denom.set(&b, k - 1);
+            if k == 1 {
                 break;
             }
         }
     }
     // Monomial factors: the smallest power of each denominator base across numerator terms.
-    let atoms: Vec<Expr> = denom
+    let atoms: SmallVec<[Expr; 4]> = denom
         .bases
-        .keys()
-        .filter(|b| !matches!(b.node(), Node::Add(_)))
-        .cloned()
+        .iter()
+        .filter(|(b, _)| !matches!(b.node(), Node::Add(_)))
+        .map(|(b, _)| b.clone())
         .collect();
     for b in atoms {
-        let Some(k) = denom.bases.get(&b).cloned() else {
+        let k = denom.get(&b);
+        if k == 0 {
             continue;
-        };
-        let mut least = k.clone();
+        }
+        let mut least = k;
         for t in numer.terms() {
             let found = t
                 .factors()
@@ -362,22 +424,17 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
                 .and_then(|(_, x)| {
                     x.as_num()
                         .filter(|q| q.is_integer())
-                        .map(|q| q.to_integer())
+                        .map(|q| q.numer().clone())
                 });
             match found {
-                Some(j) if j.is_positive() => least = least.min(j),
-                _ => least = BigInt::zero(),
+                Some(j) if j.is_positive() => least = j.to_u64().map_or(least, |j| least.min(j)),
+                _ => least = 0,
             }
         }
-        if least.is_positive() {
-            let shift = Expr::num(Rational::from_integer(-least.clone()));
+        if least > 0 {
+            let shift = Expr::int(-(least as i64));
             numer = Expr::mul([numer, Expr::pow(b.clone(), shift)]).expand();
-            let left = k - least;
-            if left.is_zero() {
-                denom.bases.remove(&b);
-            } else {
-                denom.bases.insert(b, left);
-            }
+            denom.set(&b, k - least);
         }
     }
     // Numeric content: the numerator gets coprime integer coefficients.
@@ -596,6 +653,38 @@ mod tests {
             assert!(numer_denom(&x).0.is_zero(), "{s}");
             assert!(x.is_identically_zero(), "{s}");
         }
+    }
+
+    #[test]
+    fn exponents_beyond_the_limit_leave_the_value_as_it_is() {
+        // (1/y + 1)^K with K = 2^33: the denominator y^K has an exponent beyond
+        // MAX_EXPONENT, so the value is its own numerator (exact), not (1 + y)^K / y.
+        let y = Expr::var("y");
+        let sum = Expr::add([Expr::pow(y.clone(), Expr::int(-1)), Expr::one()]);
+        let big = Expr::pow(
+            sum.clone(),
+            Expr::num(Rational::from_integer(BigInt::from(1u64 << 33))),
+        );
+        assert_eq!(big.together(), big);
+        // Within the limit the denominator is written out.
+        let small = Expr::pow(sum, Expr::int(3));
+        assert_eq!(small.together().to_string(), "(3*y + 3*y^2 + y^3 + 1)/y^3");
+        // The exponents of a denominator add up to at most MAX_EXPONENT.
+        let at = |k: u64| {
+            Expr::pow(
+                y.clone(),
+                Expr::num(Rational::from_integer(BigInt::from(k))),
+            )
+        };
+        let edge = Expr::mul([at(MAX_EXPONENT - 1), at(1)]);
+        assert_eq!(
+            Expr::pow(edge.clone(), Expr::int(-1))
+                .together()
+                .to_string(),
+            format!("1/y^{MAX_EXPONENT}")
+        );
+        let beyond = Expr::add([Expr::pow(at(MAX_EXPONENT + 1), Expr::int(-1)), Expr::one()]);
+        assert_eq!(beyond.together(), beyond);
     }
 
     #[test]
