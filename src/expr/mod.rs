@@ -338,7 +338,9 @@ impl Inner {
                 let int = e.as_num().filter(|q| q.is_integer());
                 let expands = match b.node() {
                     Node::Add(_) => int.is_some_and(|q| {
-                        q.is_positive() && *q.numer() <= BigInt::from(ops::MAX_EXPANDED_POWER)
+                        q.is_positive()
+                            && num_traits::ToPrimitive::to_u32(q.numer())
+                                .is_some_and(|n| n <= ops::MAX_EXPANDED_POWER)
                     }),
                     Node::Mul(_) => int.is_some(),
                     _ => false,
@@ -1293,21 +1295,22 @@ impl Expr {
         if let (Some(b), Some(e)) = (base.as_num(), exp.as_num()) {
             return number::numeric_pow(b, e);
         }
-        let exp_num = exp.as_num().cloned();
+        // What is known of a numeric exponent (borrowed, not cloned: `exp` moves below).
+        let exp_is_num = exp.as_num().is_some();
+        let exp_is_int = exp.as_num().is_some_and(|q| q.is_integer());
         match base.node() {
-            Node::Num(b) if b.is_zero() && exp_num.as_ref().is_some_and(|e| e.is_positive()) => {
+            Node::Num(b) if b.is_zero() && exp.as_num().is_some_and(|e| e.is_positive()) => {
                 return Expr::zero()
             }
             Node::Pow(b, e) => {
                 let inner_unit = e.as_num().is_some_and(|q| q.numer().magnitude().is_one());
-                let outer_int = exp_num.as_ref().is_some_and(|q| q.is_integer());
-                if outer_int || inner_unit {
+                if exp_is_int || inner_unit {
                     return Expr::pow(b.clone(), Expr::mul([e.clone(), exp]));
                 }
             }
             Node::Mul(fs) => {
-                if let Some(q) = &exp_num {
-                    if q.is_integer() {
+                if let Some(q) = exp.as_num() {
+                    if exp_is_int {
                         return Expr::mul(
                             fs.iter()
                                 .map(|f| Expr::pow(f.clone(), exp.clone()))
@@ -1332,7 +1335,7 @@ impl Expr {
                     }
                 }
             }
-            Node::Func(Func::Exp, u) if exp_num.is_some() => {
+            Node::Func(Func::Exp, u) if exp_is_num => {
                 return Expr::func(Func::Exp, Expr::mul([u.clone(), exp]));
             }
             _ => {}

@@ -89,7 +89,7 @@ impl Expr {
                 let n = e
                     .as_num()
                     .filter(|q| q.is_integer())
-                    .and_then(|q| q.to_integer().to_u32());
+                    .and_then(|q| q.numer().to_u32());
                 match (b.node(), n) {
                     (Node::Add(_), Some(n)) if n <= MAX_EXPANDED_POWER => {
                         distribute(vec![b.clone(); n as usize])
@@ -117,7 +117,7 @@ impl Expr {
             for f in term.factors() {
                 let (b, e) = f.split_pow();
                 let k = e.as_num().filter(|q| q.is_integer() && q.is_positive());
-                match k.and_then(|q| q.to_integer().to_u32()) {
+                match k.and_then(|q| q.numer().to_u32()) {
                     Some(k) if b == atom_e => degree += k,
                     _ => rest.push(f.clone()),
                 }

@@ -1,6 +1,6 @@
 //! Quasi-polynomials in `t`: sums of `c * t^k * exp(a t) * cos(w t)` (or `sin`, or neither),
-//! with coefficients `c` free of `t`, kept as a map from the basis function to its coefficient
-//! terms.
+//! with coefficients `c` free of `t`, kept as the basis functions in ascending order, each with
+//! its coefficient terms.
 //!
 //! The responses of the solver are such sums. Differentiating one term by term and evaluating
 //! it at `t = 0` need no canonical rebuilding of the whole expression, which is what makes the
@@ -10,7 +10,6 @@
 use super::Trig;
 use crate::expr::{Expr, Func, Node};
 use num_traits::{Signed, ToPrimitive};
-use std::collections::BTreeMap;
 
 /// A basis function `t^k * exp(rate t) * trig(freq t)`.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -26,8 +25,9 @@ pub struct Basis {
 /// A quasi-polynomial: each basis function with the terms of its coefficient (their sum).
 #[derive(Clone, Debug, Default)]
 pub struct QuasiPolynomial {
-    /// Coefficient terms by basis function.
-    pub terms: BTreeMap<Basis, Vec<Expr>>,
+    /// Coefficient terms by basis function, the bases distinct and ascending. A response has a
+    /// handful of basis functions, so a sorted vector is cheaper than a map.
+    terms: Vec<(Basis, Vec<Expr>)>,
 }
 
 /// `u = c * t` with `c` free of `t`: returns `c` (as `polynomial_in` finds it, which is the
@@ -160,10 +160,7 @@ impl QuasiPolynomial {
         }
         for term in e.terms() {
             let (basis, coeff) = split_term(term)?;
-            out.terms
-                .entry(basis)
-                .or_default()
-                .push(Expr::mul_of_factors(coeff));
+            out.slot(basis).push(Expr::mul_of_factors(coeff));
         }
         Some(out)
     }
@@ -174,9 +171,21 @@ impl QuasiPolynomial {
             return;
         }
         for (b, cs) in &other.terms {
-            let slot = self.terms.entry(b.clone()).or_default();
+            let slot = self.slot(b.clone());
             slot.extend(cs.iter().map(|c| Expr::mul([factor.clone(), c.clone()])));
         }
+    }
+
+    /// The coefficient terms of `basis`, inserted (empty) in order if it is new.
+    fn slot(&mut self, basis: Basis) -> &mut Vec<Expr> {
+        let i = match self.terms.binary_search_by(|(b, _)| b.cmp(&basis)) {
+            Ok(i) => i,
+            Err(i) => {
+                self.terms.insert(i, (basis, Vec::new()));
+                i
+            }
+        };
+        &mut self.terms[i].1
     }
 
     /// The time derivative, term by term:
@@ -189,7 +198,7 @@ impl QuasiPolynomial {
             if coeff.is_zero() {
                 continue;
             }
-            let mut push = |basis: Basis, c: Expr| out.terms.entry(basis).or_default().push(c);
+            let mut push = |basis: Basis, c: Expr| out.slot(basis).push(c);
             if b.k > 0 {
                 push(
                     Basis {
@@ -235,8 +244,8 @@ impl QuasiPolynomial {
     /// not prove the sum nonzero: two basis functions written differently may be equal.)
     pub fn coefficients_vanish(&self) -> bool {
         self.terms
-            .values()
-            .all(|cs| Expr::add(cs.iter().cloned()).is_identically_zero())
+            .iter()
+            .all(|(_, cs)| Expr::add(cs.iter().cloned()).is_identically_zero())
     }
 
     /// The sum as an expression (for tests).
