@@ -1,7 +1,7 @@
 //! The edge between the pipeline and the user: run the stages on a file's text and turn every
 //! failure into a rendered message naming the file, line and column.
 
-use crate::derive::{derive, Derivation};
+use crate::derive::{derive_model, Derivation};
 use crate::model::{load, Model};
 use crate::parse::render_diagnostic;
 
@@ -39,7 +39,7 @@ pub fn check_source(file: &str, source: &str) -> Result<Model, Failure> {
 /// Parses, checks and derives a derivation file.
 pub fn derive_source(file: &str, source: &str) -> Result<Derivation, Failure> {
     let model = check_source(file, source)?;
-    derive(&model).map_err(|e| {
+    derive_model(model).map_err(|e| {
         let rendered = render_diagnostic(
             file,
             source,

@@ -202,6 +202,12 @@ impl Derivation {
 
 /// Derives the equation of motion and its solution.
 pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
+    derive_model(model.clone())
+}
+
+/// [`derive`], taking the model (which the derivation keeps) rather than copying it.
+pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
+    let model = &owned;
     let mut log = StepLog::new();
     log.set_stage(Stage::Model);
     let q = &model.coordinate.symbol;
@@ -460,7 +466,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     }
     log.set_stage(Stage::Model);
     Ok(Derivation {
-        model: model.clone(),
+        model: owned,
         eom: EquationOfMotion {
             original,
             original_residual,

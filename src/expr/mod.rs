@@ -1407,6 +1407,18 @@ impl Expr {
 
     /// `a - b`.
     pub fn sub(a: &Expr, b: &Expr) -> Expr {
+        // `a` and the negated terms of a sum `b` in one canonical sum, rather than the
+        // canonical sum `-b` first and then another with `a`: the terms of `b` are distinct,
+        // and so are their negatives, so `-b` would merge none of them.
+        if let Node::Add(ts) = b.node() {
+            let minus_one = Q::Small(-1, 1);
+            let mut terms: SmallVec<[Expr; 8]> = SmallVec::with_capacity(ts.len() + 1);
+            terms.push(a.clone());
+            terms.extend(ts.iter().map(|t| Expr::scaled_term(t, &minus_one)));
+            let fused = Expr::add_slice(&terms);
+            debug_assert_eq!(fused, Expr::add([a.clone(), Expr::neg(b)]), "{a:?} - {b:?}");
+            return fused;
+        }
         Expr::add([a.clone(), Expr::neg(b)])
     }
 
