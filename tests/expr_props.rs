@@ -110,6 +110,20 @@ proptest! {
         }
     }
 
+    /// `has_symbols` says what collecting the symbols says, before and after the operations
+    /// that cancel symbols away (`x - x`, `together`, differentiation).
+    #[test]
+    fn has_symbols_agrees_with_the_symbol_set(r in raw()) {
+        let e = r.build();
+        let x = Symbol::new("x");
+        let mut all = vec![e.expand(), e.together()];
+        all.extend(e.diff(&x).ok());
+        all.push(e.clone());
+        for f in all {
+            prop_assert_eq!(f.has_symbols(), !f.symbols().is_empty(), "{}", f);
+        }
+    }
+
     /// `expand` and `together` preserve the value.
     #[test]
     fn expand_and_together_preserve_value(r in raw(), p in point()) {

@@ -1325,7 +1325,7 @@ fn numeric(d: &Derivation) -> Option<Functions> {
         return None;
     }
     let frequencies: Vec<&Expr> = case.frequencies.iter().map(|f| &f.frequency).collect();
-    if !frequencies.iter().all(|w| w.symbols().is_empty()) {
+    if frequencies.iter().any(|w| w.has_symbols()) {
         return None;
     }
     let function = |value: String| JsFunction {

@@ -334,7 +334,7 @@ fn constant_latex(e: &Expr) -> String {
 
 /// True when `e` is a number, π or a radical: something with a value and no symbols.
 fn is_constant(e: &Expr) -> bool {
-    e.symbols().is_empty()
+    !e.has_symbols()
 }
 
 // ----- units ---------------------------------------------------------------------------------

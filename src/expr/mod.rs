@@ -791,6 +791,12 @@ impl Expr {
         }
     }
 
+    /// True if a symbol occurs: what `!e.symbols().is_empty()` says, read from the symbol set
+    /// of the root (every symbol sets a bit of it) without collecting the symbols.
+    pub fn has_symbols(&self) -> bool {
+        self.0.symbols != 0
+    }
+
     /// Every symbol in the value, in order.
     pub fn symbols(&self) -> std::collections::BTreeSet<Symbol> {
         let mut out = std::collections::BTreeSet::new();

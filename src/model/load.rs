@@ -1070,7 +1070,7 @@ impl Checker<'_> {
                     format!("division by zero in the value of `{name}`"),
                     "a divisor here is zero",
                 );
-                if !expr.symbols().is_empty() {
+                if expr.has_symbols() {
                     error =
                         error.with_help("the values of the parameters it uses make a divisor zero");
                 }
@@ -1089,7 +1089,7 @@ impl Checker<'_> {
             }
         }
         // A value of pure numbers fits any unit; one using parameters must match the unit.
-        if !expr.symbols().is_empty() {
+        if expr.has_symbols() {
             if let Some(declared) = me.dim.clone() {
                 let scope = Scope {
                     params: earlier,
@@ -1280,7 +1280,7 @@ impl Checker<'_> {
         }
         let span = parsed.loc.whole();
         // Pure numbers are in the coordinate's unit; with parameters the dimension must fit.
-        if let (false, Some(expected)) = (expr.symbols().is_empty(), expected) {
+        if let (true, Some(expected)) = (expr.has_symbols(), expected) {
             if let Some(found) = self.infer(&expr, scope, span, &what) {
                 if found != expected {
                     let coord = scope.coord.unwrap_or("the coordinate");

@@ -248,7 +248,7 @@ impl LatexPrinter {
     fn scaled(&self, p: &Product, num: &[&Factor]) -> Doc {
         let (numeric, rest): (Vec<&Factor>, Vec<&Factor>) = num
             .iter()
-            .partition(|f| self.factor_rank(f).0 <= 1 && f.exp.symbols().is_empty());
+            .partition(|f| self.factor_rank(f).0 <= 1 && !f.exp.has_symbols());
         let mut parts: Vec<Doc> = Vec::new();
         let alone = numeric.is_empty() && (rest.is_empty() || !p.integer_coeff());
         let mut top = coefficient(&p.numer, alone);

@@ -27,8 +27,14 @@ pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>
         };
         rows.swap(pivot_row, r);
         let p = rows[pivot_row][col].clone();
-        for entry in &mut rows[pivot_row][col..] {
-            *entry = Expr::div(entry, &p);
+        // Dividing by 1, or dividing 0, changes nothing (unless the divisor is undefined,
+        // which `Expr::mul` keeps visible).
+        if !p.is_one() {
+            for entry in &mut rows[pivot_row][col..] {
+                if !entry.is_zero() || p.is_undefined() {
+                    *entry = Expr::div(entry, &p);
+                }
+            }
         }
         let pivot = rows[pivot_row].clone();
         for (r, row) in rows.iter_mut().enumerate() {
@@ -37,7 +43,10 @@ pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>
             }
             let f = row[col].clone();
             for (entry, pv) in row[col..].iter_mut().zip(&pivot[col..]) {
-                *entry = Expr::sub(entry, &Expr::mul([f.clone(), pv.clone()]));
+                // Subtracting a multiple of 0 changes nothing (with the same exception).
+                if !pv.is_zero() || f.is_undefined() {
+                    *entry = Expr::sub(entry, &Expr::mul([f.clone(), pv.clone()]));
+                }
             }
         }
         pivots.push(pivot_row);

@@ -33,7 +33,7 @@ fn is_pi_polynomial(e: &Expr) -> bool {
 /// decided by a floating-point margin far above the rounding error, or not at all.
 pub fn decide_equal(w: &Expr, wn: &Expr) -> Decision {
     let diff = Expr::sub(&Expr::powi(w, 2), &Expr::powi(wn, 2)).expand();
-    if !diff.symbols().is_empty() {
+    if diff.has_symbols() {
         return Decision::Unknown;
     }
     if let Some(q) = diff.as_num() {
@@ -66,7 +66,7 @@ pub fn decide_equal(w: &Expr, wn: &Expr) -> Decision {
 pub fn sign(e: &Expr) -> Option<std::cmp::Ordering> {
     use std::cmp::Ordering;
     let e = e.expand();
-    if !e.symbols().is_empty() {
+    if e.has_symbols() {
         return None;
     }
     if let Some(q) = e.as_num() {
