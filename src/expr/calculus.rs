@@ -119,6 +119,19 @@ impl Expr {
     /// from scaling every variable by one `eps` instead, which takes `order` derivatives.
     pub fn series(&self, vars: &[Symbol], order: u32) -> Result<Expr, OpError> {
         let present = vars.iter().filter(|v| self.contains(v)).count();
+        if present == 0 {
+            // No variable occurs: the Taylor polynomial is the value itself, expanded as the
+            // route below returns it (one term, the value at 0, which is the value).
+            if self.is_undefined() {
+                return Err(OpError::NotAnalytic(self.to_string()));
+            }
+            let direct = self.expand();
+            #[cfg(debug_assertions)]
+            if let Ok(scaled) = self.series_by_scaling(vars, order) {
+                debug_assert_eq!(direct, scaled, "Taylor polynomial of {self:?}");
+            }
+            return Ok(direct);
+        }
         if multi_indices(order, present) > MAX_TAYLOR_DERIVATIVES {
             return self.series_by_scaling(vars, order);
         }
@@ -135,16 +148,28 @@ impl Expr {
             let degree: u32 = alpha.iter().sum();
             if !c.is_zero() {
                 let mut factors = vec![c];
-                let mut factorial = BigInt::from(1);
+                // alpha! = the product of the factorials of its entries, in machine words
+                // while it fits (it does up to order 20).
+                let small = alpha
+                    .iter()
+                    .flat_map(|&k| 2..=u64::from(k))
+                    .try_fold(1u64, u64::checked_mul);
                 for (v, &k) in vars.iter().zip(&alpha) {
-                    for j in 2..=k {
-                        factorial *= BigInt::from(j);
-                    }
                     if k > 0 {
                         factors.push(Expr::powi(&Expr::sym(v.clone()), i64::from(k)));
                     }
                 }
-                factors.push(Expr::num(Rational::new(BigInt::from(1), factorial)));
+                factors.push(match small.and_then(|f| i64::try_from(f).ok()) {
+                    Some(f) => Expr::ratio(1, f),
+                    None => {
+                        let factorial: BigInt = alpha
+                            .iter()
+                            .flat_map(|&k| 2..=k)
+                            .map(BigInt::from)
+                            .product();
+                        Expr::num(Rational::new(BigInt::from(1), factorial))
+                    }
+                });
                 terms.push(Expr::mul(factors));
             }
             if degree == order {

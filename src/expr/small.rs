@@ -41,7 +41,7 @@ fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
 }
 
 /// `n / d` (with `d > 0`) reduced, small if it fits.
-fn from_i128(n: i128, d: i128) -> Q {
+pub(super) fn from_i128(n: i128, d: i128) -> Q {
     debug_assert!(d > 0);
     let g = gcd_u128(n.unsigned_abs(), d.unsigned_abs()) as i128;
     let (n, d) = if g > 1 { (n / g, d / g) } else { (n, d) };
