@@ -32,6 +32,21 @@ pub fn text(e: &Expr) -> String {
     text::TextPrinter::new().print(e).text
 }
 
+/// The length in bytes of [`text`], written into a buffer kept per thread instead of a new
+/// string (for comparing the printed lengths of candidate forms).
+pub(crate) fn text_len(e: &Expr) -> usize {
+    thread_local! {
+        static BUFFER: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
+    }
+    BUFFER.with(|b| {
+        let mut b = b.borrow_mut();
+        b.clear();
+        text::TextPrinter::new().write_into(e, &mut b);
+        debug_assert_eq!(b.len(), text(e).len(), "printed length of {e:?}");
+        b.len()
+    })
+}
+
 /// LaTeX math (without `$` delimiters), ordered for reading: `m \ddot{x} + k x`,
 /// `\frac{F_{0}}{k} \cos\left(\omega t\right)`, `\omega_{n}^{2} x`.
 pub fn latex(e: &Expr) -> String {

@@ -84,6 +84,11 @@ impl TextPrinter {
         Doc::new(out, prec)
     }
 
+    /// Appends the text of `e` to `out`.
+    pub(crate) fn write_into(&self, e: &Expr, out: &mut String) {
+        self.write(e, out);
+    }
+
     /// Writes the text of `e` to `out` and returns its precedence.
     fn write(&self, e: &Expr, out: &mut String) -> Prec {
         match e.node() {

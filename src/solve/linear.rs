@@ -87,13 +87,13 @@ pub fn simplest(e: &Expr) -> Expr {
         candidates.push(e.together());
     }
     let mut best = candidates[0].clone();
-    let mut best_len = crate::print::text(&best).len();
+    let mut best_len = crate::print::text_len(&best);
     for (i, c) in candidates.iter().enumerate().skip(1) {
         // A candidate equal to an earlier one prints the same and cannot be shorter.
         if candidates[..i].contains(c) {
             continue;
         }
-        let len = crate::print::text(c).len();
+        let len = crate::print::text_len(c);
         if len < best_len {
             best = c.clone();
             best_len = len;
