@@ -16,8 +16,14 @@ use std::collections::BTreeMap;
 /// bases distinct and in ascending order (the order a `BTreeMap` would keep).
 #[derive(Clone, Debug)]
 pub(super) struct Denom {
-    coeff: BigInt,
+    /// The integer, `None` for 1 (the usual case, which then allocates nothing).
+    coeff: Option<BigInt>,
     bases: Bases,
+}
+
+/// An integer coefficient as a [`Denom`] keeps it: `None` for 1.
+fn coefficient(c: BigInt) -> Option<BigInt> {
+    (!c.is_one()).then_some(c)
 }
 
 /// The bases of a [`Denom`] with their exponents, sorted by base. A handful at most in
@@ -37,9 +43,14 @@ fn exponent(k: &BigInt) -> Option<u64> {
 impl Denom {
     fn one() -> Denom {
         Denom {
-            coeff: BigInt::one(),
+            coeff: None,
             bases: Bases::new(),
         }
+    }
+
+    /// The integer coefficient.
+    fn coeff(&self) -> BigInt {
+        self.coeff.clone().unwrap_or_else(BigInt::one)
     }
 
     /// The exponent of `b` (0 if it is not a base).
@@ -73,7 +84,11 @@ impl Denom {
     }
 
     fn mul(mut self, other: &Denom) -> Option<Denom> {
-        self.coeff *= &other.coeff;
+        self.coeff = match (self.coeff.take(), &other.coeff) {
+            (c, None) => c,
+            (None, Some(o)) => Some(o.clone()),
+            (Some(c), Some(o)) => coefficient(c * o),
+        };
         for (b, e) in &other.bases {
             self.add(b.clone(), *e)?;
         }
@@ -81,7 +96,11 @@ impl Denom {
     }
 
     fn lcm(mut self, other: &Denom) -> Denom {
-        self.coeff = lcm_int(&self.coeff, &other.coeff);
+        self.coeff = match (self.coeff.take(), &other.coeff) {
+            (c, None) => c,
+            (None, Some(o)) => Some(o.clone()),
+            (Some(c), Some(o)) => coefficient(lcm_int(&c, o)),
+        };
         for (b, e) in &other.bases {
             match self.bases.binary_search_by(|(c, _)| c.cmp(b)) {
                 Ok(i) => self.bases[i].1 = self.bases[i].1.max(*e),
@@ -93,7 +112,10 @@ impl Denom {
 
     /// `self / other`, where `other` divides `self` (it is a factor of an lcm).
     fn quotient(&self, other: &Denom) -> Expr {
-        let mut factors = vec![Expr::num(ratio(self.coeff.clone(), other.coeff.clone()))];
+        let mut factors = Vec::with_capacity(self.bases.len() + 1);
+        if self.coeff.is_some() || other.coeff.is_some() {
+            factors.push(Expr::num(ratio(self.coeff(), other.coeff())));
+        }
         for (b, e) in &self.bases {
             let left = e - other.get(b);
             if left != 0 {
@@ -112,7 +134,10 @@ impl Denom {
             .map(|(b, e)| Some((b.clone(), e.checked_mul(k).filter(|&x| x <= MAX_EXPONENT)?)))
             .collect::<Option<Bases>>()?;
         Some(Denom {
-            coeff: num_traits::Pow::pow(&self.coeff, k as u32),
+            coeff: self
+                .coeff
+                .as_ref()
+                .and_then(|c| coefficient(num_traits::Pow::pow(c, k as u32))),
             bases,
         })
     }
@@ -120,7 +145,10 @@ impl Denom {
     /// The denominator as an expression (for output only: a number times a single sum is
     /// distributed by `Expr::mul`).
     pub(super) fn to_expr(&self) -> Expr {
-        let mut factors = vec![Expr::num(Rational::from_integer(self.coeff.clone()))];
+        let mut factors = Vec::with_capacity(self.bases.len() + 1);
+        if let Some(c) = &self.coeff {
+            factors.push(Expr::num(Rational::from_integer(c.clone())));
+        }
         factors.extend(
             self.bases
                 .iter()
@@ -301,7 +329,7 @@ fn numer_denom_general(e: &Expr, memo: &mut Memo) -> Option<(Expr, Denom)> {
         Node::Num(q) => (
             Expr::num(Rational::from_integer(q.numer().clone())),
             Denom {
-                coeff: q.denom().clone(),
+                coeff: coefficient(q.denom().clone()),
                 bases: Bases::new(),
             },
         ),
@@ -452,13 +480,13 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
     }
     if !g.is_zero() {
         let content = ratio(g, l);
-        let r = rat_div(&content, &Rational::from_integer(denom.coeff.clone()));
+        let r = rat_div(&content, &Rational::from_integer(denom.coeff()));
         numer = Expr::mul([
             numer,
             Expr::num(content.recip()),
             Expr::num(Rational::from_integer(r.numer().clone())),
         ]);
-        denom.coeff = r.denom().clone();
+        denom.coeff = coefficient(r.denom().clone());
     }
     (numer, denom)
 }
