@@ -125,12 +125,7 @@ impl Expr {
             if self.is_undefined() {
                 return Err(OpError::NotAnalytic(self.to_string()));
             }
-            let direct = self.expand();
-            #[cfg(debug_assertions)]
-            if let Ok(scaled) = self.series_by_scaling(vars, order) {
-                debug_assert_eq!(direct, scaled, "Taylor polynomial of {self:?}");
-            }
-            return Ok(direct);
+            return Ok(self.checked_by_scaling(self.expand(), vars, order));
         }
         if multi_indices(order, present) > MAX_TAYLOR_DERIVATIVES {
             return self.series_by_scaling(vars, order);
@@ -188,14 +183,19 @@ impl Expr {
                 stack.push((dg, j, next));
             }
         }
-        let direct = Expr::add(terms).expand();
+        Ok(self.checked_by_scaling(Expr::add(terms).expand(), vars, order))
+    }
+
+    /// `direct`, the Taylor polynomial of the value, compared in debug builds with the one by
+    /// [`Expr::series_by_scaling`].
+    fn checked_by_scaling(&self, direct: Expr, vars: &[Symbol], order: u32) -> Expr {
         #[cfg(debug_assertions)]
-        {
-            if let Ok(scaled) = self.series_by_scaling(vars, order) {
-                debug_assert_eq!(direct, scaled, "Taylor polynomial of {self:?}");
-            }
+        if let Ok(scaled) = self.series_by_scaling(vars, order) {
+            debug_assert_eq!(direct, scaled, "Taylor polynomial of {self:?}");
         }
-        Ok(direct)
+        #[cfg(not(debug_assertions))]
+        let _ = (vars, order);
+        direct
     }
 
     /// The Taylor polynomial by the other route (for many variables or a high order, and to

@@ -30,6 +30,11 @@ fn coefficient(c: BigInt) -> Option<BigInt> {
 /// practice, so a sorted inline vector beats a map.
 type Bases = SmallVec<[(Expr, u64); 4]>;
 
+/// Where the base `b` is among `bases` (sorted), or where it would go.
+fn search(bases: &[(Expr, u64)], b: &Expr) -> Result<usize, usize> {
+    bases.binary_search_by(|(c, _)| c.cmp(b))
+}
+
 /// The largest exponent a [`Denom`] keeps. Beyond it (only a power of a power of a power …
 /// written by hand gets there) `numer_denom` leaves the expression as it is, which is exact;
 /// below it the sums and products of exponents fit `u64` with room to spare.
@@ -55,7 +60,7 @@ impl Denom {
 
     /// The exponent of `b` (0 if it is not a base).
     fn get(&self, b: &Expr) -> u64 {
-        match self.bases.binary_search_by(|(c, _)| c.cmp(b)) {
+        match search(&self.bases, b) {
             Ok(i) => self.bases[i].1,
             Err(_) => 0,
         }
@@ -63,7 +68,7 @@ impl Denom {
 
     /// Multiplies by `b ^ k`; `None` if the exponent would pass [`MAX_EXPONENT`].
     fn add(&mut self, b: Expr, k: u64) -> Option<()> {
-        match self.bases.binary_search_by(|(c, _)| c.cmp(&b)) {
+        match search(&self.bases, &b) {
             Ok(i) => {
                 let e = self.bases[i].1 + k;
                 (e <= MAX_EXPONENT).then(|| self.bases[i].1 = e)
@@ -74,7 +79,7 @@ impl Denom {
 
     /// Sets the exponent of the base `b`, which is present, removing it at 0.
     fn set(&mut self, b: &Expr, k: u64) {
-        if let Ok(i) = self.bases.binary_search_by(|(c, _)| c.cmp(b)) {
+        if let Ok(i) = search(&self.bases, b) {
             if k == 0 {
                 self.bases.remove(i);
             } else {
@@ -102,7 +107,7 @@ impl Denom {
             (Some(c), Some(o)) => coefficient(lcm_int(&c, o)),
         };
         for (b, e) in &other.bases {
-            match self.bases.binary_search_by(|(c, _)| c.cmp(b)) {
+            match search(&self.bases, b) {
                 Ok(i) => self.bases[i].1 = self.bases[i].1.max(*e),
                 Err(i) => self.bases.insert(i, (b.clone(), *e)),
             }
@@ -210,7 +215,7 @@ fn monomial_content(e: &Expr) -> (Bases, Expr) {
             break;
         }
         let p = powers(t);
-        common.retain(|(b, k)| match p.binary_search_by(|(c, _)| c.cmp(b)) {
+        common.retain(|(b, k)| match search(&p, b) {
             Ok(i) => {
                 *k = (*k).min(p[i].1);
                 true

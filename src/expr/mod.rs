@@ -638,10 +638,7 @@ impl Expr {
 
     /// The rational `n / d`. `d` must not be zero.
     pub fn ratio(n: i64, d: i64) -> Expr {
-        debug_assert!(d != 0);
-        if d == 0 {
-            return Expr::num(Rational::new(BigInt::from(n), BigInt::from(d)));
-        }
+        assert_ne!(d, 0, "Expr::ratio({n}, 0)");
         // Reduced in machine words, and shared like every small number.
         let (n, d) = (i128::from(n), i128::from(d));
         Expr::num_q(&small::from_i128(n * d.signum(), d.abs()))
