@@ -8,15 +8,19 @@ use crate::expr::{Expr, Node, Symbol};
 pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>, SolveError> {
     let n = unknowns.len();
     // Rows: coefficients of each unknown, then the negated constant (the right side).
-    let zero_all: std::collections::BTreeMap<Symbol, Expr> =
-        unknowns.iter().map(|u| (u.clone(), Expr::zero())).collect();
     let mut rows: Vec<Vec<Expr>> = Vec::with_capacity(equations.len());
     for e in equations {
-        let mut row = Vec::with_capacity(n + 1);
-        for u in unknowns {
-            row.push(e.diff(u)?);
-        }
-        row.push(Expr::neg(&e.subs(&zero_all)));
+        let row = match row_by_terms(e, unknowns) {
+            Some(row) => {
+                debug_assert_eq!(
+                    Some(&row),
+                    row_by_derivatives(e, unknowns).ok().as_ref(),
+                    "row of {e:?}"
+                );
+                row
+            }
+            None => row_by_derivatives(e, unknowns)?,
+        };
         rows.push(row);
     }
     let mut pivot_row = 0;
@@ -60,6 +64,52 @@ pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>
         return Err(SolveError::Singular);
     }
     Ok(pivots.into_iter().map(|r| simplest(&rows[r][n])).collect())
+}
+
+/// A row of the system: the derivative of `e` by each unknown, then `-e` with every unknown
+/// set to 0.
+fn row_by_derivatives(e: &Expr, unknowns: &[Symbol]) -> Result<Vec<Expr>, SolveError> {
+    let zero_all: std::collections::BTreeMap<Symbol, Expr> =
+        unknowns.iter().map(|u| (u.clone(), Expr::zero())).collect();
+    let mut row = Vec::with_capacity(unknowns.len() + 1);
+    for u in unknowns {
+        row.push(e.diff(u)?);
+    }
+    row.push(Expr::neg(&e.subs(&zero_all)));
+    Ok(row)
+}
+
+/// [`row_by_derivatives`] read off the terms, when every term is free of the unknowns or a
+/// product with one unknown to the first power as a factor and none elsewhere: that
+/// unknown's coefficient gets the other factors (the product rule's one term), and the
+/// constant gets the free terms. `None` for any other shape.
+fn row_by_terms(e: &Expr, unknowns: &[Symbol]) -> Option<Vec<Expr>> {
+    let mask = unknowns.iter().fold(0, |m, u| m | Expr::symbol_bit(u));
+    let free = |x: &Expr| x.misses_symbols(mask) || !unknowns.iter().any(|u| x.contains(u));
+    let mut coefficients: Vec<Vec<Expr>> = vec![Vec::new(); unknowns.len()];
+    let mut constant = Vec::new();
+    for t in e.terms() {
+        if free(t) {
+            constant.push(t.clone());
+            continue;
+        }
+        let factors = t.factors();
+        let (i, k) = factors
+            .iter()
+            .enumerate()
+            .find_map(|(i, f)| match f.node() {
+                Node::Sym(s) => unknowns.iter().position(|u| u == s).map(|k| (i, k)),
+                _ => None,
+            })?;
+        let others = || factors[..i].iter().chain(&factors[i + 1..]);
+        if !others().all(|f| free(f)) {
+            return None;
+        }
+        coefficients[k].push(Expr::mul_of_factors(others()));
+    }
+    let mut row: Vec<Expr> = coefficients.into_iter().map(Expr::add).collect();
+    row.push(Expr::neg(&Expr::add(constant)));
+    Some(row)
 }
 
 /// The shortest (in print) of the value as it stands, expanded, and over a common
