@@ -37,6 +37,11 @@ impl Expr {
                     if df.is_zero() {
                         continue;
                     }
+                    if df.is_one() {
+                        // The other factors of a canonical product: canonical as they stand.
+                        terms.push(Expr::mul_of_factors(fs[..i].iter().chain(&fs[i + 1..])));
+                        continue;
+                    }
                     let mut prod: SmallVec<[Expr; 8]> = SmallVec::with_capacity(fs.len());
                     prod.extend(fs[..i].iter().cloned());
                     prod.push(df);
