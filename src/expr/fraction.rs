@@ -5,7 +5,7 @@
 //! Sums among the bases are primitive (coprime integer coefficients, first non-constant term
 //! positive), so `40*(553 - 400 pi^2)` and `553 - 400 pi^2` share one base.
 
-use super::small::{gcd_int, lcm_int, rat_div, rat_mul, ratio};
+use super::small::{content_of_terms, lcm_int, rat_div, rat_mul, ratio};
 use super::{Expr, Node, Rational};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, ToPrimitive, Zero};
@@ -166,13 +166,7 @@ impl Denom {
 /// The content of a sum (the rational `c` with `e = c * p`, `p` having coprime integer
 /// coefficients and its first non-constant term positive) and `p`.
 fn primitive(e: &Expr) -> (Rational, Expr) {
-    let mut g = BigInt::zero();
-    let mut l = BigInt::one();
-    for t in e.terms() {
-        let c = t.split_coeff().0;
-        g = gcd_int(&g, c.numer());
-        l = lcm_int(&l, c.denom());
-    }
+    let (g, l) = content_of_terms(e.terms());
     if g.is_zero() {
         return (Rational::one(), e.clone());
     }
@@ -471,13 +465,7 @@ fn cancel(mut numer: Expr, mut denom: Denom) -> (Expr, Denom) {
         }
     }
     // Numeric content: the numerator gets coprime integer coefficients.
-    let mut g = BigInt::zero();
-    let mut l = BigInt::one();
-    for t in numer.terms() {
-        let c = t.split_coeff().0;
-        g = gcd_int(&g, c.numer());
-        l = lcm_int(&l, c.denom());
-    }
+    let (g, l) = content_of_terms(numer.terms());
     // Already coprime integers over an integer denominator that shares nothing with them:
     // nothing to move (the general step below would multiply by 1 twice).
     if g.is_one() && l.is_one() {

@@ -741,6 +741,16 @@ impl Expr {
         }
     }
 
+    /// The numeric coefficient of a term, as [`split_coeff`](Expr::split_coeff) gives it,
+    /// without building the rest.
+    fn coeff_q(&self) -> Q {
+        match self.node() {
+            Node::Num(_) => self.q(),
+            Node::Mul(fs) if matches!(fs[0].node(), Node::Num(_)) => fs[0].q(),
+            _ => Q::one(),
+        }
+    }
+
     /// Splits a factor into base and exponent: `x^2` gives `(x, 2)`, `x` gives `(x, 1)`.
     pub fn split_pow(&self) -> (Expr, Expr) {
         match self.node() {

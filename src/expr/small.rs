@@ -19,7 +19,7 @@ pub(super) enum Q {
     Big(Rational),
 }
 
-fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+pub(super) fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
     while b != 0 {
         let r = a % b;
         a = b;
@@ -184,6 +184,37 @@ pub(super) fn lcm_int(a: &BigInt, b: &BigInt) -> BigInt {
         }
     }
     a.lcm(b)
+}
+
+/// The gcd of the numerators and the lcm of the denominators of the numeric coefficients of
+/// `terms` (1 for a term without one), in machine words while they fit: `(0, 1)` for no
+/// terms.
+pub(super) fn content_of_terms(terms: &[super::Expr]) -> (BigInt, BigInt) {
+    let slow = || {
+        let mut g = BigInt::zero();
+        let mut l = BigInt::one();
+        for t in terms {
+            let c = t.split_coeff().0;
+            g = gcd_int(&g, c.numer());
+            l = lcm_int(&l, c.denom());
+        }
+        (g, l)
+    };
+    let (mut g, mut l) = (0u64, 1u64);
+    for t in terms {
+        let Q::Small(n, d) = t.coeff_q() else {
+            return slow();
+        };
+        let d = d.unsigned_abs();
+        g = gcd_u64(g, n.unsigned_abs());
+        match (l / gcd_u64(l, d)).checked_mul(d) {
+            Some(m) => l = m,
+            None => return slow(),
+        }
+    }
+    let fast = (BigInt::from(g), BigInt::from(l));
+    debug_assert_eq!(fast, slow(), "content of {terms:?}");
+    fast
 }
 
 /// The reduced rational `n / d` (`d != 0`), reduced in machine words when both fit.
