@@ -177,28 +177,54 @@ fn distribute(factors: Vec<Expr>) -> Expr {
         debug_assert_eq!(fast, distribute_stepwise(factors), "expanded product");
         return fast;
     }
+    // One sum: the product of the other factors times each of its terms, in one sum.
+    let is_sum = |f: &Expr| matches!(f.node(), Node::Add(_));
+    if factors.iter().filter(|f| is_sum(f)).count() == 1 {
+        let sum = factors
+            .iter()
+            .find(|f| is_sum(f))
+            .cloned()
+            .unwrap_or_else(Expr::zero);
+        let m = Expr::mul(factors.iter().filter(|f| !is_sum(f)).cloned());
+        // Radicals can merge into a sum (sqrt(u)*sqrt(u) = u): then step by step.
+        if !m.factors().iter().any(is_sum) {
+            let mut terms = Vec::with_capacity(sum.terms().len());
+            multiply_terms(&m, &sum, &mut terms);
+            let fast = Expr::add(terms);
+            #[cfg(debug_assertions)]
+            debug_assert_eq!(fast, distribute_stepwise(factors), "monomial times a sum");
+            return fast;
+        }
+    }
     distribute_stepwise(factors)
+}
+
+/// Pushes the expanded terms of `a * t` for each term `t` of `f`.
+fn multiply_terms(a: &Expr, f: &Expr, out: &mut Vec<Expr>) {
+    for b in f.terms() {
+        let p = Expr::mul([a.clone(), b.clone()]);
+        // Radicals can merge into a sum (sqrt(u)*sqrt(u) = u): multiply it out too.
+        if p.factors().iter().any(|f| matches!(f.node(), Node::Add(_))) {
+            out.extend(p.expand().terms().iter().cloned());
+        } else {
+            out.push(p);
+        }
+    }
 }
 
 /// [`distribute`] one factor at a time: each partial product's terms times each term of the
 /// next factor.
 fn distribute_stepwise(factors: Vec<Expr>) -> Expr {
+    // The sum of the partial products so far, and its terms.
+    let mut sum = Expr::one();
     let mut acc: Vec<Expr> = vec![Expr::one()];
     for f in factors {
-        let fterms = f.terms();
-        let mut next = Vec::with_capacity(acc.len() * fterms.len());
+        let mut next = Vec::with_capacity(acc.len() * f.terms().len());
         for a in &acc {
-            for b in fterms {
-                let p = Expr::mul([a.clone(), b.clone()]);
-                // Radicals can merge into a sum (sqrt(u)*sqrt(u) = u): multiply it out too.
-                if p.factors().iter().any(|f| matches!(f.node(), Node::Add(_))) {
-                    next.extend(p.expand().terms().iter().cloned());
-                } else {
-                    next.push(p);
-                }
-            }
+            multiply_terms(a, &f, &mut next);
         }
-        acc = Expr::add(next).terms().to_vec();
+        sum = Expr::add(next);
+        acc = sum.terms().to_vec();
     }
-    Expr::add(acc)
+    sum
 }
