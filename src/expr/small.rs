@@ -43,6 +43,15 @@ fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
 /// `n / d` (with `d > 0`) reduced, small if it fits.
 pub(super) fn from_i128(n: i128, d: i128) -> Q {
     debug_assert!(d > 0);
+    if let (Ok(n), Ok(d)) = (i64::try_from(n), i64::try_from(d)) {
+        // In machine words: the gcd divides `d <= i64::MAX`, so it fits an `i64` too.
+        let g = gcd_u64(n.unsigned_abs(), d.unsigned_abs()) as i64;
+        return if g > 1 {
+            Q::Small(n / g, d / g)
+        } else {
+            Q::Small(n, d)
+        };
+    }
     let g = gcd_u128(n.unsigned_abs(), d.unsigned_abs()) as i128;
     let (n, d) = if g > 1 { (n / g, d / g) } else { (n, d) };
     match (i64::try_from(n), i64::try_from(d)) {
@@ -108,16 +117,14 @@ impl Q {
                         None => from_i128(i128::from(*a) + i128::from(*c), 1),
                     };
                 }
-                let (a, b, c, d) = (
-                    i128::from(*a),
-                    i128::from(*b),
-                    i128::from(*c),
-                    i128::from(*d),
-                );
-                let g = gcd_u128(b as u128, d as u128) as i128;
-                let (bg, dg) = (b / g, d / g);
+                // The denominators are positive `i64`s, so their gcd and quotients are too.
+                let g = gcd_u64(b.unsigned_abs(), d.unsigned_abs()) as i64;
+                let (bg, dg) = (i128::from(*b / g), i128::from(*d / g));
                 // |a*dg| and |c*bg| are below 2^126, so the sum cannot overflow.
-                from_i128(a * dg + c * bg, b * dg)
+                from_i128(
+                    i128::from(*a) * dg + i128::from(*c) * bg,
+                    i128::from(*b) * dg,
+                )
             }
             _ => Q::Big(self.big() + other.big()),
         }
