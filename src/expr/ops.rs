@@ -2,6 +2,7 @@
 
 use super::{Expr, Node, Symbol};
 use num_traits::{Signed, ToPrimitive};
+use smallvec::SmallVec;
 use std::collections::BTreeMap;
 
 /// Why an operation on an expression could not be carried out.
@@ -113,16 +114,24 @@ impl Expr {
         let expanded = self.expand();
         for term in expanded.terms() {
             let mut degree = 0u32;
-            let mut rest = Vec::new();
+            let mut rest: SmallVec<[&Expr; 8]> = SmallVec::new();
             for f in term.factors() {
-                let (b, e) = f.split_pow();
-                let k = e.as_num().filter(|q| q.is_integer() && q.is_positive());
-                match k.and_then(|q| q.numer().to_u32()) {
-                    Some(k) if b == atom_e => degree += k,
-                    _ => rest.push(f.clone()),
+                let (b, e) = match f.node() {
+                    Node::Pow(b, e) => (b, e.as_num()),
+                    _ => (f, None),
+                };
+                let k = match e {
+                    None if !matches!(f.node(), Node::Pow(..)) => Some(1),
+                    Some(q) if q.is_integer() && q.is_positive() => q.numer().to_u32(),
+                    _ => None,
+                };
+                match k {
+                    Some(k) if *b == atom_e => degree += k,
+                    _ => rest.push(f),
                 }
             }
-            let rest = Expr::mul(rest);
+            // What remains of a canonical product is canonical.
+            let rest = Expr::mul_of_factors(rest);
             if rest.contains(atom) {
                 return Err(OpError::NotPolynomial {
                     term: term.to_string(),
