@@ -405,10 +405,16 @@ impl PartialOrd for Expr {
 impl Ord for Expr {
     fn cmp(&self, other: &Expr) -> Ordering {
         if Shared::ptr_eq(&self.0, &other.0) {
-            Ordering::Equal
-        } else {
-            self.0.node.cmp(&other.0.node)
+            return Ordering::Equal;
         }
+        // Two numbers that fit machine words: their values are at hand, positive denominators.
+        let ((an, ad), (bn, bd)) = (self.0.small, other.0.small);
+        if ad != 0 && bd != 0 {
+            let fast = (i128::from(an) * i128::from(bd)).cmp(&(i128::from(bn) * i128::from(ad)));
+            debug_assert_eq!(fast, self.0.node.cmp(&other.0.node), "order of numbers");
+            return fast;
+        }
+        self.0.node.cmp(&other.0.node)
     }
 }
 
@@ -547,10 +553,10 @@ fn small_int(n: i64) -> Option<Expr> {
     CACHE.with(|cache| cache.get(i).cloned())
 }
 
-/// One term of a sum being collected: its coefficient, its factors without the coefficient,
-/// and the term itself (reused when nothing combines with it).
+/// One term of a sum being collected: its factors without the coefficient, and the term
+/// itself (reused when nothing combines with it; its coefficient is `term.coeff_q()`). Small,
+/// so that sorting moves little.
 struct Collected<'a> {
-    coeff: Q,
     rest: &'a [Expr],
     term: &'a Expr,
 }
@@ -883,18 +889,12 @@ impl Expr {
                     }
                     Node::Mul(fs) => match fs[0].node() {
                         Node::Num(_) => items.push(Collected {
-                            coeff: fs[0].q(),
                             rest: &fs[1..],
                             term: u,
                         }),
-                        _ => items.push(Collected {
-                            coeff: Q::one(),
-                            rest: fs,
-                            term: u,
-                        }),
+                        _ => items.push(Collected { rest: fs, term: u }),
                     },
                     _ => items.push(Collected {
-                        coeff: Q::one(),
                         rest: std::slice::from_ref(u),
                         term: u,
                     }),
@@ -918,9 +918,9 @@ impl Expr {
             if j == i + 1 {
                 out.push(items[i].term.clone());
             } else {
-                let mut c = items[i].coeff.clone();
+                let mut c = items[i].term.coeff_q();
                 for item in &items[i + 1..j] {
-                    c = c.add(&item.coeff);
+                    c = c.add(&item.term.coeff_q());
                 }
                 if !c.is_zero() {
                     out.push(Expr::with_coeff_rest(&c, &items[i]));
@@ -982,14 +982,7 @@ impl Expr {
             _ => (Q::one(), std::slice::from_ref(t)),
         };
         let coeff = coeff.mul(k);
-        Expr::with_coeff_rest(
-            &coeff,
-            &Collected {
-                coeff: coeff.clone(),
-                rest,
-                term: t,
-            },
-        )
+        Expr::with_coeff_rest(&coeff, &Collected { rest, term: t })
     }
 
     /// The product of some of the factors of one canonical product, in their order: `Expr::mul`
