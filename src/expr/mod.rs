@@ -632,7 +632,7 @@ impl Expr {
     fn num_q(q: &Q) -> Expr {
         match q {
             Q::Small(n, d) => shared_number(*n, *d, || q.to_rational()),
-            Q::Big(r) => Expr::num(r.clone()),
+            Q::Big(r) => Expr::num((**r).clone()),
         }
     }
 

@@ -15,8 +15,8 @@ use num_traits::{One, ToPrimitive, Zero};
 pub(super) enum Q {
     /// `n / d` in machine words.
     Small(i64, i64),
-    /// Anything larger.
-    Big(Rational),
+    /// Anything larger (boxed, so that the common case moves two words and a tag).
+    Big(Box<Rational>),
 }
 
 pub(super) fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
@@ -56,7 +56,10 @@ pub(super) fn from_i128(n: i128, d: i128) -> Q {
     let (n, d) = if g > 1 { (n / g, d / g) } else { (n, d) };
     match (i64::try_from(n), i64::try_from(d)) {
         (Ok(n), Ok(d)) => Q::Small(n, d),
-        _ => Q::Big(Rational::new_raw(BigInt::from(n), BigInt::from(d))),
+        _ => Q::Big(Box::new(Rational::new_raw(
+            BigInt::from(n),
+            BigInt::from(d),
+        ))),
     }
 }
 
@@ -75,7 +78,7 @@ impl Q {
     pub(super) fn of(q: &Rational) -> Q {
         match (q.numer().to_i64(), q.denom().to_i64()) {
             (Some(n), Some(d)) => Q::Small(n, d),
-            _ => Q::Big(q.clone()),
+            _ => Q::Big(Box::new(q.clone())),
         }
     }
 
@@ -99,7 +102,7 @@ impl Q {
     pub(super) fn to_rational(&self) -> Rational {
         match self {
             Q::Small(n, d) => Rational::new_raw(BigInt::from(*n), BigInt::from(*d)),
-            Q::Big(q) => q.clone(),
+            Q::Big(q) => (**q).clone(),
         }
     }
 
@@ -126,7 +129,7 @@ impl Q {
                     i128::from(*b) * dg,
                 )
             }
-            _ => Q::Big(self.big() + other.big()),
+            _ => Q::Big(Box::new(self.big() + other.big())),
         }
     }
 
@@ -153,10 +156,13 @@ impl Q {
                 let m = div(*b, g2) * div(*d, g1);
                 match (i64::try_from(n), i64::try_from(m)) {
                     (Ok(n), Ok(m)) => Q::Small(n, m),
-                    _ => Q::Big(Rational::new_raw(BigInt::from(n), BigInt::from(m))),
+                    _ => Q::Big(Box::new(Rational::new_raw(
+                        BigInt::from(n),
+                        BigInt::from(m),
+                    ))),
                 }
             }
-            _ => Q::Big(self.big() * other.big()),
+            _ => Q::Big(Box::new(self.big() * other.big())),
         }
     }
 
@@ -164,7 +170,7 @@ impl Q {
     pub(super) fn equals(&self, q: &Rational) -> bool {
         match self {
             Q::Small(n, d) => q.numer().to_i64() == Some(*n) && q.denom().to_i64() == Some(*d),
-            Q::Big(b) => b == q,
+            Q::Big(b) => **b == *q,
         }
     }
 }
