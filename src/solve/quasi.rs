@@ -10,6 +10,7 @@
 use super::Trig;
 use crate::expr::{Expr, Func, Node};
 use num_traits::{Signed, ToPrimitive};
+use smallvec::SmallVec;
 
 /// A basis function `t^k * exp(rate t) * trig(freq t)`.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -79,8 +80,11 @@ fn monomial_coefficient(u: &Expr) -> Option<Expr> {
     ))
 }
 
+/// The factors of a term's coefficient (inline: a coefficient rarely has more than six).
+pub type CoefficientFactors<'a> = SmallVec<[&'a Expr; 6]>;
+
 /// A term `c * t^k * exp(a t) * trig(w t)` as its basis function and the factors of `c`.
-pub fn split_term(term: &Expr) -> Option<(Basis, Vec<&Expr>)> {
+pub fn split_term(term: &Expr) -> Option<(Basis, CoefficientFactors<'_>)> {
     let t_sym = crate::solve::time();
     let t = Expr::time();
     let mut basis = Basis {
@@ -88,7 +92,7 @@ pub fn split_term(term: &Expr) -> Option<(Basis, Vec<&Expr>)> {
         rate: None,
         trig: None,
     };
-    let mut coeff = Vec::new();
+    let mut coeff = CoefficientFactors::new();
     for f in term.factors() {
         if !f.contains(&t_sym) {
             coeff.push(f);
