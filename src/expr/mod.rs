@@ -1066,7 +1066,12 @@ impl Expr {
                     Node::Num(_) => {
                         numbers += 1;
                         coeff_factor = Some(g);
-                        coeff = coeff.mul(&g.q());
+                        // The first number is the coefficient so far (times 1).
+                        coeff = if numbers == 1 {
+                            g.q()
+                        } else {
+                            coeff.mul(&g.q())
+                        };
                     }
                     _ => out.push(g),
                 }
