@@ -33,20 +33,30 @@ impl Expr {
             Node::Mul(fs) => {
                 let mut terms: SmallVec<[Expr; 8]> = SmallVec::new();
                 for (i, f) in fs.iter().enumerate() {
-                    let df = f.diff_where(d, varies)?;
-                    if df.is_zero() {
+                    let Some(dfs) = f.derivative_factors(d, varies)? else {
                         continue;
-                    }
-                    if df.is_one() {
+                    };
+                    if matches!(dfs.as_slice(), [df] if df.is_one()) {
                         // The other factors of a canonical product: canonical as they stand.
                         terms.push(Expr::mul_of_factors(fs[..i].iter().chain(&fs[i + 1..])));
                         continue;
                     }
-                    let mut prod: SmallVec<[Expr; 8]> = SmallVec::with_capacity(fs.len());
+                    // One product of the other factors and the derivative's own factors.
+                    let mut prod: SmallVec<[Expr; 8]> =
+                        SmallVec::with_capacity(fs.len() + dfs.len());
                     prod.extend(fs[..i].iter().cloned());
-                    prod.push(df);
+                    #[cfg(debug_assertions)]
+                    let whole = Expr::mul(dfs.iter().cloned());
+                    prod.extend(dfs);
                     prod.extend(fs[i + 1..].iter().cloned());
-                    terms.push(Expr::mul(prod));
+                    let term = Expr::mul(prod);
+                    #[cfg(debug_assertions)]
+                    {
+                        let others = fs[..i].iter().chain(&fs[i + 1..]).cloned();
+                        let general = Expr::mul(others.chain([whole]));
+                        debug_assert_eq!(term, general, "derivative of the factor {f:?}");
+                    }
+                    terms.push(term);
                 }
                 Expr::add(terms)
             }
@@ -65,20 +75,54 @@ impl Expr {
                     db,
                 ])
             }
+            Node::Func(..) => match self.derivative_factors(d, varies)? {
+                Some(factors) => Expr::mul(factors),
+                None => Expr::zero(),
+            },
+        })
+    }
+
+    /// The derivative as factors whose product it is, or `None` when it is 0: for a function
+    /// application the chain rule's outer derivative and the inner derivative, so that a
+    /// product it is a factor of is built once; for anything else the derivative itself.
+    ///
+    /// Multiplying the factors into the other factors of a product gives what multiplying
+    /// their product does: the outer derivative (`cos(u)`, `sin(u)`, `cos(u)^-2`, `exp(u)`)
+    /// cannot merge with a factor of `u'`, which is built from parts of `u`, so their
+    /// product is never a number times a lone sum (which `Expr::mul` would distribute). A
+    /// power's derivative can be (`2 (x + 1)`), so it stays one factor.
+    fn derivative_factors(
+        &self,
+        d: &dyn Fn(&Symbol) -> Expr,
+        varies: &dyn Fn(&Expr) -> bool,
+    ) -> Result<Option<SmallVec<[Expr; 4]>>, OpError> {
+        if !varies(self) {
+            return Ok(None);
+        }
+        let mut out = SmallVec::new();
+        match self.node() {
             Node::Func(f, u) => {
                 let du = u.diff_where(d, varies)?;
                 if du.is_zero() {
-                    return Ok(Expr::zero());
+                    return Ok(None);
                 }
-                // One product of the outer derivative's factors and the inner derivative.
                 match f {
-                    Func::Sin => Expr::mul([Expr::cos(u.clone()), du]),
-                    Func::Cos => Expr::mul([Expr::int(-1), Expr::sin(u.clone()), du]),
-                    Func::Tan => Expr::mul([Expr::powi(&Expr::cos(u.clone()), -2), du]),
-                    Func::Exp => Expr::mul([self.clone(), du]),
+                    Func::Sin => out.push(Expr::cos(u.clone())),
+                    Func::Cos => out.extend([Expr::int(-1), Expr::sin(u.clone())]),
+                    Func::Tan => out.push(Expr::powi(&Expr::cos(u.clone()), -2)),
+                    Func::Exp => out.push(self.clone()),
                 }
+                out.push(du);
             }
-        })
+            _ => {
+                let df = self.diff_where(d, varies)?;
+                if df.is_zero() {
+                    return Ok(None);
+                }
+                out.push(df);
+            }
+        }
+        Ok(Some(out))
     }
 
     /// The partial derivative with respect to `s` (every other symbol is held fixed).
