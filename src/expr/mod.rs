@@ -114,13 +114,20 @@ impl Symbol {
 
     /// A symbol with `primes` time derivatives.
     pub fn with_primes(name: &str, primes: u8) -> Symbol {
+        let name_hash = hash_bytes(0x5eed, name.as_bytes());
+        // The per-thread table's node of this symbol lends its name, when it has one.
+        if let Some(e) = find_symbol(name, name_hash, primes) {
+            if let Node::Sym(s) = e.node() {
+                return s.clone();
+            }
+        }
         let mut prefix = [0u8; 8];
         let head = &name.as_bytes()[..name.len().min(8)];
         prefix[..head.len()].copy_from_slice(head);
         Symbol {
             name: Shared::from(name),
             primes,
-            name_hash: hash_bytes(0x5eed, name.as_bytes()),
+            name_hash,
             prefix: u64::from_be_bytes(prefix),
         }
     }
@@ -502,6 +509,55 @@ impl std::hash::Hasher for WordHasher {
     fn write_i64(&mut self, n: i64) {
         self.0 = mix(self.0, n as u64);
     }
+    fn write_u64(&mut self, n: u64) {
+        self.0 = mix(self.0, n);
+    }
+}
+
+/// Symbol nodes by the structural hash of their symbol (name hash and primes).
+type SymbolTable = std::collections::HashMap<u64, Expr, std::hash::BuildHasherDefault<WordHasher>>;
+
+/// The most symbols the per-thread table keeps before it starts over.
+const SYMBOL_TABLE_LIMIT: usize = 4096;
+
+thread_local! {
+    /// Symbol nodes, shared within a thread so that naming a symbol again (`omega_n`, `A_1`,
+    /// a parameter) is a lookup rather than two allocations. A symbol whose hash is taken
+    /// by another name is simply not shared.
+    static SYMBOLS: std::cell::RefCell<SymbolTable> = std::cell::RefCell::new(SymbolTable::default());
+}
+
+/// The shared node of the symbol `name` with `primes`, if the table has it.
+fn find_symbol(name: &str, name_hash: u64, primes: u8) -> Option<Expr> {
+    let key = mix(name_hash, u64::from(primes));
+    SYMBOLS.with(|table| {
+        let table = table.borrow();
+        let e = table.get(&key)?;
+        match e.node() {
+            Node::Sym(s) if s.primes == primes && s.name() == name => Some(e.clone()),
+            _ => None,
+        }
+    })
+}
+
+/// The node of a symbol, shared within the thread.
+fn shared_symbol(s: Symbol) -> Expr {
+    let key = s.structural_hash();
+    SYMBOLS.with(|table| {
+        let mut table = table.borrow_mut();
+        if let Some(e) = table.get(&key) {
+            return match e.node() {
+                Node::Sym(found) if *found == s => e.clone(),
+                _ => Expr::from_node(Node::Sym(s)),
+            };
+        }
+        if table.len() >= SYMBOL_TABLE_LIMIT {
+            table.clear();
+        }
+        let e = Expr::from_node(Node::Sym(s));
+        table.insert(key, e.clone());
+        e
+    })
 }
 
 type NumberTable =
@@ -667,12 +723,13 @@ impl Expr {
 
     /// A symbol.
     pub fn sym(s: Symbol) -> Expr {
-        Expr::from_node(Node::Sym(s))
+        shared_symbol(s)
     }
 
     /// A symbol by name, without primes.
     pub fn var(name: &str) -> Expr {
-        Expr::sym(Symbol::new(name))
+        find_symbol(name, hash_bytes(0x5eed, name.as_bytes()), 0)
+            .unwrap_or_else(|| Expr::sym(Symbol::new(name)))
     }
 
     /// Time, `t`.
