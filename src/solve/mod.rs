@@ -291,8 +291,9 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 multiplicity: s,
                 reason,
             });
-            forcing_terms.push(group_expr(&g));
-            let xp = particular_for_group(p, &g, s, groups.len(), i, log)?;
+            let forcing = group_expr(&g);
+            let xp = particular_for_group(p, &g, &forcing, s, groups.len(), i, log)?;
+            forcing_terms.push(forcing);
             particular_terms.push(xp);
         }
         let particular = Expr::add(particular_terms);
@@ -352,7 +353,12 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             cite(p, "(10), (11)"),
         );
         let values: BTreeMap<Symbol, Expr> = unknowns.iter().cloned().zip(sol).collect();
-        let response = total.subs(&values).expand();
+        // The particular solution is free of A_1 and A_2, and no term of it combines with
+        // one of the homogeneous solution (those have a constant each): the response is the
+        // transient plus the particular solution.
+        let transient = homogeneous.subs(&values).expand();
+        let response = Expr::add([transient.clone(), particular.clone()]).expand();
+        debug_assert_eq!(response, total.subs(&values).expand(), "response");
         let velocity = response.diff(&time())?.expand();
         log.push_cited(
             Rule::Response,
@@ -369,7 +375,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             resonant: resonant.iter().any(|&r| r),
             forcing: Expr::add(forcing_terms),
             regime,
-            transient: homogeneous.subs(&values).expand(),
+            transient,
             response,
             velocity,
         });
@@ -393,9 +399,10 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 ),
                 vec![],
             );
-            let xp = particular_for_group(p, &g, 1, groups.len(), i, log)?;
+            let forcing = group_expr(&g);
+            let xp = particular_for_group(p, &g, &forcing, 1, groups.len(), i, log)?;
             // No case check covers it: check it here.
-            let residual = Expr::sub(&p.operator(&xp)?, &group_expr(&g));
+            let residual = Expr::sub(&p.operator(&xp)?, &forcing);
             if !residual.is_identically_zero() {
                 return Err(SolveError::ParticularCheck(xp.to_string()));
             }
@@ -532,9 +539,12 @@ fn basis_function(k: u32, kind: Trig, freq: &Expr) -> Expr {
     Expr::mul([tk, trig_of(kind, freq)])
 }
 
+/// The particular solution for the forcing `rhs` of one group (its `group_expr`), with the
+/// modification rule's multiplicity `s`.
 fn particular_for_group(
     p: &Problem,
     g: &Group,
+    rhs: &Expr,
     s: u32,
     ngroups: usize,
     index: usize,
@@ -607,7 +617,6 @@ fn particular_for_group(
     }
     // L[guess] = forcing of this group.
     let lhs = p.operator(&guess)?.expand();
-    let rhs = group_expr(g);
     log.push_cited(
         Rule::Substitute,
         "Substitute the guess into the equation of motion.",
