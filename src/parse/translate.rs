@@ -189,15 +189,30 @@ fn combined_bits(additive: bool, items: &[Expr]) -> u64 {
             item.factors()
         };
         for part in parts {
-            let (c, rest) = part.split_coeff();
-            let n = size(c.numer());
-            numer = if additive { numer.max(n) } else { numer + n };
-            denom += size(c.denom());
-            if let (false, Node::Pow(b, e)) = (additive, rest.node()) {
-                let e = e.split_coeff().0;
+            // The coefficient and what follows it, read in place (`split_coeff` without
+            // building the rest): a coefficient of 1 has no bits.
+            let (c, rest) = match part.node() {
+                Node::Num(q) => (Some(q), None),
+                Node::Mul(fs) => match (fs[0].as_num(), fs.as_slice()) {
+                    (Some(q), [_, only]) => (Some(q), Some(only)),
+                    (Some(q), _) => (Some(q), None),
+                    (None, _) => (None, None),
+                },
+                _ => (None, Some(part)),
+            };
+            let (cn, cd) = c.map_or((0, 0), |q| (size(q.numer()), size(q.denom())));
+            numer = if additive { numer.max(cn) } else { numer + cn };
+            denom += cd;
+            if let (false, Some(Node::Pow(b, e))) = (additive, rest.map(Expr::node)) {
+                let e = match e.node() {
+                    Node::Num(q) => Some(q),
+                    Node::Mul(fs) => fs[0].as_num(),
+                    _ => None,
+                };
                 let b = b.as_num().map_or(0, |q| size(q.numer()) + size(q.denom()));
-                numer += b + size(e.numer());
-                denom += size(e.denom());
+                let (en, ed) = e.map_or((0, 0), |q| (size(q.numer()), size(q.denom())));
+                numer += b + en;
+                denom += ed;
             }
         }
     }
