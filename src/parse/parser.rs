@@ -55,7 +55,7 @@ fn chain(before: Vec<(AstNode, BinOp)>, last: AstNode) -> AstNode {
     let Some((first, mut op)) = items.next() else {
         return last;
     };
-    let mut rest = Vec::new();
+    let mut rest = Vec::with_capacity(items.len() + 1);
     for (node, next_op) in items {
         rest.push((op, node));
         op = next_op;

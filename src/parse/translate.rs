@@ -16,8 +16,10 @@ use num_traits::Signed;
 /// [`MAX_DEPTH`](super::MAX_DEPTH)).
 pub fn translate(ast: &AstNode) -> Result<Expr, ParseError> {
     // Post-order: a node is built once the values of its children are on `done`.
-    let mut todo: Vec<(&AstNode, Option<usize>)> = vec![(ast, None)];
-    let mut done: Vec<Expr> = Vec::new();
+    // Room for the usual expression, so that the stacks rarely grow.
+    let mut todo: Vec<(&AstNode, Option<usize>)> = Vec::with_capacity(32);
+    todo.push((ast, None));
+    let mut done: Vec<Expr> = Vec::with_capacity(16);
     let mut budget = MAX_NUMBER_BITS;
     while let Some((node, arity)) = todo.pop() {
         let Some(arity) = arity else {
