@@ -1475,7 +1475,23 @@ impl Expr {
 
     /// `-e`.
     pub fn neg(e: &Expr) -> Expr {
-        Expr::mul([Expr::int(-1), e.clone()])
+        let general = || Expr::mul([Expr::int(-1), e.clone()]);
+        let minus_one = Q::Small(-1, 1);
+        let fast = match e.node() {
+            // Negating a term keeps its non-numeric part, so the terms of a sum stay distinct
+            // and in their order (the constant first): the sum is built as it stands.
+            Node::Add(ts) => Expr::from_node(Node::Add(
+                ts.iter()
+                    .map(|t| Expr::scaled_term(t, &minus_one))
+                    .collect(),
+            )),
+            Node::Num(_) | Node::Pi | Node::Sym(_) | Node::Mul(_) | Node::Func(..) => {
+                Expr::scaled_term(e, &minus_one)
+            }
+            Node::Pow(..) => return general(),
+        };
+        debug_assert_eq!(fast, general(), "-({e:?})");
+        fast
     }
 
     /// `a - b`.
