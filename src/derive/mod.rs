@@ -709,7 +709,7 @@ fn check(
         let residual = Expr::add([
             acc,
             Expr::mul([p.damping.clone(), v.clone()]),
-            Expr::mul([omega2, x.clone()]),
+            Expr::mul([omega2.clone(), x.clone()]),
             Expr::neg(&case.forcing),
         ]);
         let at0: BTreeMap<Symbol, Expr> = [(t, Expr::zero())].into_iter().collect();
@@ -736,7 +736,7 @@ fn check(
             Expr::add([
                 Expr::sym(Symbol::with_primes(q, 2)),
                 Expr::mul([p.damping.clone(), Expr::sym(Symbol::with_primes(q, 1))]),
-                Expr::mul([Expr::powi(&p.omega_n, 2), Expr::var(q)]),
+                Expr::mul([omega2, Expr::var(q)]),
             ]),
             case.forcing.clone(),
         )],
