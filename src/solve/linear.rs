@@ -102,7 +102,7 @@ fn row_by_terms(e: &Expr, unknowns: &[Symbol]) -> Option<Vec<Expr>> {
                 _ => None,
             })?;
         let others = || factors[..i].iter().chain(&factors[i + 1..]);
-        if !others().all(|f| free(f)) {
+        if !others().all(&free) {
             return None;
         }
         coefficients[k].push(Expr::mul_of_factors(others()));
