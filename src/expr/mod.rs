@@ -114,7 +114,7 @@ impl Symbol {
 
     /// A symbol with `primes` time derivatives.
     pub fn with_primes(name: &str, primes: u8) -> Symbol {
-        let name_hash = hash_bytes(0x5eed, name.as_bytes());
+        let name_hash = name_hash(name);
         // The per-thread table's node of this symbol lends its name, when it has one.
         if let Some(e) = find_symbol(name, name_hash, primes) {
             if let Node::Sym(s) = e.node() {
@@ -301,8 +301,19 @@ fn hash_bigint(h: u64, n: &BigInt) -> u64 {
 
 impl Symbol {
     fn structural_hash(&self) -> u64 {
-        mix(self.name_hash, u64::from(self.primes))
+        symbol_key(self.name_hash, self.primes)
     }
+}
+
+/// The hash of a symbol's name.
+fn name_hash(name: &str) -> u64 {
+    hash_bytes(0x5eed, name.as_bytes())
+}
+
+/// The structural hash of a symbol from the hash of its name and its primes (also its key in
+/// the per-thread table of symbols).
+fn symbol_key(name_hash: u64, primes: u8) -> u64 {
+    mix(name_hash, u64::from(primes))
 }
 
 impl Inner {
@@ -529,7 +540,7 @@ thread_local! {
 
 /// The shared node of the symbol `name` with `primes`, if the table has it.
 fn find_symbol(name: &str, name_hash: u64, primes: u8) -> Option<Expr> {
-    let key = mix(name_hash, u64::from(primes));
+    let key = symbol_key(name_hash, primes);
     SYMBOLS.with(|table| {
         let table = table.borrow();
         let e = table.get(&key)?;
@@ -728,8 +739,7 @@ impl Expr {
 
     /// A symbol by name, without primes.
     pub fn var(name: &str) -> Expr {
-        find_symbol(name, hash_bytes(0x5eed, name.as_bytes()), 0)
-            .unwrap_or_else(|| Expr::sym(Symbol::new(name)))
+        find_symbol(name, name_hash(name), 0).unwrap_or_else(|| Expr::sym(Symbol::new(name)))
     }
 
     /// Time, `t`.

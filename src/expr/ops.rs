@@ -187,18 +187,14 @@ fn distribute(factors: Vec<Expr>) -> Expr {
         return fast;
     }
     // One sum: the product of the other factors times each of its terms, in one sum.
-    let is_sum = |f: &Expr| matches!(f.node(), Node::Add(_));
-    if factors.iter().filter(|f| is_sum(f)).count() == 1 {
-        let sum = factors
-            .iter()
-            .find(|f| is_sum(f))
-            .cloned()
-            .unwrap_or_else(Expr::zero);
+    let is_sum = |f: &&Expr| matches!(f.node(), Node::Add(_));
+    let mut sums = factors.iter().filter(is_sum);
+    if let (Some(sum), None) = (sums.next(), sums.next()) {
         let m = Expr::mul(factors.iter().filter(|f| !is_sum(f)).cloned());
         // Radicals can merge into a sum (sqrt(u)*sqrt(u) = u): then step by step.
-        if !m.factors().iter().any(is_sum) {
+        if !m.factors().iter().any(|f| is_sum(&f)) {
             let mut terms = Vec::with_capacity(sum.terms().len());
-            multiply_terms(&m, &sum, &mut terms);
+            multiply_terms(&m, sum, &mut terms);
             let fast = Expr::add(terms);
             #[cfg(debug_assertions)]
             debug_assert_eq!(fast, distribute_stepwise(factors), "monomial times a sum");
