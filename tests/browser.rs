@@ -1,7 +1,9 @@
 //! The interactive page `index.html` in a real browser (headless Chromium, `--dump-dom`): its
 //! readouts agree with `harmonic::evaluate` over the same grid at several driving frequencies
 //! (off resonance, in the beats range, at exact resonance), its regime word follows the rule,
-//! and no script error occurs. A screenshot of every page is saved for review. The JavaScript
+//! and no script error occurs. A screenshot of every page is saved for review. One browser
+//! run per derivation loads all of its states at once (a harness page of iframes), which also
+//! takes the screenshot: a Chromium start costs about a second, and a page's layout more. The JavaScript
 //! printer is checked against the tree's own evaluation in the browser's JavaScript engine.
 //!
 //! Without Chromium these tests say so on stderr and pass (CI installs it; see `.ci/run`).
@@ -386,44 +388,148 @@ fn cases(name: &str) -> Vec<Case> {
     out
 }
 
+/// The dumped DOM of each page in `urls`, in order, from one browser run: a harness page
+/// holds each page in an iframe (`--allow-file-access-from-files` lets it read them) and, as
+/// each one's script finishes, copies its whole document into a `<textarea>`. A page whose
+/// script never finishes gives a DOM without `data-ready`, so `check_ran` fails on it. With
+/// `screenshot`, the same run saves a picture of the first page, which fills the window.
+fn dump_pages(browser: &str, urls: &[String], screenshot: Option<&Path>) -> Vec<String> {
+    let tmp = tempfile::tempdir().expect("harness directory");
+    let mut html = String::from(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><style>body { margin: 0; } iframe { display: block; border: 0; } textarea { display: none; }</style></head><body>\n",
+    );
+    for (i, url) in urls.iter().enumerate() {
+        html.push_str(&format!(
+            "<iframe id=\"frame-{i}\" width=\"{WINDOW_WIDTH}\" height=\"{WINDOW_HEIGHT}\" src=\"{}\"></iframe>\n",
+            url.replace('&', "&amp;").replace('"', "&quot;")
+        ));
+    }
+    for i in 0..urls.len() {
+        html.push_str(&format!("<textarea id=\"dom-{i}\"></textarea>\n"));
+    }
+    html.push_str(
+        r#"<script>
+"use strict";
+const copied = new Set();
+function poll() {
+  const frames = document.querySelectorAll("iframe");
+  frames.forEach(function (frame, i) {
+    if (copied.has(i)) return;
+    const doc = frame.contentDocument;
+    const root = doc && doc.documentElement;
+    if (root && root.getAttribute("data-ready") === "true") {
+      document.getElementById("dom-" + i).textContent = root.outerHTML;
+      copied.add(i);
+    }
+  });
+  if (copied.size < frames.length) { setTimeout(poll, 20); }
+}
+window.addEventListener("load", poll);
+</script>
+</body></html>
+"#,
+    );
+    let harness = tmp.path().join("harness.html");
+    std::fs::write(&harness, html).expect("write the harness");
+    let mut args = vec![
+        "--dump-dom".to_string(),
+        "--allow-file-access-from-files".to_string(),
+    ];
+    if let Some(png) = screenshot {
+        let _ = std::fs::remove_file(png);
+        args.push(format!("--screenshot={}", png.display()));
+        args.push(format!("--window-size={WINDOW_WIDTH},{WINDOW_HEIGHT}"));
+        args.push("--hide-scrollbars".to_string());
+    }
+    let dom = run_chromium(browser, &file_url(&harness, ""), &args);
+    (0..urls.len())
+        .map(|i| {
+            let open = format!("<textarea id=\"dom-{i}\">");
+            let from = dom.find(&open).map(|at| at + open.len());
+            let text = from
+                .and_then(|from| {
+                    dom[from..]
+                        .find("</textarea>")
+                        .map(|len| &dom[from..from + len])
+                })
+                .unwrap_or_default();
+            if text.is_empty() {
+                // The page never finished: a DOM that `check_ran` rejects.
+                return "<html>".to_string();
+            }
+            // A text node's serialisation escapes exactly these four.
+            text.replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&nbsp;", "\u{a0}")
+                .replace("&amp;", "&")
+        })
+        .collect()
+}
+
+/// One derivation's page in one browser run: its name, its cases and the DOM of each.
+type PageRun = (String, Vec<Case>, Vec<String>);
+
+/// The size of the browser window, and of each page's frame in the harness.
+const WINDOW_WIDTH: u32 = 1200;
+const WINDOW_HEIGHT: u32 = 1600;
+
+/// Every derivation's cases and the dumped DOM of each, from one browser run per derivation
+/// (shared by the tests of this file), which also saves the screenshot of the page in the
+/// file's own state (the first case) into `target/tmp/browser-screenshots/NAME.png`.
+fn page_runs(browser: &'static str) -> &'static [PageRun] {
+    static RUNS: OnceLock<Vec<PageRun>> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        let shots = screenshots_dir();
+        std::fs::create_dir_all(&shots).expect("screenshot folder");
+        let names = derivation_names();
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = names
+                .iter()
+                .map(|name| {
+                    let shots = &shots;
+                    scope.spawn(move || {
+                        let page = page(name);
+                        let cases = cases(name);
+                        assert!(
+                            cases[0].query.is_empty(),
+                            "the first case is the file's own"
+                        );
+                        let urls: Vec<String> =
+                            cases.iter().map(|c| file_url(&page, &c.query)).collect();
+                        let png = shots.join(format!("{name}.png"));
+                        let doms = dump_pages(browser, &urls, Some(&png));
+                        (name.clone(), cases, doms)
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                .collect()
+        })
+    })
+}
+
+fn screenshots_dir() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser-screenshots")
+}
+
 #[test]
 fn pages_match_eval_in_chromium() {
     let Some(browser) = skip() else {
         return;
     };
-    let names = derivation_names();
     let mut resonance_checked = Vec::new();
-    let results: Vec<(String, Vec<&'static str>)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = names
-            .iter()
-            .map(|name| {
-                scope.spawn(move || {
-                    let page = page(name);
-                    let mut regimes = Vec::new();
-                    for c in cases(name) {
-                        let dom = run_chromium(
-                            browser,
-                            &file_url(&page, &c.query),
-                            &["--dump-dom".to_string()],
-                        );
-                        check_case(&dom, name, &c);
-                        regimes.push(c.regime);
-                    }
-                    (name.clone(), regimes)
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect()
-    });
-    for (name, regimes) in &results {
+    for (name, cases, doms) in page_runs(browser) {
+        for (c, dom) in cases.iter().zip(doms) {
+            check_case(dom, name, c);
+        }
+        let regimes: Vec<&str> = cases.iter().map(|c| c.regime).collect();
         assert!(
             regimes.contains(&"beats") && regimes.contains(&"off-resonance"),
             "{name}: {regimes:?}"
         );
-        if regimes.iter().filter(|r| **r == "resonance").count() > 0 {
+        if regimes.contains(&"resonance") {
             resonance_checked.push(name.clone());
         }
     }
@@ -444,14 +550,15 @@ fn query_is_clamped_and_invalid_values_are_ignored() {
     let max = attribute_of(&html, "omega-slider", "max").expect("the slider's max");
     let max_v: f64 = max.parse().expect("a number");
 
-    let dom = run_chromium(
+    let doms = dump_pages(
         browser,
-        &file_url(&page, "?omega=1e6"),
-        &["--dump-dom".to_string()],
+        &[file_url(&page, "?omega=1e6"), file_url(&page, "?omega=abc")],
+        None,
     );
+    let dom = &doms[0];
     let d = derive(&path, &with_omega(&text, &max));
     check_case(
-        &dom,
+        dom,
         "spring_mass",
         &Case {
             query: "?omega=1e6".to_string(),
@@ -460,16 +567,12 @@ fn query_is_clamped_and_invalid_values_are_ignored() {
             regime: regime(max_v, omega_n(&d)),
         },
     );
-    assert!(text_of(&dom, "status").is_some_and(|s| s.contains("outside")));
+    assert!(text_of(dom, "status").is_some_and(|s| s.contains("outside")));
 
-    let dom = run_chromium(
-        browser,
-        &file_url(&page, "?omega=abc"),
-        &["--dump-dom".to_string()],
-    );
-    check_ran(&dom, "spring_mass?omega=abc");
-    assert!(text_of(&dom, "status").is_some_and(|s| s.starts_with("Ignored")));
-    assert_eq!(number(&dom, "omega", "?omega=abc"), 8.16);
+    let dom = &doms[1];
+    check_ran(dom, "spring_mass?omega=abc");
+    assert!(text_of(dom, "status").is_some_and(|s| s.starts_with("Ignored")));
+    assert_eq!(number(dom, "omega", "?omega=abc"), 8.16);
 }
 
 #[test]
@@ -477,32 +580,15 @@ fn screenshots_for_review() {
     let Some(browser) = skip() else {
         return;
     };
-    let shots = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser-screenshots");
-    std::fs::create_dir_all(&shots).expect("screenshot folder");
-    std::thread::scope(|scope| {
-        for name in derivation_names() {
-            let shots = shots.clone();
-            scope.spawn(move || {
-                let page = page(&name);
-                let png = shots.join(format!("{name}.png"));
-                let _ = std::fs::remove_file(&png);
-                run_chromium(
-                    browser,
-                    &file_url(&page, ""),
-                    &[
-                        format!("--screenshot={}", png.display()),
-                        "--window-size=1200,1600".to_string(),
-                    ],
-                );
-                let bytes = std::fs::read(&png).unwrap_or_else(|e| panic!("{name}: {e}"));
-                assert!(
-                    bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000,
-                    "{name}: not a screenshot"
-                );
-            });
-        }
-    });
-    eprintln!("screenshots for review: {}", shots.display());
+    for (name, _, _) in page_runs(browser) {
+        let png = screenshots_dir().join(format!("{name}.png"));
+        let bytes = std::fs::read(&png).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000,
+            "{name}: not a screenshot"
+        );
+    }
+    eprintln!("screenshots for review: {}", screenshots_dir().display());
 }
 
 /// The page needs nothing from the network: no external resource of any kind, and a policy

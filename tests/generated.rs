@@ -1,6 +1,7 @@
 //! Closing the loop on `generated/`: it is up to date with `derivations/`, every generated
 //! `solution.rs` is compiled into this test and checked against numerical integration and
-//! against `harmonic eval`, and every worked example compiles with pdflatex.
+//! against `harmonic eval`. (`tests/latex.rs` compiles every worked example with pdflatex,
+//! after checking that it is the committed file.)
 
 use harmonic::derive::Derivation;
 use std::path::{Path, PathBuf};
@@ -124,44 +125,5 @@ fn solutions_match_integration_and_eval() {
                 "{name}: velocity({t}) = {vs} vs eval {v}"
             );
         }
-    }
-}
-
-#[test]
-fn worked_examples_compile_with_pdflatex() {
-    let available = std::process::Command::new("pdflatex")
-        .arg("--version")
-        .output()
-        .is_ok();
-    if !available {
-        eprintln!("SKIPPED: pdflatex is not installed (CI installs it; see .ci/run)");
-        return;
-    }
-    for name in derivation_names() {
-        let tex = Path::new(ROOT)
-            .join("generated")
-            .join(&name)
-            .join("worked_example.tex");
-        let tmp = tempfile::tempdir().expect("tempdir");
-        let out = std::process::Command::new("pdflatex")
-            .args([
-                "-interaction=nonstopmode",
-                "-halt-on-error",
-                "-output-directory",
-            ])
-            .arg(tmp.path())
-            .arg(&tex)
-            .output()
-            .expect("run pdflatex");
-        let log = String::from_utf8_lossy(&out.stdout);
-        assert!(
-            out.status.success(),
-            "{name}: pdflatex failed\n{}",
-            &log[log.len().saturating_sub(3000)..]
-        );
-        assert!(
-            tmp.path().join("worked_example.pdf").is_file(),
-            "{name}: no PDF"
-        );
     }
 }

@@ -540,18 +540,177 @@ fn wrap_fragment(fragment: &str) -> String {
     )
 }
 
+/// Runs `job` on every item, on as many threads as the machine has cores (pdflatex is one
+/// process per document).
+fn in_parallel<T: Sync>(items: &[T], job: impl Fn(&T) + Sync) {
+    let workers = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                scope.spawn(|| loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(item) = items.get(i) else { break };
+                    job(item);
+                })
+            })
+            .collect();
+        for h in handles {
+            h.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+        }
+    });
+}
+
 #[test]
 fn pdflatex_compiles_every_worked_example() {
     if !pdflatex_available() {
-        eprintln!("SKIPPED pdflatex_compiles_every_worked_example: pdflatex is not installed (apt-get install texlive-latex-base texlive-latex-recommended texlive-pictures)");
+        eprintln!("SKIPPED pdflatex_compiles_every_worked_example: pdflatex is not installed (CI installs it; see .ci/run)");
         return;
     }
+    let mut documents = Vec::new();
     for path in derivation_files() {
         let d = derive_file(&path);
         let stem = path.file_stem().unwrap().to_string_lossy().to_string();
-        compile(&stem, &tex(&d));
-        compile(&format!("{stem}_steps"), &wrap_fragment(&steps_latex(&d)));
+        let doc = tex(&d);
+        // The committed worked example is this document, so compiling it here covers it.
+        let committed = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("generated")
+            .join(&stem)
+            .join("worked_example.tex");
+        assert_eq!(
+            std::fs::read_to_string(&committed).ok().as_deref(),
+            Some(doc.as_str()),
+            "{}: not the worked example that the derivation renders (rerun the README's first command)",
+            committed.display()
+        );
+        documents.push((format!("{stem}_steps"), wrap_fragment(&steps_latex(&d))));
+        documents.push((stem, doc));
     }
+    in_parallel(&documents, |(name, source)| compile(name, source));
+}
+
+/// The packages, classes and libraries that the LaTeX templates load, as the file names that
+/// TeX looks up: `\usepackage[...]{a,b}` and `\RequirePackage` give `a.sty`, `b.sty`;
+/// `\documentclass` a `.cls`; `\usetikzlibrary` and `\usepgfplotslibrary` their code files.
+fn template_tex_files() -> Vec<(String, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("templates");
+    let mut found = Vec::new();
+    let mut stack = vec![root];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).expect("templates/").flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap_or_default();
+            let shown = path
+                .strip_prefix(env!("CARGO_MANIFEST_DIR"))
+                .unwrap_or(&path)
+                .display()
+                .to_string();
+            for (command, file) in [
+                ("\\usepackage", "{}.sty"),
+                ("\\RequirePackage", "{}.sty"),
+                ("\\documentclass", "{}.cls"),
+                ("\\usetikzlibrary", "tikzlibrary{}.code.tex"),
+                ("\\usepgfplotslibrary", "pgfplotslibrary{}.code.tex"),
+            ] {
+                for (at, _) in text.match_indices(command) {
+                    let rest = &text[at + command.len()..];
+                    // Skip the options, then read the braced list.
+                    let rest = if rest.starts_with('[') {
+                        rest.find(']').map_or("", |end| &rest[end + 1..])
+                    } else {
+                        rest
+                    };
+                    let Some(list) = rest
+                        .strip_prefix('{')
+                        .and_then(|r| r.find('}').map(|end| &r[..end]))
+                    else {
+                        continue;
+                    };
+                    for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+                        found.push((shown.clone(), file.replace("{}", name)));
+                    }
+                }
+            }
+        }
+    }
+    found.sort();
+    found.dedup();
+    found
+}
+
+/// The Debian package that owns an installed file, if dpkg knows it.
+fn debian_package_of(file: &Path) -> Option<String> {
+    let real = std::fs::canonicalize(file).ok()?;
+    let out = Command::new("dpkg").arg("-S").arg(&real).output().ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().next()?;
+    Some(line.split(':').next()?.trim().to_string())
+}
+
+/// What to install for a file TeX cannot find: the well-known owners of this project's
+/// packages, otherwise how to look it up.
+fn provider_hint(file: &str) -> String {
+    let known = [
+        ("lmodern.sty", "lmodern"),
+        ("amssymb.sty", "texlive-base"),
+        ("booktabs.sty", "texlive-latex-recommended"),
+        ("pgfplots.sty", "texlive-pictures"),
+        ("tikz.sty", "texlive-pictures"),
+    ];
+    match known.iter().find(|(f, _)| *f == file) {
+        Some((_, package)) => format!("it is in the Debian package `{package}`"),
+        None => format!("`apt-file search {file}` names the Debian package that provides it"),
+    }
+}
+
+/// Every package, class and library that a LaTeX template loads is installed, and it comes
+/// from a Debian package that `.ci/run` installs, so that a fresh machine compiles the worked
+/// examples as this one does.
+#[test]
+fn template_packages_are_installed_by_ci() {
+    if !pdflatex_available() {
+        eprintln!("SKIPPED template_packages_are_installed_by_ci: pdflatex is not installed (CI installs it; see .ci/run)");
+        return;
+    }
+    let ci = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(".ci/run"))
+        .expect(".ci/run");
+    let ci_packages: Vec<&str> = ci
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('#'))
+        .flat_map(|l| l.split_whitespace())
+        .collect();
+    let files = template_tex_files();
+    assert!(
+        files.iter().any(|(_, f)| f == "amsmath.sty"),
+        "the template scan found no packages: {files:?}"
+    );
+    let mut problems = Vec::new();
+    for (template, file) in &files {
+        let out = Command::new("kpsewhich")
+            .arg(file)
+            .output()
+            .expect("kpsewhich runs (it comes with pdflatex)");
+        let path = String::from_utf8_lossy(&out.stdout).trim().to_string();
+        if path.is_empty() {
+            problems.push(format!(
+                "{template} loads `{file}`, which TeX does not find: {}; add it to .ci/run",
+                provider_hint(file)
+            ));
+            continue;
+        }
+        match debian_package_of(Path::new(&path)) {
+            Some(package) if !ci_packages.contains(&package.as_str()) => problems.push(format!(
+                "{template} loads `{file}` ({path}), from the Debian package `{package}`, which .ci/run does not install"
+            )),
+            Some(_) => {}
+            None => eprintln!("note: dpkg does not know who provides {path}; not checked against .ci/run"),
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
 /// Free text with every character LaTeX treats specially, in the title, labels and
