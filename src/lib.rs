@@ -40,6 +40,66 @@ pub fn evaluate(d: &derive::Derivation, times: &[f64]) -> Result<Vec<(f64, f64, 
     }
 }
 
+/// The steady state of the response with the file's numbers, as `harmonic eval
+/// --steady-state` prints it: one `(omega, X, phi)` per frequency of the particular solution,
+/// with `x_ss(t) = sum X cos(omega t - phi)` and `phi` in `[0, 2 pi)` (a constant part is
+/// `omega = 0`), and the notes that qualify it (no damping, resonance, a non-periodic part, no
+/// periodic forcing), each a sentence.
+pub fn steady_state(d: &derive::Derivation) -> Result<SteadyState, String> {
+    let case = d
+        .numeric
+        .as_ref()
+        .ok_or("the steady state needs a value for every parameter")?;
+    let split = solve::steady::steady_state(&case.particular);
+    let mut lines = Vec::new();
+    for h in &split.harmonics {
+        let (w, x, phi) = h.values().ok_or_else(|| {
+            format!(
+                "the steady state at omega = {} has no numeric value",
+                h.frequency
+            )
+        })?;
+        lines.push((w, x, phi));
+    }
+    let mut notes = Vec::new();
+    if case.regime == solve::Regime::Undamped {
+        notes.push(
+            "no damping: the free vibration at omega_n never decays, so these are the harmonics of the particular solution, not the whole motion after a transient".to_string(),
+        );
+    }
+    for term in &split.growing {
+        let resonant = term_has_sinusoid(term);
+        notes.push(if resonant {
+            format!("resonance: the particular solution's term {term} grows with t and has no steady amplitude")
+        } else {
+            format!("the particular solution's term {term} is not periodic")
+        });
+    }
+    if !case.forcing.terms().iter().any(term_has_sinusoid) {
+        notes.push("no periodic forcing: there is no driving frequency".to_string());
+    }
+    Ok(SteadyState {
+        harmonics: lines,
+        notes,
+    })
+}
+
+/// What [`steady_state`] found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteadyState {
+    /// `(omega, X, phi)` per frequency, by increasing frequency.
+    pub harmonics: Vec<(f64, f64, f64)>,
+    /// The sentences that qualify them.
+    pub notes: Vec<String>,
+}
+
+/// True if a product has a sine or cosine factor.
+fn term_has_sinusoid(term: &Expr) -> bool {
+    term.factors()
+        .iter()
+        .any(|f| matches!(f.node(), Node::Func(Func::Sin | Func::Cos, _)))
+}
+
 /// The positions of [`evaluate`] alone, for the plots: the same `q(t)` column where
 /// [`evaluate`] succeeds, without evaluating the velocity. Where only the velocity fails (a
 /// non-finite value), [`evaluate`] is an error and this still gives the positions, which is

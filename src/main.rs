@@ -64,10 +64,15 @@ enum Command {
         #[arg(
             long,
             value_delimiter = ',',
-            required = true,
+            required_unless_present = "steady_state",
+            conflicts_with = "steady_state",
             allow_hyphen_values = true
         )]
         at: Vec<String>,
+        /// Print the steady state instead: "omega X phi" per driving frequency, with
+        /// x_ss(t) = sum X cos(omega t - phi) and phi in [0, 2 pi); notes start with '#'.
+        #[arg(long)]
+        steady_state: bool,
     },
     /// Check the closed form against numerical integration.
     Verify {
@@ -77,7 +82,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Parse, unit and model checks only.
+    /// Parse, unit and model checks, and every refusal of `derive` (no files written).
     Check {
         /// The derivation file.
         file: PathBuf,
@@ -142,10 +147,12 @@ fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Check { file } => {
             let (name, src) = read(&file)?;
-            let model = harmonic::report::check_source(&name, &src)?;
+            // Every refusal of `derive` is a refusal here: the derivation (without emitting
+            // or verifying anything) takes well under a millisecond.
+            let d = harmonic::report::derive_source(&name, &src)?;
             println!(
                 "{name}: ok ({}, coordinate {})",
-                model.title, model.coordinate.symbol
+                d.model.title, d.model.coordinate.symbol
             );
             Ok(())
         }
@@ -160,9 +167,23 @@ fn run(command: Command) -> Result<(), Failure> {
             print!("{out}");
             Ok(())
         }
-        Command::Eval { file, at } => {
+        Command::Eval {
+            file,
+            at,
+            steady_state,
+        } => {
             let (name, src) = read(&file)?;
             let d = harmonic::report::derive_source(&name, &src)?;
+            if steady_state {
+                let steady = harmonic::steady_state(&d).map_err(|e| Failure::plain(&name, e))?;
+                for note in &steady.notes {
+                    println!("# {note}");
+                }
+                for (w, x, phi) in steady.harmonics {
+                    println!("{w:?} {x:?} {phi:?}");
+                }
+                return Ok(());
+            }
             let mut times = Vec::with_capacity(at.len());
             for s in &at {
                 match s.trim().parse::<f64>() {

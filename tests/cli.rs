@@ -19,35 +19,21 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// Writes `text` to a temporary derivation file and runs `harmonic check` and `derive --json`
-/// on it; both must exit 1 with a message containing every needle.
+/// Writes `text` to a temporary derivation file and runs `harmonic check`, `derive --json`,
+/// `steps` and `eval` on it; each must exit 1 with a message containing every needle (`check`
+/// refuses whatever `derive` refuses, including the faults that only the derivation finds).
 #[track_caller]
 fn bad(text: &str, needles: &[&str]) {
-    refused(text, needles, true);
-}
-
-/// Like `bad`, for faults that only the derivation finds (`check` accepts the file).
-#[track_caller]
-fn bad_derivation(text: &str, needles: &[&str]) {
-    refused(text, needles, false);
-}
-
-#[track_caller]
-fn refused(text: &str, needles: &[&str], check_refuses: bool) {
     let dir = tempfile::tempdir().expect("tempdir");
     let path: PathBuf = dir.path().join("bad.toml");
     std::fs::write(&path, text).expect("write");
     let p = path.to_str().expect("utf-8 path");
-    let mut runs = vec![
+    let runs = [
         vec!["derive", p, "--json"],
         vec!["steps", p],
         vec!["eval", p, "--at", "1"],
+        vec!["check", p],
     ];
-    if check_refuses {
-        runs.push(vec!["check", p]);
-    } else {
-        assert_eq!(harmonic(&["check", p]).status.code(), Some(0));
-    }
     for args in runs {
         let o = harmonic(&args);
         let err = stderr(&o);
@@ -183,7 +169,7 @@ fn nonlinear_term_suggests_small_angle() {
         "approximation = \"small-angle\"",
         "approximation = \"none\"",
     );
-    bad_derivation(
+    bad(
         &t,
         &[
             "nonlinear",
@@ -208,7 +194,7 @@ fn unit_mismatch_names_both_dimensions() {
 
 #[test]
 fn unsupported_forcing() {
-    bad_derivation(
+    bad(
         &GOOD.replace("F0*cos(omega*t)", "F0*exp(omega*t)"),
         &["undetermined coefficients"],
     );

@@ -158,6 +158,25 @@ fn general_form_reproduces_eq_12_and_21() {
         .find(|s| s.rule == Rule::ModificationRule)
         .expect("modification rule step");
     assert_eq!(guess.equations[0].rhs, e("X*t*sin(omega_n*t)"));
+    // The sentence names the guess that fails: the forcing's own cosine, not the sine.
+    assert_usual_guess(&d, "X*cos(omega_n*t)");
+}
+
+/// Every modification-rule sentence names `usual` (the forcing's own form) as the usual guess.
+#[track_caller]
+fn assert_usual_guess(d: &Derivation, usual: &str) {
+    let want = format!("The usual guess {}, ", harmonic::print::text(&e(usual)));
+    let sentences: Vec<&str> = d
+        .steps
+        .steps()
+        .iter()
+        .filter(|s| s.rule == Rule::ModificationRule && s.stage == harmonic::steps::Stage::General)
+        .map(|s| s.text.as_str())
+        .collect();
+    assert!(!sentences.is_empty(), "no modification-rule step");
+    for s in sentences {
+        assert!(s.starts_with(&want), "{s:?} should start with {want:?}");
+    }
 }
 
 #[test]
@@ -170,6 +189,7 @@ fn sine_forcing_reproduces_eq_22() {
     same_value(&res.particular, &e("-f0/(2*omega_n)*t*cos(omega_n*t)"));
     same_value(&res.constants[0].rhs, &e("v0/omega_n + f0/(2*omega_n^2)"));
     same_value(&res.constants[1].rhs, &e("x0"));
+    assert_usual_guess(&d, "X*sin(omega_n*t)");
     // And with the numbers (omega_n = 10, f0 = 10, omega = 6, x0 = 0.01, v0 = 0.05):
     let expected =
         e("(5/100/10 - 6*10/(10*(100 - 36)))*sin(10*t) + 1/100*cos(10*t) + 10/64*sin(6*t)");

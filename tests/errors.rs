@@ -1,7 +1,9 @@
 //! Golden error reports: every file in `tests/errors/*.toml` is wrong in one way (or, for
 //! `several_errors`, in two), and `harmonic derive FILE --json` must exit 1 with exactly the
 //! report in the `.stderr` file beside it: the file, line and column, the source line with the
-//! fault underlined, a label, and a help line where a fix is known.
+//! fault underlined, a label, and a help line where a fix is known. `harmonic check FILE`
+//! must refuse each of them with the same report, so that `check` passes only what `derive`
+//! accepts.
 //!
 //! After a deliberate change to the messages, rerun with `UPDATE_EXPECT=1` and read every
 //! changed `.stderr` file before committing it.
@@ -58,6 +60,20 @@ fn error_reports_are_pinned() {
         if stderr.contains(['│', '┌', '─', '\u{1b}']) {
             failures.push(format!(
                 "{name}: box-drawing characters or colour\n{stderr}"
+            ));
+        }
+        // `check` refuses exactly what `derive` refuses, with the same report.
+        let checked = Command::new(env!("CARGO_BIN_EXE_harmonic"))
+            .arg("check")
+            .arg(rel)
+            .current_dir(root)
+            .output()
+            .expect("run harmonic check");
+        if checked.status.code() != Some(1) || checked.stderr != out.stderr {
+            failures.push(format!(
+                "{name}: `check` exits {:?} with a different report from `derive`\n{}",
+                checked.status.code(),
+                String::from_utf8_lossy(&checked.stderr)
             ));
         }
         let expected_path = input.with_extension("stderr");

@@ -1,7 +1,7 @@
 //! Viscous damping: the damping ratio, the regime, the damped frequency, the general
 //! problems of each regime, and the steady state as amplitude and phase.
 
-use crate::expr::{Expr, Func, Node, Symbol};
+use crate::expr::{Expr, Symbol};
 use crate::solve::{self, Case, Problem, Regime};
 use crate::steps::{Equation, Rule, StepLog};
 use serde::Serialize;
@@ -165,46 +165,24 @@ pub fn steady_state(case: &Case, coordinate: &str, log: &mut StepLog) -> Vec<Ste
     if case.regime == Regime::Undamped {
         return Vec::new();
     }
-    let t = solve::time();
-    let mut by_freq: BTreeMap<Expr, (Vec<Expr>, Vec<Expr>)> = BTreeMap::new();
-    for term in case.particular.terms() {
-        let mut rest = Vec::new();
-        let mut trig = None;
-        for f in term.factors() {
-            match f.node() {
-                Node::Func(func @ (Func::Cos | Func::Sin), arg)
-                    if trig.is_none() && f.contains(&t) =>
-                {
-                    trig = arg.polynomial_in(&t).ok().map(|p| (*func, p.coeff(1)));
-                }
-                _ => rest.push(f.clone()),
-            }
-        }
-        if let Some((func, w)) = trig {
-            let slot = by_freq.entry(w).or_default();
-            if func == Func::Cos {
-                slot.0.push(Expr::mul(rest));
-            } else {
-                slot.1.push(Expr::mul(rest));
-            }
-        }
-    }
     let mut out = Vec::new();
     let mut eqs = Vec::new();
-    for (w, (cs, ss)) in by_freq {
-        let (a_s, b_s) = (Expr::add(cs), Expr::add(ss));
-        let amplitude =
-            Expr::sqrt(Expr::add([Expr::powi(&a_s, 2), Expr::powi(&b_s, 2)]).together());
-        let phase = match (value(&b_s), value(&a_s)) {
-            (Some(y), Some(x)) => y.atan2(x),
-            _ => f64::NAN,
+    for h in solve::steady::steady_state(&case.particular).harmonics {
+        if h.frequency.is_zero() {
+            continue;
+        }
+        eqs.push(Equation::define("X", h.amplitude.clone()));
+        // The step and the emitters state the phase in (-pi, pi].
+        let phase = if h.phase > std::f64::consts::PI {
+            h.phase - std::f64::consts::TAU
+        } else {
+            h.phase
         };
-        eqs.push(Equation::define("X", amplitude.clone()));
         out.push(SteadyState {
-            frequency: w,
-            cos_coefficient: a_s,
-            sin_coefficient: b_s,
-            amplitude,
+            frequency: h.frequency,
+            cos_coefficient: h.cos_coefficient,
+            sin_coefficient: h.sin_coefficient,
+            amplitude: h.amplitude,
             phase,
         });
     }

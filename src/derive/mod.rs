@@ -50,9 +50,32 @@ pub enum DeriveError {
     /// The coefficient of the second derivative vanishes.
     #[error("the inertia (the coefficient of {0}'') is zero, so there is no equation of motion")]
     ZeroInertia(String),
+    /// The inertia coefficient is negative.
+    #[error("the inertia (the coefficient of {coordinate}'') is {value}, which is not positive")]
+    NegativeInertia {
+        /// The coordinate.
+        coordinate: String,
+        /// The coefficient with the numbers.
+        value: String,
+    },
     /// `c/a <= 0`.
     #[error("there is no restoring stiffness: omega_n^2 = {0} is not positive")]
     NoRestoringForce(String),
+    /// A velocity term that adds energy: the coefficient of `q'` in the standard form is
+    /// negative, so the free motion grows instead of decaying.
+    #[error("the damping adds energy: the coefficient of {coordinate}' in the standard form is {value}, which is negative")]
+    NegativeDamping {
+        /// The coordinate.
+        coordinate: String,
+        /// The coefficient of `q'` in the standard form, with the numbers.
+        value: String,
+        /// The label of the term that pushes along the velocity, if one term does.
+        label: Option<String>,
+        /// That term with the opposite sign, as a suggestion.
+        suggestion: Option<String>,
+        /// Where that term is in the file.
+        span: Option<Span>,
+    },
     /// Coefficients that depend on time or on the coordinate.
     #[error("the coefficient `{0}` depends on time or on the coordinate; only constant coefficients are supported")]
     VariableCoefficient(String),
@@ -74,9 +97,9 @@ impl DeriveError {
     /// Where the fault is in the file, if known.
     pub fn span(&self) -> Option<Span> {
         match self {
-            DeriveError::Nonlinear { span, .. } | DeriveError::UnsupportedForcing { span, .. } => {
-                *span
-            }
+            DeriveError::Nonlinear { span, .. }
+            | DeriveError::UnsupportedForcing { span, .. }
+            | DeriveError::NegativeDamping { span, .. } => *span,
             _ => None,
         }
     }
@@ -93,6 +116,11 @@ impl DeriveError {
             DeriveError::UnsupportedForcing { span: Some(_), .. } => {
                 Some("not a constant, polynomial or sinusoidal forcing".into())
             }
+            DeriveError::NegativeDamping {
+                coordinate,
+                span: Some(_),
+                ..
+            } => Some(format!("pushes along the velocity {coordinate}'")),
             _ => None,
         }
     }
@@ -111,6 +139,22 @@ impl DeriveError {
             DeriveError::NoRestoringForce(_) => Some(
                 "check the signs of the restoring terms: a spring acting against the motion is `-k*x`".into(),
             ),
+            DeriveError::NegativeInertia { .. } => {
+                Some("give the mass or moment of inertia a positive value".into())
+            }
+            DeriveError::NegativeDamping {
+                label,
+                suggestion,
+                coordinate,
+                ..
+            } => Some(match (label, suggestion) {
+                (Some(label), Some(suggestion)) => format!(
+                    "a damper acts against the velocity: did you mean `{suggestion}` for the term `{label}`?"
+                ),
+                _ => format!(
+                    "a damper acts against the velocity: its force is `-c*{coordinate}'` with c > 0"
+                ),
+            }),
             _ => None,
         }
     }
@@ -322,6 +366,46 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     let all_values = model.missing_values().is_empty();
     if a.is_identically_zero() || (all_values && a.subs(&values).is_identically_zero()) {
         return Err(DeriveError::ZeroInertia(q.clone()));
+    }
+    let value_of = |e: &Expr| {
+        let e = if all_values {
+            e.subs(&values)
+        } else {
+            e.clone()
+        };
+        e.eval_f64(&BTreeMap::new()).ok()
+    };
+    if let Some(v) = value_of(&a).filter(|v| *v < 0.0) {
+        return Err(DeriveError::NegativeInertia {
+            coordinate: q.clone(),
+            value: format!("{v}"),
+        });
+    }
+    // A velocity term must take energy out: b / a >= 0. The term to blame is the one whose
+    // own coefficient of q' has the wrong sign (on the right of the balance, a damper is
+    // `-c q'`; on the left, as Lagrange's dissipation gives it, `+c q'`).
+    if let Some(v) = value_of(&Expr::div(&b, &a)).filter(|v| *v < 0.0) {
+        let a_sign = value_of(&a).map_or(1.0, f64::signum);
+        let blame = |side: f64, ts: &[Term]| -> Option<Term> {
+            ts.iter()
+                .find(|t| {
+                    t.expr
+                        .expand()
+                        .polynomial_in(&qs[1])
+                        .ok()
+                        .and_then(|p| value_of(&p.coeff(1)))
+                        .is_some_and(|coeff| side * a_sign * coeff < 0.0)
+                })
+                .cloned()
+        };
+        let term = blame(1.0, &lhs_lin).or_else(|| blame(-1.0, &rhs_lin));
+        return Err(DeriveError::NegativeDamping {
+            coordinate: q.clone(),
+            value: format!("{v}"),
+            label: term.as_ref().map(|t| t.label.clone()),
+            suggestion: term.as_ref().map(|t| Expr::neg(&t.expr).to_string()),
+            span: term.map(|t| t.span),
+        });
     }
     let linear = Equation::new(
         Expr::add([

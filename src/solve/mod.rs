@@ -14,6 +14,7 @@
 mod linear;
 pub mod quasi;
 mod resonance;
+pub mod steady;
 
 pub use resonance::Decision;
 
@@ -560,16 +561,22 @@ fn particular_for_group(
     // parity (j + [sin]) mod 2; the guess needs only the classes that the forcing has.
     let parity = |k: u32, kind: Trig| (k + u32::from(kind == Trig::Sin)) % 2;
     let classes: Vec<u32> = g.coeffs.keys().map(|&(k, kind)| parity(k, kind)).collect();
-    let mut basis = Vec::new();
-    for j in 0..=degree {
-        for &kind in kinds {
-            let k = j + s;
-            if p.damping.is_zero() && !classes.contains(&parity(k, kind)) {
-                continue;
+    // The guess multiplied by t^shift: t^(j + shift) cos and sin for each power j of the
+    // forcing's polynomial (the usual guess is shift = 0).
+    let basis_for = |shift: u32| {
+        let mut basis = Vec::new();
+        for j in 0..=degree {
+            for &kind in kinds {
+                let k = j + shift;
+                if p.damping.is_zero() && !classes.contains(&parity(k, kind)) {
+                    continue;
+                }
+                basis.push((k, kind));
             }
-            basis.push((k, kind));
         }
-    }
+        basis
+    };
+    let basis = basis_for(s);
     let name = |i: usize| {
         if ngroups == 1 && basis.len() == 1 {
             "X".to_string()
@@ -591,17 +598,28 @@ fn particular_for_group(
     );
     let xp_name = format!("{}_p", p.coordinate);
     if s > 0 {
-        let plain = basis
-            .iter()
-            .zip(&unknowns)
-            .map(|(&(k, kind), u)| {
-                Expr::mul([Expr::sym(u.clone()), basis_function(k - s, kind, &g.freq)])
+        // The usual guess is the forcing's own form, built as the guess is, without t^s.
+        let plain = basis_for(0)
+            .into_iter()
+            .enumerate()
+            .map(|(i, (k, kind))| {
+                Expr::mul([Expr::var(&name(i)), basis_function(k, kind, &g.freq)])
             })
             .collect::<Vec<_>>();
+        let power = if s == 1 {
+            "t".to_string()
+        } else {
+            format!("t^{s}")
+        };
+        let parity_note = if p.damping.is_zero() {
+            " (without damping, only the terms of the forcing's parity are needed)"
+        } else {
+            ""
+        };
         log.push_cited(
             Rule::ModificationRule,
             format!(
-                "The usual guess {} solves the homogeneous equation, because its frequency is a root of the characteristic equation; multiply it by t (modification rule).",
+                "The usual guess {}, of the forcing's own form, solves the homogeneous equation, because its frequency is a root of the characteristic equation; by the modification rule it is multiplied by {power}{parity_note}.",
                 Expr::add(plain)
             ),
             vec![Equation::new(Expr::var(&xp_name), guess.clone())],
