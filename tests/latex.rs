@@ -340,7 +340,8 @@ fn damped_worked_examples() {
                 r"x_{\mathrm{steady}} &=",
                 r"\section*{Steady-state amplitude and phase}",
                 r"~\mathrm{rad} = ",
-                r"\frac{X \omega_{n}^{2}}{f_{0}} = \frac{1}{\sqrt{\left(1 - r^{2}\right)^{2} + \left(2 \zeta r\right)^{2}}} \approx",
+                r"the drive at this frequency is $f \cos\left(\omega t - \psi\right)$ per unit inertia",
+                r"\frac{X \omega_{n}^{2}}{f} \approx",
                 r"table[x=r, y=m]{\magnificationtable}",
                 r"table[x=t, y=steady]{\responsetable}",
                 r"\S\,2.1 and \S\,2.2.",
@@ -362,7 +363,7 @@ fn damped_worked_examples() {
             .amplitude
             .eval_f64(&Default::default())
             .expect("X");
-        let shown = number_after(&doc, "\\frac{X \\omega_{n}^{2}}{f_{0}} =");
+        let shown = number_after(&doc, "\\frac{X \\omega_{n}^{2}}{f}");
         assert!(
             (shown - 10.0 * x).abs() <= 1e-5 * 10.0 * x,
             "{name}: magnification {shown} vs X k/F0 = {}",

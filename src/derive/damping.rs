@@ -157,6 +157,20 @@ pub struct SteadyState {
     pub amplitude: Expr,
     /// `phi = atan2(Bs, As)` in radians.
     pub phase: f64,
+    /// The forcing per unit inertia at this frequency, `f cos(omega t - psi)`, read off the
+    /// forcing itself as the steady state is read off the particular solution: `f`, exact.
+    pub forcing_amplitude: Option<Expr>,
+    /// `psi` in radians, in `(-pi, pi]` (NaN without a forcing at this frequency).
+    pub forcing_phase: f64,
+}
+
+/// An angle in `(-pi, pi]`, from one in `[0, 2 pi)`.
+fn signed_angle(phi: f64) -> f64 {
+    if phi > std::f64::consts::PI {
+        phi - std::f64::consts::TAU
+    } else {
+        phi
+    }
 }
 
 /// The particular solution of a damped case as amplitude and phase, per forcing frequency,
@@ -167,23 +181,22 @@ pub fn steady_state(case: &Case, coordinate: &str, log: &mut StepLog) -> Vec<Ste
     }
     let mut out = Vec::new();
     let mut eqs = Vec::new();
+    let forcing = solve::steady::steady_state(&case.forcing).harmonics;
     for h in solve::steady::steady_state(&case.particular).harmonics {
         if h.frequency.is_zero() {
             continue;
         }
+        let drive = forcing.iter().find(|f| f.frequency == h.frequency);
         eqs.push(Equation::define("X", h.amplitude.clone()));
-        // The step and the emitters state the phase in (-pi, pi].
-        let phase = if h.phase > std::f64::consts::PI {
-            h.phase - std::f64::consts::TAU
-        } else {
-            h.phase
-        };
+        // The step and the emitters state the phases in (-pi, pi].
         out.push(SteadyState {
+            phase: signed_angle(h.phase),
             frequency: h.frequency,
             cos_coefficient: h.cos_coefficient,
             sin_coefficient: h.sin_coefficient,
             amplitude: h.amplitude,
-            phase,
+            forcing_amplitude: drive.map(|f| f.amplitude.clone()),
+            forcing_phase: drive.map_or(f64::NAN, |f| signed_angle(f.phase)),
         });
     }
     if !out.is_empty() {

@@ -1706,6 +1706,10 @@ struct SteadyFreqCtx {
     phase_degrees: String,
     /// `r = omega / omega_n`, decimal.
     ratio: String,
+    /// The forcing amplitude per unit inertia at this frequency: relation and value.
+    forcing_amplitude: Option<String>,
+    /// The forcing's phase `psi` in degrees, decimal.
+    forcing_phase_degrees: String,
     /// `1/sqrt((1 - r^2)^2 + (2 zeta r)^2)`, decimal.
     magnification: String,
     /// `atan2(2 zeta r, 1 - r^2)` in degrees, decimal.
@@ -1716,6 +1720,26 @@ struct SteadyFreqCtx {
 
 /// Points of the magnification curve in the worked example.
 const CURVE_POINTS: usize = 301;
+
+/// The magnification `X omega_n^2 / f` and the lag `phi - psi` (degrees, in `(-180, 180]`)
+/// of one frequency of the steady state, from the derivation's own amplitude and phases (NaN
+/// without a forcing amplitude at that frequency). The curve they lie on is drawn from the
+/// formula; `tests/claims.rs` checks each point against it.
+fn derived_response(st: &crate::derive::SteadyState, wn: f64) -> (f64, f64) {
+    let (Some(x), Some(f)) = (
+        value(&st.amplitude),
+        st.forcing_amplitude.as_ref().and_then(value),
+    ) else {
+        return (f64::NAN, f64::NAN);
+    };
+    let mut lag = (st.phase - st.forcing_phase).to_degrees();
+    if lag <= -180.0 {
+        lag += 360.0;
+    } else if lag > 180.0 {
+        lag -= 360.0;
+    }
+    (x * wn * wn / f, lag)
+}
 
 fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
     if d.steady.is_empty() {
@@ -1747,7 +1771,7 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
         .map(|st| {
             let w = value(&st.frequency).unwrap_or(f64::NAN);
             let r = w / wn;
-            let (m, lag) = frequency_response(r, zeta);
+            let (m, lag) = derived_response(st, wn);
             let zero = st.frequency.is_zero();
             SteadyFreqCtx {
                 frequency: constant_latex(&st.frequency),
@@ -1760,6 +1784,11 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
                 ratio: decimal(r),
                 magnification: decimal(m),
                 lag_degrees: decimal(lag),
+                forcing_amplitude: st
+                    .forcing_amplitude
+                    .as_ref()
+                    .map(|f| constant_relation("f", f)),
+                forcing_phase_degrees: decimal(st.forcing_phase.to_degrees()),
                 resonance: &st.frequency == wn_expr,
             }
         })
@@ -1768,11 +1797,11 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
         .steady
         .iter()
         .filter(|st| !st.frequency.is_zero())
-        .filter_map(|st| value(&st.frequency))
-        .map(|w| {
-            let r = w / wn;
-            let (m, lag) = frequency_response(r, zeta);
-            [plot_number(r), plot_number(m), plot_number(lag)]
+        .filter_map(|st| {
+            let r = value(&st.frequency)? / wn;
+            let (m, lag) = derived_response(st, wn);
+            (m.is_finite() && lag.is_finite())
+                .then(|| [plot_number(r), plot_number(m), plot_number(lag)])
         })
         .collect();
     let r_top = d
