@@ -136,3 +136,35 @@ fn near_resonance_runs_into_the_resonance_solution() {
         );
     }
 }
+
+/// `verify` judges the closed form as `eval` evaluates it: 1e-9 from resonance (k = 100,
+/// m = 1, omega = 10.000000001) the naive evaluation of (12) is off by about 7e-5 m, which once
+/// made `verify` fail a correct answer; the accurate one agrees with the integration.
+#[test]
+fn verify_passes_a_correct_answer_near_resonance() {
+    let text = spring_mass("10.000000001")
+        .replace(
+            "value = \"1000\", unit = \"N/m\"",
+            "value = \"100\", unit = \"N/m\"",
+        )
+        .replace(
+            "value = \"10\",   unit = \"kg\"",
+            "value = \"1\",   unit = \"kg\"",
+        );
+    assert!(text.contains("\"100\", unit = \"N/m\"") && text.contains("\"1\",   unit = \"kg\""));
+    let d = harmonic::report::derive_source("near_resonance.toml", &text)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let report = harmonic::verify::verify(&d).expect("verifies");
+    assert!(
+        report.passed(),
+        "max error {:e}, peak {:e}",
+        report.linear_max_error,
+        report.peak_closed_form
+    );
+    // The verified values are eval's.
+    let times: Vec<f64> = report.samples.iter().map(|s| s.t).collect();
+    let rows = harmonic::evaluate(&d, &times).expect("evaluates");
+    for (s, (_, x, _)) in report.samples.iter().zip(rows) {
+        assert_eq!(s.closed.to_bits(), x.to_bits(), "t = {}", s.t);
+    }
+}

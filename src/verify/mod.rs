@@ -10,9 +10,7 @@ mod integrate;
 pub use integrate::{Eom, Point, INTEGRATOR_TOLERANCE};
 
 use crate::derive::Derivation;
-use crate::expr::Symbol;
 use crate::model::Approximation;
-use crate::solve;
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -357,38 +355,23 @@ pub fn integrate(d: &Derivation, eom: Eom, points: usize) -> Result<Vec<Point>, 
     setup.integrate(d, eom, points, scale)
 }
 
-/// The closed-form response and velocity at `times`.
+/// The closed-form response and velocity at `times`, evaluated as `harmonic eval` evaluates
+/// them (`crate::evaluate`: the smooth form near resonance where it applies, the compiled
+/// closed form otherwise), so that a rounding artefact of a naive evaluation is never
+/// reported as a disagreement with the integration.
 pub fn closed_form(d: &Derivation, times: &[f64]) -> Result<Vec<Point>, VerifyError> {
-    let Some(case) = &d.numeric else {
+    if d.numeric.is_none() {
         return Err(integrate::missing(d));
-    };
-    let t_sym: [Symbol; 1] = [solve::time()];
-    let compile = |what: &str, e: &crate::expr::Expr| {
-        e.compile(&t_sym).map_err(|e| VerifyError::Eval {
-            what: what.to_string(),
-            t: times.first().copied().unwrap_or(0.0),
-            message: e.to_string(),
-        })
-    };
-    let response = compile("the closed-form response", &case.response)?;
-    let velocity = compile("the closed-form velocity", &case.velocity)?;
-    times
-        .iter()
-        .map(|&t| {
-            let eval = |what: &str, e: &crate::expr::Compiled| {
-                e.eval(&[t]).map_err(|e| VerifyError::Eval {
-                    what: what.to_string(),
-                    t,
-                    message: e.to_string(),
-                })
-            };
-            Ok(Point {
-                t,
-                q: eval("the closed-form response", &response)?,
-                v: eval("the closed-form velocity", &velocity)?,
-            })
-        })
-        .collect()
+    }
+    let rows = crate::evaluate(d, times).map_err(|message| VerifyError::Eval {
+        what: "the closed-form response".to_string(),
+        t: times.first().copied().unwrap_or(0.0),
+        message,
+    })?;
+    Ok(rows
+        .into_iter()
+        .map(|(t, q, v)| Point { t, q, v })
+        .collect())
 }
 
 /// The peaks of the closed form's position and velocity on the grid (the integrator's state
