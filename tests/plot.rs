@@ -641,8 +641,8 @@ fn frequency_response_is_well_formed_with_labels_and_legend() {
         let title = format!("{}: frequency response", d.model.title);
         for want in [
             title.as_str(),
-            "magnification X k/F₀",
-            "phase φ (°)",
+            "magnification X ωₙ²/f",
+            "lag φ − ψ (°)",
             "driving frequency",
         ] {
             assert!(texts.contains(&want), "{name}: no {want:?} in {texts:?}");

@@ -696,7 +696,7 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
         chart
             .configure_mesh()
             .x_desc("r = ω/ωₙ")
-            .y_desc("magnification X k/F₀")
+            .y_desc("magnification X ωₙ²/f")
             .x_labels(X_LABELS)
             .y_labels(Y_LABELS)
             .x_label_formatter(&|v| tick_label(*v, r_decimals))
@@ -754,7 +754,7 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
         chart
             .configure_mesh()
             .x_desc("r = ω/ωₙ")
-            .y_desc("phase φ (°)")
+            .y_desc("lag φ − ψ (°)")
             .x_labels(X_LABELS)
             .y_labels(10)
             .x_label_formatter(&|v| tick_label(*v, r_decimals))
