@@ -16,20 +16,30 @@ use std::path::Path;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
+/// The damped systems: every bundled derivation with a steady state, and the problems of
+/// `tests/fixtures/claims/` (base excitation, whose forcing is not one `F0 cos(omega t)`).
 fn damped_derivations() -> Vec<(String, Derivation)> {
     let mut out = Vec::new();
-    let mut paths: Vec<_> = std::fs::read_dir(Path::new(ROOT).join("derivations"))
-        .expect("derivations/")
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
+    let mut paths = Vec::new();
+    for dir in ["derivations", "tests/fixtures/claims"] {
+        paths.extend(
+            std::fs::read_dir(Path::new(ROOT).join(dir))
+                .expect("a folder of derivation files")
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|x| x == "toml")),
+        );
+    }
     paths.sort();
     for path in paths {
         let text = std::fs::read_to_string(&path).expect("readable");
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
-        let d = harmonic::report::derive_source(&format!("derivations/{name}.toml"), &text)
-            .unwrap_or_else(|f| panic!("{f}"));
+        let shown = path
+            .strip_prefix(ROOT)
+            .unwrap_or(&path)
+            .display()
+            .to_string();
+        let d = harmonic::report::derive_source(&shown, &text).unwrap_or_else(|f| panic!("{f}"));
         if !d.steady.is_empty() {
             out.push((name, d));
         }
@@ -130,10 +140,12 @@ fn steady_state_amplitude_and_phase_match_the_integrated_response() {
                 && (fit_b - claim_b).abs() <= 1e-8 * claim_a.hypot(claim_b),
             "{name}: (A, B) = ({claim_a}, {claim_b}), the integrated response gives ({fit_a}, {fit_b})"
         );
-        let x = num(&st.amplitude);
+        // The exact amplitude, evaluated in floating point, agrees to far more digits than
+        // are shown; its value is the norm of the coefficients.
+        let x = claim_a.hypot(claim_b);
         assert!(
-            (x - claim_a.hypot(claim_b)).abs() <= 1e-12 * x,
-            "{name}: X is not the norm of (A, B)"
+            (num(&st.amplitude) - x).abs() <= 1e-9 * x,
+            "{name}: the exact X is not the norm of (A, B)"
         );
         let fit_x = fit_a.hypot(fit_b);
         assert!(
@@ -160,7 +172,8 @@ fn magnification_and_lag_are_the_textbook_curve_at_the_operating_point() {
             let w = num(&st.frequency);
             let r = w / wn;
             let f = num(st.forcing_amplitude.as_ref().expect("a forcing amplitude"));
-            let magnification = num(&st.amplitude) * wn * wn / f;
+            let x = num(&st.cos_coefficient).hypot(num(&st.sin_coefficient));
+            let magnification = x * wn * wn / f;
             let textbook = 1.0 / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)).sqrt();
             assert!(
                 (magnification - textbook).abs() <= 1e-12 * textbook,
@@ -175,4 +188,42 @@ fn magnification_and_lag_are_the_textbook_curve_at_the_operating_point() {
             );
         }
     }
+}
+
+/// Base excitation (Inman's car on a bumpy road): the worked example states the true
+/// steady-state amplitude, `X = Y T_d(r, zeta)` with Inman's displacement transmissibility,
+/// and no formula for a single `f0 cos(omega t)` drive.
+#[test]
+fn base_excitation_worked_example_states_the_true_amplitude() {
+    let path = Path::new(ROOT).join("tests/fixtures/claims/base_excitation.toml");
+    let text = std::fs::read_to_string(&path).expect("the fixture");
+    let d = harmonic::report::derive_source("base_excitation.toml", &text)
+        .unwrap_or_else(|f| panic!("{f}"));
+    let templates = harmonic::emit::Templates::new().expect("templates");
+    let doc = harmonic::emit::worked_example_checked(&d, &templates).expect("renders");
+    let (m, k, c, y, w) = (1007.0f64, 40000.0, 2000.0, 0.01, 5.818);
+    let (wn, zeta) = ((k / m).sqrt(), c / (2.0 * (k * m).sqrt()));
+    let r = w / wn;
+    let td = ((1.0 + (2.0 * zeta * r).powi(2))
+        / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)))
+    .sqrt();
+    let line = doc
+        .lines()
+        .find(|l| l.trim_start().starts_with("X &") && l.contains("\\approx"))
+        .expect("the amplitude line");
+    let shown: f64 = line
+        .split("\\approx")
+        .nth(1)
+        .and_then(|t| t.split('\\').next())
+        .and_then(|t| t.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no number in {line:?}"));
+    assert!(
+        (shown - y * td).abs() <= 1e-5 * y * td,
+        "X = {shown} in the worked example, Y T_d = {}",
+        y * td
+    );
+    assert!(
+        !doc.contains("f_{0}"),
+        "a single-drive f0 in the worked example"
+    );
 }

@@ -1726,12 +1726,16 @@ const CURVE_POINTS: usize = 301;
 /// without a forcing amplitude at that frequency). The curve they lie on is drawn from the
 /// formula; `tests/claims.rs` checks each point against it.
 fn derived_response(st: &crate::derive::SteadyState, wn: f64) -> (f64, f64) {
-    let (Some(x), Some(f)) = (
-        value(&st.amplitude),
+    // X from the coefficients: the exact amplitude, a radical over one denominator, loses
+    // digits to cancellation in floating point where the coefficients do not.
+    let (Some(a), Some(b), Some(f)) = (
+        value(&st.cos_coefficient),
+        value(&st.sin_coefficient),
         st.forcing_amplitude.as_ref().and_then(value),
     ) else {
         return (f64::NAN, f64::NAN);
     };
+    let x = a.hypot(b);
     let mut lag = (st.phase - st.forcing_phase).to_degrees();
     if lag <= -180.0 {
         lag += 360.0;
