@@ -3,8 +3,9 @@
 //! (off resonance, in the beats range, at exact resonance), its regime word follows the rule,
 //! and no script error occurs. A screenshot of every page is saved for review. One browser
 //! run per derivation loads all of its states at once (a harness page of iframes), which also
-//! takes the screenshot: a Chromium start costs about a second, and a page's layout more. The JavaScript
-//! printer is checked against the tree's own evaluation in the browser's JavaScript engine.
+//! takes the screenshot: a Chromium start costs about a second, and a page's layout more. The
+//! JavaScript printer is checked against the tree's own evaluation in the browser's JavaScript
+//! engine.
 //!
 //! Without Chromium these tests say so on stderr and pass (CI installs it; see `.ci/run`).
 
