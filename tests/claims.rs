@@ -179,6 +179,13 @@ fn magnification_and_lag_are_the_textbook_curve_at_the_operating_point() {
                 (magnification - textbook).abs() <= 1e-12 * textbook,
                 "{name}: X omega_n^2 / f = {magnification}, the textbook gives {textbook}"
             );
+            // One convention everywhere: phases in [0, 2 pi).
+            assert!((0.0..TAU).contains(&st.phase), "{name}: phi = {}", st.phase);
+            assert!(
+                (0.0..TAU).contains(&st.forcing_phase),
+                "{name}: psi = {}",
+                st.forcing_phase
+            );
             let lag = (st.phase - st.forcing_phase).rem_euclid(TAU);
             let textbook_lag = (2.0 * zeta * r).atan2(1.0 - r * r);
             let d_lag = (lag - textbook_lag).rem_euclid(TAU);

@@ -276,3 +276,27 @@ omega = { value = "10", unit = "rad/s" }"#,
         "{notes:?}"
     );
 }
+
+/// The phase of `a cos + b sin` in `[0, 2 pi)` on every side of the circle.
+#[test]
+fn phase_is_in_zero_to_two_pi() {
+    use harmonic::solve::steady::phase;
+    use std::f64::consts::PI;
+    for (a, b, want) in [
+        (1.0, 0.0, 0.0),
+        (0.0, 1.0, PI / 2.0),
+        (-1.0, 0.0, PI),
+        (0.0, -1.0, 1.5 * PI),
+        (1.0, -1.0, 1.75 * PI),
+        (1.0, -1e-300, 0.0),
+        (0.0, 0.0, 0.0),
+    ] {
+        let got = phase(a, b);
+        assert!((0.0..TAU).contains(&got), "phase({a}, {b}) = {got}");
+        let d = (got - want).rem_euclid(TAU);
+        assert!(
+            d.min(TAU - d) <= 1e-15,
+            "phase({a}, {b}) = {got}, want {want}"
+        );
+    }
+}

@@ -155,22 +155,14 @@ pub struct SteadyState {
     pub sin_coefficient: Expr,
     /// `X = sqrt(As^2 + Bs^2)`.
     pub amplitude: Expr,
-    /// `phi = atan2(Bs, As)` in radians.
+    /// `phi` in radians, in `[0, 2 pi)`: `X cos(omega t - phi) = As cos(omega t) + Bs sin(omega t)`
+    /// (the one convention of every artifact and of `eval --steady-state`).
     pub phase: f64,
     /// The forcing per unit inertia at this frequency, `f cos(omega t - psi)`, read off the
     /// forcing itself as the steady state is read off the particular solution: `f`, exact.
     pub forcing_amplitude: Option<Expr>,
-    /// `psi` in radians, in `(-pi, pi]` (NaN without a forcing at this frequency).
+    /// `psi` in radians, in `[0, 2 pi)` (NaN without a forcing at this frequency).
     pub forcing_phase: f64,
-}
-
-/// An angle in `(-pi, pi]`, from one in `[0, 2 pi)`.
-fn signed_angle(phi: f64) -> f64 {
-    if phi > std::f64::consts::PI {
-        phi - std::f64::consts::TAU
-    } else {
-        phi
-    }
 }
 
 /// The particular solution of a damped case as amplitude and phase, per forcing frequency,
@@ -188,15 +180,14 @@ pub fn steady_state(case: &Case, coordinate: &str, log: &mut StepLog) -> Vec<Ste
         }
         let drive = forcing.iter().find(|f| f.frequency == h.frequency);
         eqs.push(Equation::define("X", h.amplitude.clone()));
-        // The step and the emitters state the phases in (-pi, pi].
         out.push(SteadyState {
-            phase: signed_angle(h.phase),
+            phase: h.phase,
             frequency: h.frequency,
             cos_coefficient: h.cos_coefficient,
             sin_coefficient: h.sin_coefficient,
             amplitude: h.amplitude,
             forcing_amplitude: drive.map(|f| f.amplitude.clone()),
-            forcing_phase: drive.map_or(f64::NAN, |f| signed_angle(f.phase)),
+            forcing_phase: drive.map_or(f64::NAN, |f| f.phase),
         });
     }
     if !out.is_empty() {
@@ -215,7 +206,7 @@ pub fn steady_state(case: &Case, coordinate: &str, log: &mut StepLog) -> Vec<Ste
             .join("; ");
         log.push(
             Rule::SteadyState,
-            format!("The homogeneous part decays, so it is the transient; the particular solution is the steady state X cos(omega t - phi), with amplitude X = sqrt(As^2 + Bs^2) and phase phi = atan2(Bs, As) ({phases})."),
+            format!("The homogeneous part decays, so it is the transient; the particular solution is the steady state X cos(omega t - phi), with amplitude X = sqrt(As^2 + Bs^2) and phase phi in [0, 2 pi) given by cos(phi) = As/X and sin(phi) = Bs/X ({phases})."),
             eqs,
         );
     }

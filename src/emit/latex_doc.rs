@@ -1700,7 +1700,7 @@ struct SteadyFreqCtx {
     sin_coefficient: String,
     /// `X = sqrt(As^2 + Bs^2)`, likewise.
     amplitude: String,
-    /// `phi = atan2(Bs, As)` in rad, decimal.
+    /// `phi` in `[0, 2 pi)` rad, decimal.
     phase: String,
     /// `phi` in degrees, decimal.
     phase_degrees: String,
@@ -1712,7 +1712,7 @@ struct SteadyFreqCtx {
     forcing_phase_degrees: String,
     /// `1/sqrt((1 - r^2)^2 + (2 zeta r)^2)`, decimal.
     magnification: String,
-    /// `atan2(2 zeta r, 1 - r^2)` in degrees, decimal.
+    /// The lag `phi - psi` behind the drive, in degrees, decimal.
     lag_degrees: String,
     /// True when the frequency is exactly the natural frequency.
     resonance: bool,
