@@ -45,7 +45,7 @@ pub fn evaluate(d: &derive::Derivation, times: &[f64]) -> Result<Vec<(f64, f64, 
 /// with `x_ss(t) = sum X cos(omega t - phi)` and `phi` in `[0, 2 pi)` (a constant part is
 /// `omega = 0`), and the notes that qualify it (no damping, resonance, a non-periodic part, no
 /// periodic forcing), each a sentence.
-pub fn steady_state(d: &derive::Derivation) -> Result<SteadyState, String> {
+pub fn steady_state(d: &derive::Derivation) -> Result<SteadyStateReport, String> {
     let case = d
         .numeric
         .as_ref()
@@ -78,15 +78,15 @@ pub fn steady_state(d: &derive::Derivation) -> Result<SteadyState, String> {
     if !case.forcing.terms().iter().any(term_has_sinusoid) {
         notes.push("no periodic forcing: there is no driving frequency".to_string());
     }
-    Ok(SteadyState {
+    Ok(SteadyStateReport {
         harmonics: lines,
         notes,
     })
 }
 
-/// What [`steady_state`] found.
+/// What [`steady_state`] found (the numbers; `derive::SteadyState` holds the exact forms).
 #[derive(Clone, Debug, PartialEq)]
-pub struct SteadyState {
+pub struct SteadyStateReport {
     /// `(omega, X, phi)` per frequency, by increasing frequency.
     pub harmonics: Vec<(f64, f64, f64)>,
     /// The sentences that qualify them.
