@@ -67,15 +67,18 @@ pub fn steady_state(d: &derive::Derivation) -> Result<SteadyStateReport, String>
             "no damping: the free vibration at omega_n never decays, so these are the harmonics of the particular solution, not the whole motion after a transient".to_string(),
         );
     }
-    for term in &split.growing {
-        let resonant = term_has_sinusoid(term);
-        notes.push(if resonant {
-            format!("resonance: the particular solution's term {term} grows with t and has no steady amplitude")
-        } else {
-            format!("the particular solution's term {term} is not periodic")
-        });
+    for term in &split.resonant {
+        notes.push(format!(
+            "resonance: the particular solution's term {term} grows with t and has no steady amplitude"
+        ));
     }
-    if !case.forcing.terms().iter().any(term_has_sinusoid) {
+    for term in &split.polynomial {
+        notes.push(format!(
+            "the particular solution's term {term} is not periodic"
+        ));
+    }
+    let drives = solve::steady::steady_state(&case.forcing).harmonics;
+    if !drives.iter().any(|h| !h.frequency.is_zero()) {
         notes.push("no periodic forcing: there is no driving frequency".to_string());
     }
     Ok(SteadyStateReport {
@@ -91,13 +94,6 @@ pub struct SteadyStateReport {
     pub harmonics: Vec<(f64, f64, f64)>,
     /// The sentences that qualify them.
     pub notes: Vec<String>,
-}
-
-/// True if a product has a sine or cosine factor.
-fn term_has_sinusoid(term: &Expr) -> bool {
-    term.factors()
-        .iter()
-        .any(|f| matches!(f.node(), Node::Func(Func::Sin | Func::Cos, _)))
 }
 
 /// The positions of [`evaluate`] alone, for the plots: the same `q(t)` column where

@@ -300,3 +300,29 @@ fn phase_is_in_zero_to_two_pi() {
         );
     }
 }
+
+/// A ramp force has a particular solution that is a polynomial in t: it is noted, not listed
+/// (its constant part, -c G/k^2 for m x'' + c x' + k x = G t, is the omega = 0 line).
+#[test]
+fn polynomial_forcing_is_noted() {
+    let toml = system(
+        r#"k = { value = "100", unit = "N/m" }
+m = { value = "1", unit = "kg" }
+c = { value = "2", unit = "N*s/m" }
+G = { value = "5", unit = "N/s" }"#,
+        r#"{ label = "spring", expr = "-k*x" },
+{ label = "damper", expr = "-c*x'" },
+{ label = "ramp", expr = "G*t" },"#,
+    );
+    let (notes, lines) = steady_state("ramp", &toml);
+    assert!(
+        notes.iter().any(|n| n.ends_with("is not periodic")),
+        "{notes:?}"
+    );
+    assert!(
+        notes.iter().any(|n| n.starts_with("no periodic forcing")),
+        "{notes:?}"
+    );
+    // x_p = G t / k - c G / k^2: the constant is -0.001, so X = 0.001 at phi = pi.
+    assert_close("ramp", &lines, &[(0.0, 0.001, std::f64::consts::PI)]);
+}

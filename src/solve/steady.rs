@@ -41,9 +41,10 @@ impl Harmonic {
 pub struct SteadyState {
     /// The harmonics, by increasing frequency (as `Expr` order sorts them).
     pub harmonics: Vec<Harmonic>,
-    /// Terms that are not periodic: a power of `t` times a sinusoid (resonance) or a
-    /// polynomial in `t` (polynomial forcing).
-    pub growing: Vec<Expr>,
+    /// Terms that grow: a power of `t` times a sinusoid (resonance).
+    pub resonant: Vec<Expr>,
+    /// Terms that are a polynomial in `t` of positive degree (polynomial forcing).
+    pub polynomial: Vec<Expr>,
 }
 
 fn value(e: &Expr) -> Option<f64> {
@@ -74,7 +75,7 @@ pub fn phase(a: f64, b: f64) -> f64 {
 pub fn steady_state(particular: &Expr) -> SteadyState {
     let t = super::time();
     let mut by_freq: BTreeMap<Expr, (Vec<Expr>, Vec<Expr>)> = BTreeMap::new();
-    let mut growing = Vec::new();
+    let (mut resonant, mut polynomial) = (Vec::new(), Vec::new());
     for term in particular.terms() {
         let mut rest = Vec::new();
         let mut trig = None;
@@ -95,7 +96,11 @@ pub fn steady_state(particular: &Expr) -> SteadyState {
         }
         let coefficient = Expr::mul(rest);
         if coefficient.contains(&t) {
-            growing.push(term.clone());
+            if trig.is_some() {
+                resonant.push(term.clone());
+            } else {
+                polynomial.push(term.clone());
+            }
             continue;
         }
         match trig {
@@ -123,5 +128,9 @@ pub fn steady_state(particular: &Expr) -> SteadyState {
             }
         })
         .collect();
-    SteadyState { harmonics, growing }
+    SteadyState {
+        harmonics,
+        resonant,
+        polynomial,
+    }
 }
