@@ -113,11 +113,13 @@ fn homogeneous_forms_of_each_regime() {
 #[test]
 fn general_form_states_every_regime() {
     let d = damped("damped_light");
-    let conditions: Vec<Option<&str>> = d.general.iter().map(|c| c.condition.as_deref()).collect();
-    assert_eq!(
-        conditions,
-        [Some("zeta < 1"), Some("zeta = 1"), Some("zeta > 1")]
-    );
+    let conditions: Vec<Option<String>> = d
+        .general
+        .iter()
+        .map(|c| c.condition.as_ref().map(ToString::to_string))
+        .collect();
+    let want = ["zeta < 1", "zeta = 1", "zeta > 1"].map(|c| Some(c.to_string()));
+    assert_eq!(conditions, want);
     let regimes: Vec<Regime> = d.general.iter().map(|c| c.regime).collect();
     assert_eq!(
         regimes,

@@ -142,11 +142,25 @@ fn general_form_reproduces_eq_12_and_21() {
         "the general case and the resonance case"
     );
     let general = &d.general[0];
-    assert_eq!(general.condition.as_deref(), Some("omega != omega_n"));
+    assert_eq!(
+        general
+            .condition
+            .as_ref()
+            .map(ToString::to_string)
+            .as_deref(),
+        Some("omega != omega_n")
+    );
     let eq12 = e("v0/omega_n*sin(omega_n*t) + (x0 - f0/(omega_n^2 - omega^2))*cos(omega_n*t) + f0/(omega_n^2 - omega^2)*cos(omega*t)");
     same_value(&general.response, &eq12);
     let resonance = &d.general[1];
-    assert_eq!(resonance.condition.as_deref(), Some("omega = omega_n"));
+    assert_eq!(
+        resonance
+            .condition
+            .as_ref()
+            .map(ToString::to_string)
+            .as_deref(),
+        Some("omega = omega_n")
+    );
     assert!(resonance.resonant);
     let eq21 = e("v0/omega_n*sin(omega_n*t) + x0*cos(omega_n*t) + f0/(2*omega_n)*t*sin(omega_n*t)");
     same_value(&resonance.response, &eq21);
@@ -162,20 +176,31 @@ fn general_form_reproduces_eq_12_and_21() {
     assert_usual_guess(&d, "X*cos(omega_n*t)");
 }
 
-/// Every modification-rule sentence names `usual` (the forcing's own form) as the usual guess.
+/// Every modification-rule sentence names `usual` (the forcing's own form) as the usual guess:
+/// its first piece of mathematics is that expression itself.
 #[track_caller]
 fn assert_usual_guess(d: &Derivation, usual: &str) {
-    let want = format!("The usual guess {}, ", harmonic::print::text(&e(usual)));
-    let sentences: Vec<&str> = d
+    use harmonic::steps::{Formula, Inline};
+    let want = Formula::from(e(usual));
+    let sentences: Vec<&harmonic::steps::Sentence> = d
         .steps
         .steps()
         .iter()
         .filter(|s| s.rule == Rule::ModificationRule && s.stage == harmonic::steps::Stage::General)
-        .map(|s| s.text.as_str())
+        .map(|s| &s.text)
         .collect();
     assert!(!sentences.is_empty(), "no modification-rule step");
     for s in sentences {
-        assert!(s.starts_with(&want), "{s:?} should start with {want:?}");
+        assert!(s.to_string().starts_with("The usual guess "), "{s}");
+        let first = s.0.iter().find_map(|p| match p {
+            Inline::Math(f) => Some(f),
+            _ => None,
+        });
+        assert_eq!(
+            first,
+            Some(&want),
+            "{s} should name {want} as the usual guess"
+        );
     }
 }
 
@@ -398,8 +423,8 @@ fn many_symbolic_frequencies_give_one_case_and_a_resonant_particular_each() {
     let conditions: Vec<String> = (1..=n).map(|j| format!("{j}*w != omega_n")).collect();
     let conditions: Vec<String> = conditions.iter().map(|c| c.replace("1*w", "w")).collect();
     assert_eq!(
-        general.condition.as_deref(),
-        Some(conditions.join(" and ").as_str())
+        general.condition.as_ref().map(ToString::to_string),
+        Some(conditions.join(" and "))
     );
     // Every drive has the amplitude F, so every f_j is F/m, however the groups are numbered.
     let amplitudes: std::collections::BTreeMap<Symbol, Expr> = d
@@ -427,7 +452,7 @@ fn many_symbolic_frequencies_give_one_case_and_a_resonant_particular_each() {
             .steps()
             .iter()
             .filter(|s| s.rule == Rule::ParticularSolution)
-            .find(|s| s.condition.as_deref() == Some(condition.as_str()))
+            .find(|s| s.condition.as_ref().map(ToString::to_string) == Some(condition.clone()))
             .unwrap_or_else(|| panic!("no resonant particular for {condition}"));
         same_value(
             &particular.equations[0].rhs.subs(&amplitudes),

@@ -117,7 +117,7 @@ fn contract_example_loads_exactly() {
     assert_eq!(names, ["k", "m", "F0", "omega"]);
     assert_eq!(param_value(&model, "k"), Some(Expr::int(1000)));
     assert_eq!(param_value(&model, "omega"), Some(Expr::ratio(204, 25)));
-    assert_eq!(model.parameters[3].value_text.as_deref(), Some("8.16"));
+    assert_eq!(model.parameters[3].written, Some(Expr::ratio(204, 25)));
     assert_eq!(model.parameters[3].unit, "rad/s");
     assert_eq!(model.parameters[3].dimension.to_string(), "1/s");
     assert_eq!(model.parameters[0].about, "spring stiffness");
@@ -185,7 +185,10 @@ fn check_pendulum_common(model: &Model) {
         assert_eq!(param_value(model, name), Some(value), "{name}");
     }
     let a = model.parameters.iter().find(|p| p.name == "a");
-    assert_eq!(a.and_then(|p| p.value_text.as_deref()), Some("l/2"));
+    assert_eq!(
+        a.and_then(|p| p.written.clone()),
+        Some(Expr::mul([Expr::ratio(1, 2), Expr::var("l")]))
+    );
     assert_eq!(model.coordinate.symbol, "theta");
     assert_eq!(model.coordinate.motion, Motion::Rotation);
     assert!(model.coordinate.dimension.is_dimensionless());
@@ -244,10 +247,7 @@ fn a_parameter_without_value_stays_symbolic() {
     );
     let model = ok("symbolic.toml", &src);
     let k = &model.parameters[0];
-    assert_eq!(
-        (k.name.as_str(), &k.value, &k.value_text),
-        ("k", &None, &None)
-    );
+    assert_eq!((k.name.as_str(), &k.value, &k.written), ("k", &None, &None));
     assert_eq!(k.about, "");
     assert_eq!(k.dimension.to_string(), "N/m");
     assert_eq!(model.missing_values(), ["k"]);

@@ -111,7 +111,8 @@ fn latex_equations_share_the_coordinate() {
         ),
     ];
     for (lhs, rhs, want) in cases {
-        assert_eq!(latex_equation(&p(lhs), &p(rhs)), want, "{lhs} = {rhs}");
+        let (l, r) = latex_equation(&p(lhs), &p(rhs));
+        assert_eq!(format!("{l} = {r}"), want, "{lhs} = {rhs}");
     }
 }
 

@@ -1,8 +1,9 @@
 //! The product form near resonance (beats) and the growing envelope at exact resonance.
 
 use crate::expr::{Expr, Func, Node};
+use crate::sentence;
 use crate::solve::{time, Case, Problem};
-use crate::steps::{Equation, Rule, StepLog};
+use crate::steps::{Equation, Formula, Op, Operand, Rule, StepLog};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -85,7 +86,15 @@ pub fn beats(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Beats> {
     let q = Expr::var(&p.coordinate);
     log.push_cited(
         Rule::Beats,
-        "The forcing frequency is close to the natural frequency and the system starts at rest, so the response is a fast carrier inside a slow envelope (cos A − cos B = −2 sin((A+B)/2) sin((A−B)/2)). The envelope term has period T_envelope; the loudness pulses twice per envelope period, so the audible beat period is T_beat.",
+        sentence![
+            "The forcing frequency is close to the natural frequency and the system starts at rest, so the response is a fast carrier inside a slow envelope (",
+            identity(&w, wn),
+            "). The envelope term has period ",
+            Expr::var("T_envelope"),
+            "; the loudness pulses twice per envelope period, so the audible beat period is ",
+            Expr::var("T_beat"),
+            "."
+        ],
         vec![
             Equation::new(q.clone(), Expr::mul([x, Expr::sub(&Expr::cos(Expr::mul([w.clone(), t.clone()])), &Expr::cos(Expr::mul([wn.clone(), t.clone()])))])),
             Equation::new(q, Expr::mul([envelope, carrier])),
@@ -96,6 +105,25 @@ pub fn beats(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Beats> {
         Some("(13)–(17)"),
     );
     Some(beats)
+}
+
+/// `cos(w t) - cos(wn t) = -2 sin((w + wn) t/2) sin((w - wn) t/2)`, the identity behind the
+/// product form.
+fn identity(w: &Expr, wn: &Expr) -> Formula {
+    let t = Expr::time();
+    let half = |f: Expr| Expr::mul([Expr::ratio(1, 2), f, t.clone()]);
+    Formula::rel(
+        Expr::sub(
+            &Expr::cos(Expr::mul([w.clone(), t.clone()])),
+            &Expr::cos(Expr::mul([wn.clone(), t.clone()])),
+        ),
+        Op::Eq,
+        Expr::mul([
+            Expr::int(-2),
+            Expr::sin(half(Expr::add([w.clone(), wn.clone()]))),
+            Expr::sin(half(Expr::sub(w, wn))),
+        ]),
+    )
 }
 
 /// The growth rate at exact resonance: the size of the coefficients of `t cos` and `t sin`.
@@ -126,7 +154,15 @@ pub fn growth(case: &Case, log: &mut StepLog) -> Option<Growth> {
     let envelope = Expr::mul([rate.clone(), Expr::time()]);
     log.push_cited(
         Rule::Resonance,
-        "At resonance the amplitude grows linearly without bound; the envelope of the response is ± the growth rate times t.",
+        sentence![
+            "At resonance the amplitude grows linearly without bound; the envelope of the response is ",
+            Formula::rel(
+                Expr::var("envelope"),
+                Op::Eq,
+                Operand::PlusMinus(Expr::zero(), envelope.clone())
+            ),
+            "."
+        ],
         vec![Equation::define("envelope", envelope.clone())],
         Some("(21)"),
     );

@@ -2,8 +2,9 @@
 //! problems of each regime, and the steady state as amplitude and phase.
 
 use crate::expr::{Expr, Symbol};
+use crate::sentence;
 use crate::solve::{self, Case, Problem, Regime};
-use crate::steps::{Equation, Rule, StepLog};
+use crate::steps::{Condition, Equation, Formula, Op, Rule, StepLog};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -24,11 +25,13 @@ fn value(e: &Expr) -> Option<f64> {
     e.eval_f64(&BTreeMap::new()).ok()
 }
 
-/// Records the `damping-ratio` and `damped-frequency` steps for `a q'' + b q' + c q`.
+/// Records the `damping-ratio` and `damped-frequency` steps for `a q'' + b q' + c q`, with
+/// `qe` holding `q`, `q'` and `q''`.
 pub fn damping(
     a: &Expr,
     b: &Expr,
     c: &Expr,
+    qe: &[Expr],
     values: Option<&BTreeMap<Symbol, Expr>>,
     log: &mut StepLog,
 ) -> Result<Option<Damping>, solve::SolveError> {
@@ -47,13 +50,39 @@ pub fn damping(
         let z = zeta.subs(v);
         Expr::div(&z.as_numer_denom().0, &z.as_numer_denom().1)
     });
-    let mut eqs = vec![Equation::new(zeta_sym.clone(), zeta.clone())];
+    let critical = Expr::mul([
+        Expr::int(2),
+        Expr::sqrt(Expr::mul([a.clone(), c.clone()]).together()),
+    ]);
+    let mut eqs = vec![
+        Equation::define("c_c", critical),
+        Equation::new(zeta_sym.clone(), zeta.clone()),
+    ];
     if let Some(z) = &zeta_value {
         eqs.push(Equation::new(zeta_sym.clone(), z.clone()));
     }
+    let omega_n = Expr::var("omega_n");
+    let left_side = Expr::add([
+        qe[2].clone(),
+        Expr::mul([
+            Expr::int(2),
+            zeta_sym.clone(),
+            omega_n.clone(),
+            qe[1].clone(),
+        ]),
+        Expr::mul([Expr::powi(&omega_n, 2), qe[0].clone()]),
+    ]);
     log.push(
         Rule::DampingRatio,
-        "The damping ratio compares the damping coefficient with the critical damping 2 sqrt(k m): with it the standard form reads q'' + 2 zeta omega_n q' + omega_n^2 q = f(t).",
+        sentence![
+            "The damping ratio compares the damping coefficient ",
+            b,
+            " with the critical damping ",
+            Expr::var("c_c"),
+            ", twice the square root of the inertia times the stiffness; with it the left side of the standard form reads ",
+            left_side,
+            "."
+        ],
         eqs,
     );
     let mut regime = None;
@@ -74,19 +103,30 @@ pub fn damping(
                 );
                 log.push(
                     Rule::DampedFrequency,
-                    format!("zeta = {} < 1: the system is underdamped and oscillates at the damped frequency omega_d.", fmt(z)),
+                    sentence![
+                        ratio(&zeta_sym, z).then(Op::Lt, Expr::one()),
+                        ": the system is underdamped and oscillates at the damped frequency ",
+                        Expr::var("omega_d"),
+                        "."
+                    ],
                     vec![Equation::define("omega_d", symbolic), Equation::define("omega_d", wd.clone())],
                 );
                 omega_d_value = Some(wd);
             }
             Regime::CriticallyDamped => log.push(
                 Rule::DampedFrequency,
-                "zeta = 1: the system is critically damped; omega_d = 0 and it returns to rest without oscillating, as fast as possible.",
+                sentence![
+                    Formula::rel(&zeta_sym, Op::Eq, Expr::one()),
+                    ": the system is critically damped and returns to rest without oscillating, as fast as possible."
+                ],
                 vec![],
             ),
             Regime::Overdamped => log.push(
                 Rule::DampedFrequency,
-                format!("zeta = {} > 1: the system is overdamped and returns to rest without oscillating.", fmt(z)),
+                sentence![
+                    ratio(&zeta_sym, z).then(Op::Gt, Expr::one()),
+                    ": the system is overdamped and returns to rest without oscillating."
+                ],
                 vec![],
             ),
             Regime::Undamped => {}
@@ -100,10 +140,12 @@ pub fn damping(
     }))
 }
 
-fn fmt(e: &Expr) -> String {
-    match (e.as_num(), value(e)) {
-        (Some(_), _) | (None, None) => e.to_string(),
-        (None, Some(v)) => format!("{e} ≈ {v:.6}"),
+/// `zeta = z`, with `≈` and a decimal when `z` is not a plain number.
+fn ratio(zeta: &Expr, z: &Expr) -> Formula {
+    let exact = Formula::rel(zeta, Op::Eq, z);
+    match (z.as_num(), value(z)) {
+        (None, Some(v)) => exact.then(Op::Approx, v),
+        _ => exact,
     }
 }
 
@@ -121,19 +163,19 @@ pub fn general_problems(base: &Problem) -> Vec<(Problem, BTreeMap<Symbol, Expr>)
         damping: two_zeta_wn.clone(),
         regime: Some(Regime::Underdamped),
         damped_frequency: Some(Expr::var("omega_d")),
-        condition: Some("zeta < 1".into()),
+        condition: Some(Condition::rel(zeta.clone(), Op::Lt, Expr::one())),
         ..base.clone()
     };
     let critical = Problem {
         damping: Expr::mul([Expr::int(2), wn.clone()]),
         regime: Some(Regime::CriticallyDamped),
-        condition: Some("zeta = 1".into()),
+        condition: Some(Condition::rel(zeta.clone(), Op::Eq, Expr::one())),
         ..base.clone()
     };
     let over = Problem {
         damping: two_zeta_wn,
         regime: Some(Regime::Overdamped),
-        condition: Some("zeta > 1".into()),
+        condition: Some(Condition::rel(zeta.clone(), Op::Gt, Expr::one())),
         ..base.clone()
     };
     let aliases: BTreeMap<Symbol, Expr> = [(Symbol::new("omega_d"), omega_d)].into_iter().collect();
@@ -199,16 +241,53 @@ pub fn steady_state(case: &Case, coordinate: &str, log: &mut StepLog) -> Vec<Ste
             Expr::var(&format!("{coordinate}_steady")),
             case.particular.clone(),
         ));
-        let phases = out
-            .iter()
-            .map(|s| format!("phi = {:.6} rad at omega = {}", s.phase, s.frequency))
-            .collect::<Vec<_>>()
-            .join("; ");
-        log.push(
-            Rule::SteadyState,
-            format!("The homogeneous part decays, so it is the transient; the particular solution is the steady state X cos(omega t - phi), with amplitude X = sqrt(As^2 + Bs^2) and phase phi in [0, 2 pi) given by cos(phi) = As/X and sin(phi) = Bs/X ({phases})."),
-            eqs,
+        let (x, a_s, b_s, phi) = (
+            Expr::var("X"),
+            Expr::var("A_s"),
+            Expr::var("B_s"),
+            Expr::var("phi"),
         );
+        // The frequency in the form: the forcing's own when there is one, else a name.
+        let omega = match out.as_slice() {
+            [only] => only.frequency.clone(),
+            _ => Expr::var("omega"),
+        };
+        let form = Expr::mul([
+            x.clone(),
+            Expr::cos(Expr::sub(&Expr::mul([omega, Expr::time()]), &phi)),
+        ]);
+        let mut text = sentence![
+            "The homogeneous part decays, so it is the transient; the particular solution is the steady state, ",
+            form,
+            if out.len() == 1 { "" } else { " at each forcing frequency" },
+            ", where ",
+            Formula::rel(
+                &x,
+                Op::Eq,
+                Expr::sqrt(Expr::add([Expr::powi(&a_s, 2), Expr::powi(&b_s, 2)]))
+            ),
+            " for the coefficients ",
+            &a_s,
+            " of the cosine and ",
+            &b_s,
+            " of the sine, and the phase ",
+            Formula::rel(Expr::zero(), Op::Le, &phi).then(Op::Lt, Expr::mul([Expr::int(2), Expr::pi()])),
+            " has ",
+            Formula::rel(Expr::cos(phi.clone()), Op::Eq, Expr::div(&a_s, &x)),
+            " and ",
+            Formula::rel(Expr::sin(phi.clone()), Op::Eq, Expr::div(&b_s, &x)),
+            " ("
+        ];
+        for (i, s) in out.iter().enumerate() {
+            if i > 0 {
+                text = text.and("; ");
+            }
+            text = text
+                .and(Formula::rel(&phi, Op::Approx, s.phase))
+                .and(" rad at the frequency ")
+                .and(&s.frequency);
+        }
+        log.push(Rule::SteadyState, text.and(")."), eqs);
     }
     out
 }

@@ -14,9 +14,10 @@ pub use damping::{Damping, SteadyState};
 use crate::expr::{Expr, Symbol};
 use crate::model::{Approximation, Model, Motion, System, Term};
 use crate::parse::Span;
+use crate::sentence;
 use crate::solve::quasi::QuasiPolynomial;
 use crate::solve::{self, Case, Problem, SolveError};
-use crate::steps::{Equation, Rule, Stage, StepLog};
+use crate::steps::{Equation, Formula, Inline, Op, Rule, Sentence, Stage, StepLog};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -296,14 +297,36 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
                 .iter()
                 .map(|a| Equation::new(a.before.clone(), a.after.clone()))
                 .collect();
+            let qv = Expr::sym(qs[0].clone());
             let text = if approximated.is_empty() {
-                format!("The small-angle approximation changes nothing: the equation is already linear in {q}.")
+                sentence![
+                    "The small-angle approximation changes nothing: the equation is already linear in ",
+                    qv,
+                    "."
+                ]
             } else {
-                format!(
-                    "For small angles, sin({q}) ≈ {q} and cos({q}) ≈ 1 (a first-order Taylor expansion about {q} = 0, jointly in {q} and its derivatives); this changes the {} term{}.",
-                    approximated.iter().map(|a| format!("`{}`", a.label)).collect::<Vec<_>>().join(" and "),
-                    if approximated.len() == 1 { "" } else { "s" }
-                )
+                let mut text = sentence![
+                    "For small angles, ",
+                    Formula::rel(Expr::sin(qv.clone()), Op::Approx, &qv),
+                    " and ",
+                    Formula::rel(Expr::cos(qv.clone()), Op::Approx, Expr::one()),
+                    " (a first-order Taylor expansion about ",
+                    Formula::rel(&qv, Op::Eq, Expr::zero()),
+                    ", jointly in ",
+                    &qv,
+                    " and its derivatives); this changes the "
+                ];
+                for (i, a) in approximated.iter().enumerate() {
+                    if i > 0 {
+                        text = text.and(" and ");
+                    }
+                    text = text.and(Inline::Name(a.label.clone()));
+                }
+                text.and(if approximated.len() == 1 {
+                    " term."
+                } else {
+                    " terms."
+                })
             };
             log.push(Rule::SmallAngle, text, changes);
             (l, r)
@@ -417,7 +440,15 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     );
     log.push_cited(
         Rule::EquationOfMotion,
-        format!("Collecting the terms in {q}'', {q}' and {q} gives the equation of motion."),
+        sentence![
+            "Collecting the terms in ",
+            &qe[2],
+            ", ",
+            &qe[1],
+            " and ",
+            &qe[0],
+            " gives the equation of motion."
+        ],
         vec![linear.clone()],
         undamped_cite(&b, "(2)"),
     );
@@ -483,7 +514,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     }
 
     // 5b. Damping: the ratio, the regime and the damped frequency.
-    let damping_info = damping::damping(&a, &b, &c, all_values.then_some(&values), &mut log)?;
+    let damping_info = damping::damping(&a, &b, &c, &qe, all_values.then_some(&values), &mut log)?;
 
     // 6. The general solution, in the textbook's symbols (one problem per damping regime).
     log.set_stage(Stage::General);
@@ -601,19 +632,25 @@ fn equation_pieces(
                 expr: Expr::mul([inertia.expr.clone(), qe[2].clone()]),
                 span: inertia.span,
             }];
-            let labels = terms
-                .iter()
-                .map(|t| t.label.as_str())
-                .collect::<Vec<_>>()
-                .join(", ");
+            let mut labels = Sentence::default();
+            for (i, t) in terms.iter().enumerate() {
+                if i > 0 {
+                    labels = labels.and(", ");
+                }
+                labels = labels.and(Inline::Name(t.label.clone()));
+            }
             let (rule, text) = match model.coordinate.motion {
                 Motion::Translation => (
                     Rule::NewtonSecondLaw,
-                    format!("Summing the forces on the mass in the {q} direction ({labels}) and applying Newton's second law: the sum of the forces equals the mass times the acceleration."),
+                    sentence!["Summing the forces on the mass in the ", &qe[0], " direction ("]
+                        .extend(labels)
+                        .and("), Newton's second law says that their sum equals the mass times the acceleration."),
                 ),
                 Motion::Rotation => (
                     Rule::MomentBalance,
-                    format!("Summing the moments about the pivot ({labels}): the sum of the moments equals the moment of inertia about the pivot times the angular acceleration."),
+                    sentence!["Summing the moments about the pivot ("]
+                        .extend(labels)
+                        .and("): their sum equals the moment of inertia about the pivot times the angular acceleration."),
                 ),
             };
             let rhs = Expr::add(terms.iter().map(|t| t.expr.clone()).collect::<Vec<_>>());
@@ -669,11 +706,31 @@ fn equation_pieces(
             }
             let rhs_e = Expr::add(forces.iter().map(|t| t.expr.clone()).collect::<Vec<_>>());
             eqs.push(Equation::new(Expr::var("Q"), rhs_e));
-            log.push(
-                Rule::Lagrange,
-                format!("Lagrange's equation d/dt(∂T/∂{q}') − ∂T/∂{q} + ∂V/∂{q} = Q, with the kinetic energy T, the potential energy V and the generalised force Q."),
-                eqs,
-            );
+            // The equation in the names of the rows below (`dT/dq'`, ...).
+            let mut sides = vec![
+                Expr::var(&format!("d/dt(dT/d{q}')")),
+                Expr::neg(&Expr::var(&format!("dT/d{q}"))),
+                Expr::var(&format!("dV/d{q}")),
+            ];
+            if dissipation.is_some() {
+                sides.push(Expr::var(&format!("dD/d{q}'")));
+            }
+            let mut text = sentence![
+                "Lagrange's equation ",
+                Formula::rel(Expr::add(sides), Op::Eq, Expr::var("Q")),
+                ", with the kinetic energy ",
+                Expr::var("T"),
+                ", the potential energy ",
+                Expr::var("V"),
+            ];
+            if dissipation.is_some() {
+                text = text.and(", the dissipation function ").and(Expr::var("D"));
+            }
+            text = text
+                .and(" and the generalised force ")
+                .and(Expr::var("Q"))
+                .and(".");
+            log.push(Rule::Lagrange, text, eqs);
             Ok((lhs, forces.clone()))
         }
     }
@@ -812,10 +869,13 @@ fn check(
     let q = &p.coordinate;
     log.push(
         Rule::Check,
-        format!(
-            "Check: substituting the {} response into the equation below and into the initial conditions leaves a residual that simplifies to exactly 0.",
-            if numeric { "numeric" } else { "general" }
-        ),
+        sentence![
+            if numeric {
+                "Check: substituting the numeric response into the equation below and into the initial conditions leaves a residual that simplifies to exactly 0."
+            } else {
+                "Check: substituting the general response into the equation below and into the initial conditions leaves a residual that simplifies to exactly 0."
+            }
+        ],
         vec![Equation::new(
             Expr::add([
                 Expr::sym(Symbol::with_primes(q, 2)),

@@ -53,7 +53,7 @@ use crate::expr::{Expr, Symbol};
 use crate::model::{Approximation, Motion, Parameter, System, Term};
 use crate::print::{self, js_ident};
 use crate::solve::{time, Case, Regime};
-use crate::steps::{Equation, Rule, Stage, Step};
+use crate::steps::{Condition, Equation, Rule, Stage, Step};
 use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -202,107 +202,9 @@ fn value(e: &Expr) -> Option<f64> {
     e.eval_f64(&BTreeMap::new()).ok().filter(|v| v.is_finite())
 }
 
-/// Greek letters spelled out, which the engine's sentences use as names (`omega_n`).
-const GREEK_NAMES: &[&str] = &[
-    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
-    "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi",
-    "omega",
-];
-
-/// An engine sentence as HTML: backquoted spans as `<code>`, words written in the input
-/// language (`omega_n`, `r^2`, `theta''`, `sin(theta)`) as inline MathML when they parse;
-/// everything else escaped.
-fn sentence_html(text: &str) -> String {
-    let parts: Vec<&str> = text.split('`').collect();
-    let paired = parts.len() % 2 == 1;
-    let mut out = String::with_capacity(text.len() + 16);
-    for (i, part) in parts.iter().enumerate() {
-        if i % 2 == 1 && (paired || i + 1 < parts.len()) {
-            out.push_str(&format!("<code>{}</code>", escape_html(part)));
-            continue;
-        }
-        if i % 2 == 1 {
-            out.push('\'');
-        }
-        let words: Vec<String> = part.split(' ').map(word_html).collect();
-        out.push_str(&words.join(" "));
-    }
-    out
-}
-
-/// One word of a sentence: inline math if it is an expression of the input language.
-fn word_html(word: &str) -> String {
-    let mut core = word;
-    let mut suffix_len = 0;
-    while let Some(c) = core.chars().last() {
-        let unbalanced = c == ')' && core.matches(')').count() > core.matches('(').count();
-        if matches!(c, '.' | ',' | ';' | ':') || unbalanced {
-            core = &core[..core.len() - 1];
-            suffix_len += 1;
-        } else {
-            break;
-        }
-    }
-    let mut prefix_len = 0;
-    while core.starts_with('(') && core.matches('(').count() > core.matches(')').count() {
-        core = &core[1..];
-        prefix_len += 1;
-    }
-    let looks_like_math = core.is_ascii()
-        && !core.is_empty()
-        && (core.contains(['_', '^', '\'', '*'])
-            || GREEK_NAMES.contains(&core)
-            || ["sin(", "cos(", "tan(", "exp(", "sqrt("]
-                .iter()
-                .any(|f| core.starts_with(f)));
-    if looks_like_math {
-        if let Ok(e) = crate::parse::parse_expr(core) {
-            return format!(
-                "{}{}{}",
-                escape_html(&word[..prefix_len]),
-                inline(&print::mathml(&e)),
-                escape_html(&word[word.len() - suffix_len..])
-            );
-        }
-    }
-    escape_html(word)
-}
-
-/// A case condition such as `omega != omega_n and w2 = omega_n` or `zeta < 1` as MathML (its
-/// sides were printed by the text printer, which re-parses); a part that does not parse is
-/// text.
-fn condition_mathml(condition: &str) -> String {
-    let parts: Vec<String> = condition
-        .split(" and ")
-        .map(|part| {
-            let relations = [
-                (" != ", "<mo>≠</mo>"),
-                (" <= ", "<mo>≤</mo>"),
-                (" >= ", "<mo>≥</mo>"),
-                (" < ", "<mo>&lt;</mo>"),
-                (" > ", "<mo>&gt;</mo>"),
-                (" = ", "<mo>=</mo>"),
-            ];
-            let (op, mo) = relations
-                .into_iter()
-                .find(|(op, _)| part.contains(op))
-                .unwrap_or((" = ", "<mo>=</mo>"));
-            let sides: Option<Vec<String>> = part
-                .splitn(2, op)
-                .map(|s| crate::parse::parse_expr(s).ok().map(|e| print::mathml(&e)))
-                .collect();
-            match sides.as_deref() {
-                Some([l, r]) => format!("<mrow>{l}{mo}{r}</mrow>"),
-                _ => format!("<mtext>{}</mtext>", escape_html(part)),
-            }
-        })
-        .collect();
-    inline(&format!(
-        "<mrow>{}</mrow>",
-        parts.join(
-            "<mspace width=\"0.5em\"></mspace><mtext>and</mtext><mspace width=\"0.5em\"></mspace>"
-        )
-    ))
+/// A case condition as inline MathML, its relations joined by "and".
+fn condition_mathml(c: &Condition) -> String {
+    print::sentence::condition(&super::sentence::Html, c)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -572,11 +474,11 @@ fn problem(d: &Derivation) -> ProblemContext {
             value: p
                 .value
                 .as_ref()
-                .map(|v| value_mathml(p.value_text.as_deref(), v))
+                .map(|v| value_mathml(p.written.as_ref(), v))
                 .unwrap_or_default(),
             decimal: p.value.as_ref().map(decimal_reading).unwrap_or_default(),
             unit: unit_text(&p.unit),
-            about: sentence_html(&p.about),
+            about: escape_html(&p.about),
         })
         .collect();
     let (x0, v0) = match &d.initial {
@@ -647,16 +549,14 @@ fn exact_decimal(e: &Expr) -> Option<String> {
 
 /// A value as inline MathML: as written when that is an expression (`l/2`, `4*pi`), then
 /// the exact value as a decimal where one shows it exactly, else as printed.
-fn value_mathml(written: Option<&str>, exact: &Expr) -> String {
+fn value_mathml(written: Option<&Expr>, exact: &Expr) -> String {
     let exact_ml = match exact_decimal(exact) {
         Some(dec) => format!("<mn>{}</mn>", dec.replace('-', "−")),
         None => print::mathml(exact),
     };
     let written_ml = written
-        .map(str::trim)
-        .filter(|w| crate::expr::parse_decimal(w).is_err())
-        .and_then(|w| crate::parse::parse_expr(w).ok())
-        .map(|e| print::mathml(&e))
+        .filter(|w| w.as_num().is_none())
+        .map(print::mathml)
         .filter(|w| *w != exact_ml);
     match written_ml {
         Some(w) => inline(&format!("<mrow>{w}<mo>=</mo>{exact_ml}</mrow>")),
@@ -790,10 +690,10 @@ fn stages(d: &Derivation) -> Vec<StageContext> {
 fn step_context(s: &Step, q: &str) -> StepContext {
     StepContext {
         rule: s.rule.id(),
-        text: sentence_html(&s.text),
+        text: print::sentence::sentence(&super::sentence::Html, &s.text),
         condition: s
             .condition
-            .as_deref()
+            .as_ref()
             .map(condition_mathml)
             .unwrap_or_default(),
         cites: s.cites.map(escape_html).unwrap_or_default(),
@@ -1626,26 +1526,6 @@ mod tests {
         assert_eq!(number(0.02), "0.02");
         assert_eq!(number(1e-9), "1e-9");
         assert_eq!(number(20.0), "20");
-    }
-
-    #[test]
-    fn conditions() {
-        assert_eq!(
-            condition_mathml("zeta < 1"),
-            "<math><mrow><mrow><mi>ζ</mi><mo>&lt;</mo><mn>1</mn></mrow></mrow></math>"
-        );
-        assert!(condition_mathml("omega != omega_n and w2 = omega_n").contains("<mo>≠</mo>"));
-        assert!(condition_mathml("a ? b").contains("<mtext>a ? b</mtext>"));
-    }
-
-    #[test]
-    fn sentences() {
-        assert_eq!(
-            sentence_html("changes the `gravity` term & more"),
-            "changes the <code>gravity</code> term &amp; more"
-        );
-        assert!(sentence_html("the frequency omega_n.").contains("<math><msub><mi>ω</mi>"));
-        assert!(sentence_html("the frequency omega_n.").ends_with("</math>."));
     }
 
     const SPRING_MASS: &str = r#"

@@ -12,17 +12,19 @@
 
 use super::escape::{escape_latex, prose_latex};
 use super::plot::frequency_response;
+use super::sentence::{Latex, Markdown};
 use super::{EmitError, Templates};
 use crate::derive::Derivation;
 use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
 use crate::model::{Approximation, Motion, System, Term};
+use crate::print::sentence::{formula_body, sentence};
 use crate::print::{latex, latex_equation};
 use crate::solve::{Case, FrequencyCase, Regime};
-use crate::steps::{Equation, Rule, Stage, Step};
+use crate::steps::{Condition, Equation, Rule, Stage, Step};
 use crate::verify::Report;
 use serde::Serialize;
-use std::cell::{OnceCell, RefCell};
-use std::collections::{BTreeMap, HashMap};
+use std::cell::OnceCell;
+use std::collections::BTreeMap;
 
 /// Significant digits of the decimal numbers in the documents.
 pub(super) const SIGNIFICANT_DIGITS: usize = 6;
@@ -286,22 +288,23 @@ pub(super) fn decimal(x: f64) -> String {
     }
 }
 
-/// The decimal of an exact rational, when [`decimal`] shows it exactly (`0.01`, `8.16`).
+/// The decimal of an exact rational, when [`decimal`] shows it exactly (`0.01`, `8.16`,
+/// `10^{-8}`).
 fn exact_decimal(q: &Rational) -> Option<String> {
     let x = num_traits::ToPrimitive::to_f64(q)?;
     let (m, e) = decimal_parts(x);
-    if e.is_some() {
-        return None;
-    }
     let (negative, digits) = match m.strip_prefix('-') {
         Some(rest) => (true, rest),
         None => (false, m.as_str()),
     };
     let mut back = parse_decimal(digits).ok()?;
+    if let Some(e) = e {
+        back *= Rational::from_integer(10.into()).pow(e);
+    }
     if negative {
         back = -back;
     }
-    (&back == q).then_some(m)
+    (&back == q).then(|| decimal(x))
 }
 
 /// The value of an expression without symbols.
@@ -647,11 +650,7 @@ fn break_lines(lhs: &str, rhs: &str) -> Vec<String> {
 }
 
 fn row(e: &Equation) -> Row {
-    let printed = latex_equation(&e.lhs, &e.rhs);
-    let (lhs, rhs) = match printed.split_once(" = ") {
-        Some((l, r)) => (l.to_string(), r.to_string()),
-        None => (latex(&e.lhs), latex(&e.rhs)),
-    };
+    let (lhs, rhs) = latex_equation(&e.lhs, &e.rhs);
     let rhs_read = if is_constant(&e.rhs) {
         constant_latex(&e.rhs)
     } else {
@@ -685,33 +684,10 @@ pub(super) fn rows(equations: &[Equation], cites: Option<&str>) -> Vec<Row> {
     out
 }
 
-/// A case condition such as `omega != omega_n and w2 = omega_n` as LaTeX math. The sides
-/// were printed by the text printer, which re-parses; anything that does not parse is shown
-/// as escaped text.
-pub(super) fn condition_latex(condition: &str) -> String {
-    condition
-        .split(" and ")
-        .map(|part| {
-            let (op, tex) = [
-                (" != ", " \\neq "),
-                (" <= ", " \\leq "),
-                (" >= ", " \\geq "),
-                (" < ", " < "),
-                (" > ", " > "),
-            ]
-            .into_iter()
-            .find(|(op, _)| part.contains(op))
-            .unwrap_or((" = ", " = "));
-            let sides: Vec<&str> = part.splitn(2, op).collect();
-            let parsed: Option<Vec<String>> = sides
-                .iter()
-                .map(|s| crate::parse::parse_expr(s).ok().map(|e| latex(&e)))
-                .collect();
-            match parsed {
-                Some(p) if p.len() == 2 => format!("{}{tex}{}", p[0], p[1]),
-                _ => format!("\\text{{{}}}", escape_latex(part)),
-            }
-        })
+/// A case condition as LaTeX math: its relations joined by `\text{ and }`.
+pub(super) fn condition_latex(c: &Condition) -> String {
+    c.0.iter()
+        .map(|f| formula_body(&Latex, f))
         .collect::<Vec<_>>()
         .join(" \\text{ and } ")
 }
@@ -838,122 +814,8 @@ fn freq_ctx(f: &FrequencyCase) -> FreqCtx {
         frequency: latex(&f.frequency),
         resonant: f.multiplicity > 0,
         zero: f.frequency.is_zero(),
-        reason: reason_latex(&f.reason),
+        reason: sentence(&Latex, &f.reason.sentence()),
     }
-}
-
-/// A resonance decision's reason for LaTeX: a leading expression (`16*pi^2 - 553/25 is …`)
-/// as math, and the word `pi` as `$\pi$`.
-fn reason_latex(reason: &str) -> String {
-    if let Some((head, tail)) = reason.split_once(" is ") {
-        if let Ok(e) = crate::parse::parse_expr(head) {
-            return format!("${}$ is {}", latex(&e), sentence_latex(tail));
-        }
-    }
-    sentence_latex(reason)
-}
-
-/// Greek letters spelled out, which the engine's sentences use as names (`omega_n`).
-const GREEK_NAMES: &[&str] = &[
-    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
-    "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi",
-    "omega",
-];
-
-/// An engine sentence for LaTeX: backquoted spans in typewriter type, and words written in
-/// the input language (`omega_n`, `r^2`, `theta''`, `sin(theta)`, `X*sin(omega_n*t)`) as math
-/// when they parse; everything else escaped.
-pub(super) fn sentence_latex(text: &str) -> String {
-    let mut out = String::with_capacity(text.len() + 16);
-    for (i, part) in text.split('`').enumerate() {
-        // Odd parts are inside backquotes (a trailing unpaired one has no closing partner).
-        let closed = i % 2 == 1 && text.split('`').count() % 2 == 1;
-        if closed {
-            out.push_str(&prose_latex(&format!("`{part}`")));
-            continue;
-        }
-        if i % 2 == 1 {
-            out.push('\'');
-        }
-        let words: Vec<String> = phrases(part).iter().map(|w| word_latex(w)).collect();
-        out.push_str(&words.join(" "));
-    }
-    out
-}
-
-/// The words of a sentence, where a bracket opened in one word and closed in a later one
-/// (`sqrt(zeta^2 - 1)`) joins them into one phrase when that phrase is math.
-fn phrases(text: &str) -> Vec<String> {
-    let words: Vec<&str> = text.split(' ').collect();
-    let depth = |s: &str| s.matches('(').count() as i64 - s.matches(')').count() as i64;
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < words.len() {
-        if depth(words[i]) > 0 {
-            let mut phrase = words[i].to_string();
-            let mut j = i;
-            while depth(&phrase) > 0 && j + 1 < words.len() {
-                j += 1;
-                phrase.push(' ');
-                phrase.push_str(words[j]);
-            }
-            if j > i && math_word(&phrase).is_some() {
-                out.push(phrase);
-                i = j + 1;
-                continue;
-            }
-        }
-        out.push(words[i].to_string());
-        i += 1;
-    }
-    out
-}
-
-/// One word of a sentence: math if it is an expression of the input language, else escaped.
-fn word_latex(word: &str) -> String {
-    math_word(word).unwrap_or_else(|| escape_latex(word))
-}
-
-/// A word (or phrase) of a sentence as math, with its punctuation outside, if it is an
-/// expression of the input language that reads as math.
-fn math_word(word: &str) -> Option<String> {
-    let mut core = word;
-    let mut suffix_len = 0;
-    while let Some(c) = core.chars().last() {
-        let unbalanced = c == ')' && core.matches(')').count() > core.matches('(').count();
-        if matches!(c, '.' | ',' | ';' | ':') || unbalanced {
-            core = &core[..core.len() - 1];
-            suffix_len += 1;
-        } else {
-            break;
-        }
-    }
-    let mut prefix_len = 0;
-    while core.starts_with('(') && core.matches('(').count() > core.matches(')').count() {
-        core = &core[1..];
-        prefix_len += 1;
-    }
-    let looks_like_math = core.is_ascii()
-        && !core.is_empty()
-        && (core.contains(['_', '^', '\'', '*'])
-            || GREEK_NAMES.contains(&core)
-            || GREEK_NAMES.contains(&core.strip_prefix('-').unwrap_or(core))
-            || ["sin(", "cos(", "tan(", "exp(", "sqrt("]
-                .iter()
-                .any(|f| core.starts_with(f)));
-    if looks_like_math {
-        if let Ok(e) = crate::parse::parse_expr(core) {
-            let prefix = &word[..prefix_len];
-            let suffix = &word[word.len() - suffix_len..];
-            return Some(format!(
-                "{}${}${}",
-                escape_latex(prefix),
-                latex(&e),
-                escape_latex(suffix)
-            ));
-        }
-    }
-    None
 }
 
 /// One step, ready for a template.
@@ -1081,16 +943,11 @@ fn breakable_text(text: &str) -> String {
 /// One step for a template; `cite` false drops the module's equation numbers (a damped
 /// system: the module is about undamped ones).
 /// The rows of every step of one derivation, each printed once however many artifacts and
-/// sections show it (the worked example, the step log in LaTeX and in Markdown); likewise the
-/// sentences and conditions for LaTeX, which repeat from case to case.
+/// sections show it (the worked example, the step log in LaTeX and in Markdown).
 pub(super) struct StepRows<'a> {
     steps: &'a [Step],
     /// Per step, the rows without and with the module's equation numbers.
     rows: Vec<[OnceCell<Vec<Row>>; 2]>,
-    /// [`sentence_latex`] of the sentences met so far.
-    sentences: RefCell<HashMap<String, String>>,
-    /// [`condition_latex`] of the conditions met so far.
-    conditions: RefCell<HashMap<String, String>>,
 }
 
 impl<'a> StepRows<'a> {
@@ -1100,19 +957,7 @@ impl<'a> StepRows<'a> {
         StepRows {
             steps,
             rows: steps.iter().map(|_| Default::default()).collect(),
-            sentences: RefCell::default(),
-            conditions: RefCell::default(),
         }
-    }
-
-    /// [`sentence_latex`] of `text`, computed once.
-    fn sentence(&self, text: &str) -> String {
-        memoised(&self.sentences, text, sentence_latex)
-    }
-
-    /// [`condition_latex`] of `condition`, computed once.
-    fn condition(&self, condition: &str) -> String {
-        memoised(&self.conditions, condition, condition_latex)
     }
 
     /// The rows of step `number` (from 1), which is `s`.
@@ -1130,23 +975,12 @@ impl<'a> StepRows<'a> {
     }
 }
 
-/// `f(key)`, looked up in `cache` or computed and kept there (`f` is a pure function of its
-/// text).
-fn memoised(cache: &RefCell<HashMap<String, String>>, key: &str, f: fn(&str) -> String) -> String {
-    if let Some(v) = cache.borrow().get(key) {
-        return v.clone();
-    }
-    let v = f(key);
-    cache.borrow_mut().insert(key.to_string(), v.clone());
-    v
-}
-
 fn step_ctx(number: usize, s: &Step, target: Target, cite: bool, memo: &StepRows) -> StepCtx {
     let cited = s.cites.filter(|_| cite);
     let (text, cites) = match target {
-        Target::Latex => (memo.sentence(&s.text), cited.map(escape_latex)),
+        Target::Latex => (sentence(&Latex, &s.text), cited.map(escape_latex)),
         Target::Markdown => (
-            super::escape::escape_markdown(&s.text),
+            sentence(&Markdown, &s.text),
             cited.map(super::escape::escape_markdown),
         ),
     };
@@ -1154,7 +988,7 @@ fn step_ctx(number: usize, s: &Step, target: Target, cite: bool, memo: &StepRows
         number,
         rule: s.rule.id(),
         text,
-        condition: s.condition.as_deref().map(|c| memo.condition(c)),
+        condition: s.condition.as_ref().map(condition_latex),
         cites,
         rows: memo.get(number, s, cite),
         blocks: Vec::new(),
@@ -1312,22 +1146,13 @@ fn value_latex(written: &str, exact: Option<&Expr>) -> String {
     parts.join(" ")
 }
 
-/// The written form of a parameter's value: a decimal literal as written, an expression
-/// printed.
-fn written_latex(text: &str, fallback: Option<&Expr>) -> String {
-    let trimmed = text.trim();
-    if parse_decimal(trimmed).is_ok() {
-        return trimmed.to_string();
-    }
-    match crate::parse::parse_expr(trimmed) {
-        Ok(e) => e
-            .as_num()
-            .and_then(exact_decimal)
-            .unwrap_or_else(|| latex(&e)),
-        Err(_) => fallback
-            .map(latex)
-            .unwrap_or_else(|| format!("\\text{{{}}}", escape_latex(trimmed))),
-    }
+/// The written form of a parameter's value: a number as a decimal where one shows it
+/// exactly, an expression printed.
+fn written_latex(written: &Expr) -> String {
+    written
+        .as_num()
+        .and_then(exact_decimal)
+        .unwrap_or_else(|| latex(written))
 }
 
 /// The equation of motion section.
@@ -1506,9 +1331,7 @@ fn case_ctx(
         })
         .collect();
     CaseCtx {
-        condition: case
-            .and_then(|c| c.condition.as_deref())
-            .map(|c| memo.condition(c)),
+        condition: case.and_then(|c| c.condition.as_ref()).map(condition_latex),
         regime: regime_id(case.map_or(Regime::Undamped, |c| c.regime)),
         resonant: case.is_some_and(|c| c.resonant),
         groups,
@@ -1871,10 +1694,8 @@ impl WorkedExample {
             .iter()
             .map(|p| DataRow {
                 symbol: latex(&Expr::var(&p.name)),
-                value: match &p.value_text {
-                    Some(text) => {
-                        value_latex(&written_latex(text, p.value.as_ref()), p.value.as_ref())
-                    }
+                value: match &p.written {
+                    Some(written) => value_latex(&written_latex(written), p.value.as_ref()),
                     None => String::new(),
                 },
                 unit: unit_latex(&p.unit),
@@ -2401,6 +2222,12 @@ mod tests {
         assert_eq!(exact_decimal(&q(-7, 40)), Some("-0.175".into()));
         assert_eq!(exact_decimal(&q(1, 3)), None);
         assert_eq!(exact_decimal(&q(3125, 10442)), None);
+        assert_eq!(exact_decimal(&q(1, 100_000_000)), Some("10^{-8}".into()));
+        assert_eq!(
+            exact_decimal(&q(200_000_000_000, 1)),
+            Some("2 \\times 10^{11}".into())
+        );
+        assert_eq!(exact_decimal(&q(1, 300_000_000)), None);
     }
 
     #[test]
@@ -2421,35 +2248,13 @@ mod tests {
 
     #[test]
     fn conditions() {
+        use crate::steps::{Condition, Op};
+        let (w1, w2, wn) = (Expr::var("w1"), Expr::var("w2"), Expr::var("omega_n"));
+        let c = Condition::rel(w1, Op::Ne, wn.clone()).and(&Condition::rel(w2, Op::Eq, wn));
         assert_eq!(
-            condition_latex("omega != omega_n"),
-            "\\omega \\neq \\omega_{n}"
-        );
-        assert_eq!(condition_latex("omega = omega_n"), "\\omega = \\omega_{n}");
-        assert_eq!(
-            condition_latex("w1 != omega_n and w2 = omega_n"),
+            condition_latex(&c),
             "w_{1} \\neq \\omega_{n} \\text{ and } w_{2} = \\omega_{n}"
         );
-        assert_eq!(condition_latex("what?"), "\\text{what?}");
-    }
-
-    #[test]
-    fn sentences() {
-        let cases: &[(&str, &str)] = &[
-            (
-                "The roots of r^2 + omega_n^2 = 0 are r = ±i omega_n.",
-                "The roots of $r^{2}$ + $\\omega_{n}^{2}$ = 0 are r = $\\pm$i $\\omega_{n}$.",
-            ),
-            (
-                "For small angles, sin(theta) ≈ theta (in theta'').",
-                "For small angles, $\\sin\\left(\\theta\\right)$ $\\approx$ $\\theta$ (in $\\ddot{\\theta}$).",
-            ),
-            ("the `spring_1` term", "the \\texttt{spring\\_1} term"),
-            ("x'(0) and the word a", "x'(0) and the word a"),
-        ];
-        for (input, want) in cases {
-            assert_eq!(sentence_latex(input), *want, "{input:?}");
-        }
     }
 
     /// The fixed-point digits taken from the mantissa are those of a second formatting.

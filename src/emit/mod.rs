@@ -13,6 +13,7 @@ mod latex_doc;
 mod markdown;
 mod plot;
 mod rust_code;
+mod sentence;
 mod steps_text;
 
 pub use escape::{escape_latex, escape_markdown, prose_latex};

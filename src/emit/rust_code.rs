@@ -397,7 +397,7 @@ fn general_lines(d: &Derivation, q: &str) -> Vec<String> {
         let response = print::text(&case.response);
         match &case.condition {
             Some(c) => {
-                lines.push(format!("if {}:", one_line(c)));
+                lines.push(format!("if {}:", one_line(&c.to_string())));
                 lines.push(format!("    {q}(t) = {response}"));
             }
             None => lines.push(format!("{q}(t) = {response}")),
@@ -1257,7 +1257,11 @@ fn parametric_context(
                 }
                 arms.push(Arm {
                     condition: Some(tests.join(" && ")),
-                    comment: case.condition.clone().unwrap_or_default(),
+                    comment: case
+                        .condition
+                        .as_ref()
+                        .map(ToString::to_string)
+                        .unwrap_or_default(),
                     lets: Vec::new(),
                     position: body(&case.response),
                     velocity: body(&case.velocity),
@@ -1265,7 +1269,11 @@ fn parametric_context(
             }
             arms.push(Arm {
                 condition: None,
-                comment: base.condition.clone().unwrap_or_default(),
+                comment: base
+                    .condition
+                    .as_ref()
+                    .map(ToString::to_string)
+                    .unwrap_or_default(),
                 lets: Vec::new(),
                 position: body(&base.response),
                 velocity: body(&base.velocity),

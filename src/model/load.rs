@@ -317,7 +317,7 @@ struct ParamInfo {
     dim: Option<Dimension>,
     unit: String,
     about: String,
-    value_text: Option<String>,
+    written: Option<Expr>,
     value: Option<Expr>,
     /// The value is given but wrong (already reported).
     value_failed: bool,
@@ -773,7 +773,7 @@ impl Checker<'_> {
                 let dimension = p.dim?;
                 (!p.failed && !p.value_failed).then_some(Parameter {
                     name: p.name,
-                    value_text: p.value_text,
+                    written: p.written,
                     value: p.value,
                     unit: p.unit,
                     dimension,
@@ -929,7 +929,7 @@ impl Checker<'_> {
             dim,
             unit,
             about: p.about.clone().unwrap_or_default(),
-            value_text: None,
+            written: None,
             value: None,
             value_failed: false,
             failed,
@@ -974,7 +974,7 @@ impl Checker<'_> {
             me.value_failed = true;
             return;
         };
-        me.value_text = Some(parsed.text.clone());
+        me.written = parsed.expr.clone();
         let constant = "a value may use numbers, pi and the parameters above it".to_string();
         let mut ok = parsed.expr.is_some();
         for (sym, span) in parsed.distinct_symbols() {

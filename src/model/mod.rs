@@ -63,8 +63,9 @@ impl Coordinate {
 pub struct Parameter {
     /// Its name, e.g. `k`.
     pub name: String,
-    /// Its value as written in the file, if any.
-    pub value_text: Option<String>,
+    /// Its value as written in the file (before the parameters above it are substituted),
+    /// if any.
+    pub written: Option<Expr>,
     /// Its exact value (numbers and π only: earlier parameters substituted), if it has one.
     pub value: Option<Expr>,
     /// Its unit as written.

@@ -16,6 +16,7 @@ mod mathml;
 mod names;
 mod prec;
 mod rust;
+pub mod sentence;
 mod shape;
 mod text;
 
@@ -53,11 +54,11 @@ pub fn latex(e: &Expr) -> String {
     latex::LatexPrinter::for_exprs(&[e]).print(e).text
 }
 
-/// The LaTeX equation `lhs = rhs`. Both sides are ordered with the same coordinates (the
-/// names that appear with primes on either side).
-pub fn latex_equation(lhs: &Expr, rhs: &Expr) -> String {
+/// The two sides of the LaTeX equation `lhs = rhs`. Both are ordered with the same
+/// coordinates (the names that appear with primes on either side).
+pub fn latex_equation(lhs: &Expr, rhs: &Expr) -> (String, String) {
     let printer = latex::LatexPrinter::for_exprs(&[lhs, rhs]);
-    format!("{} = {}", printer.print(lhs).text, printer.print(rhs).text)
+    (printer.print(lhs).text, printer.print(rhs).text)
 }
 
 /// A Rust `f64` expression, with symbols named by [`rust_ident`]:

@@ -16,10 +16,11 @@ pub mod quasi;
 mod resonance;
 pub mod steady;
 
-pub use resonance::Decision;
+pub use resonance::{Decision, Reason};
 
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
-use crate::steps::{Equation, Rule, StepLog};
+use crate::sentence;
+use crate::steps::{Condition, Equation, Formula, Op, Operand, Rule, Sentence, StepLog};
 use num_traits::Signed;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -66,7 +67,7 @@ pub struct Problem {
     /// or `None` to write its value.
     pub damped_frequency: Option<Expr>,
     /// A condition that holds for the whole problem (e.g. `zeta < 1`), joined to the cases'.
-    pub condition: Option<String>,
+    pub condition: Option<Condition>,
 }
 
 impl Problem {
@@ -149,14 +150,14 @@ pub struct FrequencyCase {
     /// The multiplicity `s` used by the modification rule.
     pub multiplicity: u32,
     /// How the comparison with `omega_n` was decided.
-    pub reason: String,
+    pub reason: Reason,
 }
 
 /// The solution in one case.
 #[derive(Clone, Debug, Serialize)]
 pub struct Case {
     /// The condition of this case (`None` when decided from numbers).
-    pub condition: Option<String>,
+    pub condition: Option<Condition>,
     /// Each forcing frequency and its resonance decision.
     pub frequencies: Vec<FrequencyCase>,
     /// The homogeneous solution with constants `A_1`, `A_2`.
@@ -210,35 +211,36 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     );
 
     // Decide resonance for each group; undecided ones split the cases.
-    let mut decided: Vec<(Option<bool>, String)> = Vec::new();
+    let mut decided: Vec<(Option<bool>, Reason)> = Vec::new();
     for g in &groups {
         if regime != Regime::Undamped {
-            decided.push((Some(false), "with damping the characteristic roots have a negative real part, so no forcing term duplicates a homogeneous solution".into()));
+            decided.push((Some(false), Reason::Damped));
             continue;
         }
         if g.freq.is_zero() {
-            decided.push((Some(false), "a constant or polynomial forcing has frequency 0, and 0 is not a root because omega_n > 0".into()));
+            decided.push((Some(false), Reason::ZeroFrequency));
             continue;
         }
         match resonance::decide_equal(&g.freq, &p.omega_n) {
             Decision::Equal(why) => decided.push((Some(true), why)),
             Decision::Distinct(why) => decided.push((Some(false), why)),
-            Decision::Unknown => decided.push((None, String::new())),
+            Decision::Unknown => decided.push((None, Reason::Assumed)),
         }
     }
     let undecided: Vec<usize> = (0..groups.len())
         .filter(|&i| decided[i].0.is_none())
         .collect();
-    let mut scenarios: Vec<(Option<String>, Vec<bool>)> = Vec::new();
+    let mut scenarios: Vec<(Option<Condition>, Vec<bool>)> = Vec::new();
     let base: Vec<bool> = decided.iter().map(|(d, _)| d.unwrap_or(false)).collect();
     if undecided.is_empty() {
         scenarios.push((None, base));
     } else {
-        let general = undecided
-            .iter()
-            .map(|&i| format!("{} != {}", groups[i].freq, p.omega_n))
-            .collect::<Vec<_>>()
-            .join(" and ");
+        let general = Condition(
+            undecided
+                .iter()
+                .map(|&i| Formula::rel(&groups[i].freq, Op::Ne, &p.omega_n))
+                .collect(),
+        );
         scenarios.push((Some(general), base.clone()));
         let per_case: &[usize] = if undecided.len() <= MAX_RESONANCE_CASES {
             &undecided
@@ -248,42 +250,56 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         for &i in per_case {
             let mut s = base.clone();
             s[i] = true;
-            scenarios.push((Some(format!("{} = {}", groups[i].freq, p.omega_n)), s));
+            scenarios.push((Some(Condition::rel(&groups[i].freq, Op::Eq, &p.omega_n)), s));
         }
     }
     let mut cases = Vec::new();
     for (condition, resonant) in scenarios {
-        let condition = match (&p.condition, condition) {
-            (Some(a), Some(b)) => Some(format!("{a} and {b}")),
-            (a, b) => b.or_else(|| a.clone()),
-        };
+        let condition = Condition::join(p.condition.as_ref(), condition.as_ref());
         log.set_condition(condition.clone());
         let mut freq_cases = Vec::new();
         let mut particular_terms = Vec::new();
         let mut forcing_terms = Vec::new();
         for (i, g) in groups.iter().enumerate() {
             let mut g = g.clone();
-            let reason = if decided[i].0.is_some() {
-                decided[i].1.clone()
-            } else {
-                "assumed in this case".to_string()
-            };
+            let reason = decided[i].1.clone();
             let original_freq = g.freq.clone();
             if resonant[i] && decided[i].0.is_none() {
                 // In the resonance case the forcing frequency is omega_n itself.
                 g = retune(&g, &p.omega_n);
             }
             let s = u32::from(resonant[i]);
+            let why = reason.sentence();
             log.push(
                 Rule::ResonanceTest,
                 if resonant[i] {
-                    format!("The forcing frequency {original_freq} equals the natural frequency {} ({reason}).", p.omega_n)
+                    sentence![
+                        "The forcing frequency ",
+                        original_freq,
+                        " equals the natural frequency ",
+                        &p.omega_n,
+                        " ("
+                    ]
+                    .extend(why)
+                    .and(").")
                 } else if g.freq.is_zero() {
-                    format!("The forcing has frequency 0 ({reason}).")
+                    sentence!["The forcing has frequency 0 ("]
+                        .extend(why)
+                        .and(").")
                 } else if regime != Regime::Undamped {
-                    format!("The forcing frequency is {}; {reason}.", g.freq)
+                    sentence!["The forcing frequency is ", &g.freq, "; "]
+                        .extend(why)
+                        .and(".")
                 } else {
-                    format!("The forcing frequency {} differs from the natural frequency {} ({reason}).", g.freq, p.omega_n)
+                    sentence![
+                        "The forcing frequency ",
+                        &g.freq,
+                        " differs from the natural frequency ",
+                        &p.omega_n,
+                        " ("
+                    ]
+                    .extend(why)
+                    .and(").")
                 },
                 vec![],
             );
@@ -346,10 +362,15 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         ic_eqs.extend(constants.iter().cloned());
         log.push_cited(
             Rule::InitialConditions,
-            format!(
-                "Setting t = 0 in the total solution and in its derivative and equating them to {}(0) and {}'(0) gives two linear equations for A_1 and A_2.",
-                p.coordinate, p.coordinate
-            ),
+            sentence![
+                "Setting ",
+                Formula::rel(Expr::time(), Op::Eq, Expr::zero()),
+                " in the total solution and in its derivative and equating them to the initial position and velocity gives two linear equations for ",
+                Expr::var("A_1"),
+                " and ",
+                Expr::var("A_2"),
+                "."
+            ],
             ic_eqs,
             cite(p, "(10), (11)"),
         );
@@ -386,18 +407,21 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         // only its own particular solution, so give that once per frequency.
         for &i in &undecided {
             let g = retune(&groups[i], &p.omega_n);
-            let condition = format!("{} = {}", groups[i].freq, p.omega_n);
-            let condition = match &p.condition {
-                Some(a) => format!("{a} and {condition}"),
-                None => condition,
-            };
-            log.set_condition(Some(condition));
+            let condition = Condition::rel(&groups[i].freq, Op::Eq, &p.omega_n);
+            log.set_condition(Condition::join(p.condition.as_ref(), Some(&condition)));
             log.push(
                 Rule::ResonanceTest,
-                format!(
-                    "If the forcing frequency {} equals the natural frequency {}, only the particular solution for this forcing changes (the equation is linear); the constants A_1 and A_2 then follow from the initial conditions as in the general case.",
-                    groups[i].freq, p.omega_n
-                ),
+                sentence![
+                    "If the forcing frequency ",
+                    &groups[i].freq,
+                    " equals the natural frequency ",
+                    &p.omega_n,
+                    ", only the particular solution for this forcing changes (the equation is linear); the constants ",
+                    Expr::var("A_1"),
+                    " and ",
+                    Expr::var("A_2"),
+                    " then follow from the initial conditions as in the general case."
+                ],
                 vec![],
             );
             let forcing = group_expr(&g);
@@ -441,21 +465,57 @@ pub fn regime_of(damping: &Expr, omega_n: &Expr) -> Result<Regime, SolveError> {
 }
 
 /// The homogeneous solution with constants `A_1`, `A_2`, its explanation and citation.
-fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, String, Option<&'static str>) {
+fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, Sentence, Option<&'static str>) {
     let t = Expr::time();
     let (a1, a2) = (Expr::var("A_1"), Expr::var("A_2"));
     let wn = &p.omega_n;
     let decay = Expr::mul([Expr::ratio(-1, 2), p.damping.clone()]);
     let exp_of = |rate: &Expr| Expr::func(Func::Exp, Expr::mul([rate.clone(), t.clone()]));
+    let r = Expr::var("r");
+    let i = Expr::var("i");
+    // The characteristic equation of this problem, with its own coefficients.
+    let characteristic = Formula::rel(
+        Expr::add([
+            Expr::powi(&r, 2),
+            Expr::mul([p.damping.clone(), r.clone()]),
+            Expr::powi(wn, 2),
+        ]),
+        Op::Eq,
+        Expr::zero(),
+    );
+    let opening = |kind: &str, roots: Formula| {
+        sentence![
+            "The characteristic equation ",
+            characteristic.clone(),
+            " has ",
+            kind,
+            " ",
+            roots
+        ]
+    };
+    let constants = sentence![
+        ", with the constants ",
+        a1.clone(),
+        " and ",
+        a2.clone(),
+        "."
+    ];
     match regime {
         Regime::Undamped => {
             let wt = Expr::mul([wn.clone(), t.clone()]);
+            let roots = Formula::rel(
+                r.clone(),
+                Op::Eq,
+                Operand::PlusMinus(Expr::zero(), Expr::mul([i, wn.clone()])),
+            );
             (
                 Expr::add([
-                    Expr::mul([a1, Expr::sin(wt.clone())]),
-                    Expr::mul([a2, Expr::cos(wt)]),
+                    Expr::mul([a1.clone(), Expr::sin(wt.clone())]),
+                    Expr::mul([a2.clone(), Expr::cos(wt)]),
                 ]),
-                "The characteristic equation r^2 + omega_n^2 = 0 has the roots r = ±i omega_n, so the homogeneous solution is a sine and a cosine of the natural frequency (A sin(omega_n t + phi) written as A_1 sin + A_2 cos).".into(),
+                opening("the roots", roots)
+                    .and(", so the homogeneous solution is a sine and a cosine of the natural frequency")
+                    .extend(constants),
                 Some("(9)"),
             )
         }
@@ -463,22 +523,36 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, String, Option<&'
             let wd = p.damped_frequency.clone().unwrap_or_else(|| {
                 Expr::sqrt(Expr::sub(&Expr::powi(wn, 2), &Expr::powi(&decay, 2)).together())
             });
+            let roots = Formula::rel(
+                r.clone(),
+                Op::Eq,
+                Operand::PlusMinus(decay.clone(), Expr::mul([i, wd.clone()])),
+            );
             let wdt = Expr::mul([wd, t.clone()]);
             (
                 Expr::mul([
                     exp_of(&decay),
                     Expr::add([
-                        Expr::mul([a1, Expr::sin(wdt.clone())]),
-                        Expr::mul([a2, Expr::cos(wdt)]),
+                        Expr::mul([a1.clone(), Expr::sin(wdt.clone())]),
+                        Expr::mul([a2.clone(), Expr::cos(wdt)]),
                     ]),
                 ]),
-                "The characteristic equation r^2 + 2 zeta omega_n r + omega_n^2 = 0 has the complex roots r = -zeta omega_n ± i omega_d (underdamped, zeta < 1), so the homogeneous solution is a decaying oscillation at the damped frequency omega_d.".into(),
+                opening("the complex roots", roots)
+                    .and(", so the homogeneous solution is a decaying oscillation at the damped frequency")
+                    .extend(constants),
                 None,
             )
         }
         Regime::CriticallyDamped => (
-            Expr::mul([exp_of(&decay), Expr::add([a1, Expr::mul([a2, t.clone()])])]),
-            "The characteristic equation r^2 + 2 zeta omega_n r + omega_n^2 = 0 has the double root r = -omega_n (critically damped, zeta = 1), so the homogeneous solution is (A_1 + A_2 t) times a decaying exponential.".into(),
+            Expr::mul([
+                exp_of(&decay),
+                Expr::add([a1.clone(), Expr::mul([a2.clone(), t.clone()])]),
+            ]),
+            opening("the double root", Formula::rel(r.clone(), Op::Eq, &decay))
+                .and(", so the homogeneous solution is a first-degree polynomial in ")
+                .and(t.clone())
+                .and(" times a decaying exponential")
+                .extend(constants),
             None,
         ),
         Regime::Overdamped => {
@@ -486,8 +560,16 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, String, Option<&'
             let r1 = Expr::add([decay.clone(), root.clone()]);
             let r2 = Expr::sub(&decay, &root);
             (
-                Expr::add([Expr::mul([a1, exp_of(&r1)]), Expr::mul([a2, exp_of(&r2)])]),
-                "The characteristic equation r^2 + 2 zeta omega_n r + omega_n^2 = 0 has two real negative roots r = -zeta omega_n ± omega_n sqrt(zeta^2 - 1) (overdamped, zeta > 1), so the homogeneous solution is a sum of two decaying exponentials.".into(),
+                Expr::add([
+                    Expr::mul([a1.clone(), exp_of(&r1)]),
+                    Expr::mul([a2.clone(), exp_of(&r2)]),
+                ]),
+                opening(
+                    "two real negative roots",
+                    Formula::rel(r.clone(), Op::Eq, Operand::PlusMinus(decay.clone(), root)),
+                )
+                .and(", so the homogeneous solution is a sum of two decaying exponentials")
+                .extend(constants),
                 None,
             )
         }
@@ -606,22 +688,20 @@ fn particular_for_group(
                 Expr::mul([Expr::var(&name(i)), basis_function(k, kind, &g.freq)])
             })
             .collect::<Vec<_>>();
-        let power = if s == 1 {
-            "t".to_string()
-        } else {
-            format!("t^{s}")
-        };
-        let parity_note = if p.damping.is_zero() {
-            " (without damping, only the terms of the forcing's parity are needed)"
-        } else {
-            ""
-        };
+        let power = Expr::powi(&Expr::time(), i64::from(s));
+        let mut text = sentence![
+            "The usual guess ",
+            Expr::add(plain),
+            ", of the forcing's own form, solves the homogeneous equation, because its frequency is a root of the characteristic equation; by the modification rule it is multiplied by ",
+            power,
+        ];
+        if p.damping.is_zero() {
+            text =
+                text.and(" (without damping, only the terms of the forcing's parity are needed)");
+        }
         log.push_cited(
             Rule::ModificationRule,
-            format!(
-                "The usual guess {}, of the forcing's own form, solves the homogeneous equation, because its frequency is a root of the characteristic equation; by the modification rule it is multiplied by {power}{parity_note}.",
-                Expr::add(plain)
-            ),
+            text.and("."),
             vec![Equation::new(Expr::var(&xp_name), guess.clone())],
             Some("(18)"),
         );

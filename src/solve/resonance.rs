@@ -1,15 +1,87 @@
 //! Deciding exactly whether a forcing frequency equals the natural frequency.
 
 use crate::expr::{Expr, Node};
+use crate::sentence;
+use crate::steps::{Formula, Op, Sentence};
+use serde::Serialize;
 use std::collections::BTreeMap;
 
+/// How the solver decided whether a forcing frequency is a root of the characteristic
+/// equation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Reason {
+    /// With damping every characteristic root has a negative real part, and a forcing
+    /// frequency is on the imaginary axis.
+    Damped,
+    /// Frequency 0 is not a root because `omega_n > 0`.
+    ZeroFrequency,
+    /// The squares of the two frequencies are rationals, compared exactly.
+    ExactRational {
+        /// True when they are equal.
+        equal: bool,
+    },
+    /// The squares are identical after simplification.
+    IdenticalSquares,
+    /// The difference of the squares is a nonzero polynomial in pi with rational
+    /// coefficients, and pi is transcendental.
+    Transcendental {
+        /// `w^2 - omega_n^2`.
+        difference: Expr,
+    },
+    /// The squares differ by far more than the rounding error of their evaluation.
+    Rounding {
+        /// `w^2 - omega_n^2`, evaluated.
+        difference: f64,
+    },
+    /// The case assumes it (a symbolic frequency).
+    Assumed,
+}
+
+impl Reason {
+    /// The reason as a clause (no capital, no full stop).
+    pub fn sentence(&self) -> Sentence {
+        match self {
+            Reason::Damped => sentence![
+                "with damping the characteristic roots have a negative real part, so no forcing term duplicates a homogeneous solution"
+            ],
+            Reason::ZeroFrequency => sentence![
+                "a constant or polynomial forcing has frequency 0, and 0 is not a root because ",
+                Formula::rel(Expr::var("omega_n"), Op::Gt, Expr::zero())
+            ],
+            Reason::ExactRational { equal: true } => sentence!["exact rational arithmetic"],
+            Reason::ExactRational { equal: false } => {
+                sentence!["exact rational arithmetic: their squares differ"]
+            }
+            Reason::IdenticalSquares => {
+                sentence!["their squares are identical after simplification"]
+            }
+            Reason::Transcendental { difference } => sentence![
+                "the difference of their squares, ",
+                difference,
+                ", is a nonzero polynomial in ",
+                Expr::pi(),
+                " with rational coefficients, and ",
+                Expr::pi(),
+                " is transcendental"
+            ],
+            Reason::Rounding { difference } => sentence![
+                "their squares differ by about ",
+                *difference,
+                ", far more than the rounding error of the evaluation"
+            ],
+            Reason::Assumed => sentence!["assumed in this case"],
+        }
+    }
+}
+
 /// The outcome of comparing two frequencies, with the reason, so the steps can say how.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Decision {
     /// Proved equal.
-    Equal(String),
+    Equal(Reason),
     /// Proved different.
-    Distinct(String),
+    Distinct(Reason),
     /// Depends on symbolic parameters.
     Unknown,
 }
@@ -38,24 +110,22 @@ pub fn decide_equal(w: &Expr, wn: &Expr) -> Decision {
     }
     if let Some(q) = diff.as_num() {
         return if num_traits::Zero::is_zero(q) {
-            Decision::Equal("exact rational arithmetic".into())
+            Decision::Equal(Reason::ExactRational { equal: true })
         } else {
-            Decision::Distinct("exact rational arithmetic: their squares differ".into())
+            Decision::Distinct(Reason::ExactRational { equal: false })
         };
     }
     if diff.is_identically_zero() {
-        return Decision::Equal("their squares are identical after simplification".into());
+        return Decision::Equal(Reason::IdenticalSquares);
     }
     if is_pi_polynomial(&diff) {
-        return Decision::Distinct(format!(
-            "{diff} is a nonzero polynomial in pi with rational coefficients, and pi is transcendental"
-        ));
+        return Decision::Distinct(Reason::Transcendental { difference: diff });
     }
     let env = BTreeMap::new();
     match (diff.eval_f64(&env), Expr::powi(wn, 2).eval_f64(&env)) {
-        (Ok(d), Ok(s)) if d.abs() > 1e-6 * s.abs().max(1.0) => Decision::Distinct(format!(
-            "their squares differ by {d:e}, far more than the rounding error of the evaluation"
-        )),
+        (Ok(d), Ok(s)) if d.abs() > 1e-6 * s.abs().max(1.0) => {
+            Decision::Distinct(Reason::Rounding { difference: d })
+        }
         _ => Decision::Unknown,
     }
 }

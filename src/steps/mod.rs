@@ -1,7 +1,11 @@
 //! The step log: what the derivation did, recorded as it happens (never reconstructed).
 //!
-//! Each [`Step`] has a stable [`Rule`] id, one sentence of explanation and the equations, as
-//! `Expr`s. Printers and templates decide how steps look; this module only records them.
+//! Each [`Step`] has a stable [`Rule`] id, one [`Sentence`] of explanation, the equations, as
+//! `Expr`s, and the [`Condition`] under which it holds. A sentence is a sequence of
+//! [`Inline`] pieces, prose or mathematics; a condition is a list of relations. No string
+//! holds mathematics: every emitter prints the pieces with its own printer
+//! ([`crate::print::sentence`]) and never parses text back. Printers and templates decide how
+//! steps look; this module only records them.
 
 use crate::expr::Expr;
 use serde::Serialize;
@@ -128,6 +132,255 @@ pub enum Stage {
     Numeric,
 }
 
+/// A relation between two sides of a [`Formula`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Op {
+    /// `=`
+    Eq,
+    /// `!=`
+    Ne,
+    /// `<`
+    Lt,
+    /// `<=`
+    Le,
+    /// `>`
+    Gt,
+    /// `≈` (the right side is a rounded decimal).
+    Approx,
+}
+
+impl Op {
+    /// The operator as plain text (the input language's, and `≈`).
+    pub fn text(self) -> &'static str {
+        match self {
+            Op::Eq => "=",
+            Op::Ne => "!=",
+            Op::Lt => "<",
+            Op::Le => "<=",
+            Op::Gt => ">",
+            Op::Approx => "≈",
+        }
+    }
+}
+
+/// One side of a relation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Operand {
+    /// An exact expression.
+    Expr(Expr),
+    /// A value rounded for reading (printed with six significant digits).
+    Decimal(f64),
+    /// `center ± offset` (a pair of roots), with `center` zero for `±offset`.
+    PlusMinus(Expr, Expr),
+}
+
+impl From<Expr> for Operand {
+    fn from(e: Expr) -> Operand {
+        Operand::Expr(e)
+    }
+}
+
+impl From<&Expr> for Operand {
+    fn from(e: &Expr) -> Operand {
+        Operand::Expr(e.clone())
+    }
+}
+
+impl From<f64> for Operand {
+    fn from(v: f64) -> Operand {
+        Operand::Decimal(v)
+    }
+}
+
+/// A piece of mathematics in a sentence: one operand, or a chain `a = b < c`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Formula {
+    /// The first operand.
+    pub first: Operand,
+    /// Each further relation and its right side.
+    pub chain: Vec<(Op, Operand)>,
+}
+
+impl Formula {
+    /// `lhs op rhs`.
+    pub fn rel(lhs: impl Into<Operand>, op: Op, rhs: impl Into<Operand>) -> Formula {
+        Formula {
+            first: lhs.into(),
+            chain: vec![(op, rhs.into())],
+        }
+    }
+
+    /// This formula continued by `op rhs`.
+    pub fn then(mut self, op: Op, rhs: impl Into<Operand>) -> Formula {
+        self.chain.push((op, rhs.into()));
+        self
+    }
+}
+
+impl From<Expr> for Formula {
+    fn from(e: Expr) -> Formula {
+        Formula {
+            first: Operand::Expr(e),
+            chain: Vec::new(),
+        }
+    }
+}
+
+impl From<&Expr> for Formula {
+    fn from(e: &Expr) -> Formula {
+        e.clone().into()
+    }
+}
+
+impl std::fmt::Display for Formula {
+    /// The formula in the input language (`omega != omega_n`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&crate::print::sentence::formula(
+            &crate::print::sentence::Plain,
+            self,
+        ))
+    }
+}
+
+impl Serialize for Formula {
+    /// As printed in the input language, the way an `Expr` is serialised.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+/// One piece of a [`Sentence`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Inline {
+    /// Prose, with no mathematics in it.
+    Text(String),
+    /// Mathematics.
+    Math(Formula),
+    /// A name from the input file (a term's label), set as code.
+    Name(String),
+}
+
+impl From<&str> for Inline {
+    fn from(s: &str) -> Inline {
+        Inline::Text(s.to_string())
+    }
+}
+
+impl From<String> for Inline {
+    fn from(s: String) -> Inline {
+        Inline::Text(s)
+    }
+}
+
+impl From<Expr> for Inline {
+    fn from(e: Expr) -> Inline {
+        Inline::Math(e.into())
+    }
+}
+
+impl From<&Expr> for Inline {
+    fn from(e: &Expr) -> Inline {
+        Inline::Math(e.into())
+    }
+}
+
+impl From<f64> for Inline {
+    /// A decimal rounded for reading.
+    fn from(v: f64) -> Inline {
+        Inline::Math(Formula {
+            first: Operand::Decimal(v),
+            chain: Vec::new(),
+        })
+    }
+}
+
+impl From<Formula> for Inline {
+    fn from(f: Formula) -> Inline {
+        Inline::Math(f)
+    }
+}
+
+/// A sentence of explanation: prose and mathematics, in order.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct Sentence(pub Vec<Inline>);
+
+impl Sentence {
+    /// This sentence followed by `more`.
+    pub fn and(mut self, more: impl Into<Inline>) -> Sentence {
+        self.0.push(more.into());
+        self
+    }
+
+    /// This sentence followed by every piece of `other`.
+    pub fn extend(mut self, other: Sentence) -> Sentence {
+        self.0.extend(other.0);
+        self
+    }
+}
+
+impl From<&str> for Sentence {
+    fn from(s: &str) -> Sentence {
+        Sentence(vec![s.into()])
+    }
+}
+
+impl std::fmt::Display for Sentence {
+    /// Prose as it is, mathematics in the input language, names in backquotes.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&crate::print::sentence::sentence(
+            &crate::print::sentence::Plain,
+            self,
+        ))
+    }
+}
+
+/// `sentence!["The frequency ", omega, " is ", Formula::rel(..), "."]`: a [`Sentence`] of
+/// pieces that convert to [`Inline`] (strings are prose, `Expr`s and formulas mathematics).
+#[macro_export]
+macro_rules! sentence {
+    ($($piece:expr),* $(,)?) => {
+        $crate::steps::Sentence(vec![$($crate::steps::Inline::from($piece)),*])
+    };
+}
+
+/// The conditions under which a step or case holds, all at once (`omega != omega_n` and
+/// `zeta < 1`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct Condition(pub Vec<Formula>);
+
+impl Condition {
+    /// The single relation `lhs op rhs`.
+    pub fn rel(lhs: impl Into<Operand>, op: Op, rhs: impl Into<Operand>) -> Condition {
+        Condition(vec![Formula::rel(lhs, op, rhs)])
+    }
+
+    /// Both conditions.
+    pub fn and(&self, other: &Condition) -> Condition {
+        Condition(self.0.iter().chain(&other.0).cloned().collect())
+    }
+
+    /// `a and b`, where either may be absent.
+    pub fn join(a: Option<&Condition>, b: Option<&Condition>) -> Option<Condition> {
+        match (a, b) {
+            (Some(a), Some(b)) => Some(a.and(b)),
+            (a, b) => a.or(b).cloned(),
+        }
+    }
+}
+
+impl std::fmt::Display for Condition {
+    /// The relations in the input language, joined by ` and `.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&crate::print::sentence::condition(
+            &crate::print::sentence::Plain,
+            self,
+        ))
+    }
+}
+
 /// One recorded step.
 #[derive(Clone, Debug, Serialize)]
 pub struct Step {
@@ -136,13 +389,13 @@ pub struct Step {
     /// General or numeric.
     pub stage: Stage,
     /// One sentence of explanation.
-    pub text: String,
+    pub text: Sentence,
     /// The equations this step produced.
     pub equations: Vec<Equation>,
     /// The module's equation numbers this step corresponds to, e.g. "(12)".
     pub cites: Option<&'static str>,
     /// A condition under which the step holds, e.g. `omega != omega_n`.
-    pub condition: Option<String>,
+    pub condition: Option<Condition>,
 }
 
 /// The log of steps, in the order they happened.
@@ -153,7 +406,7 @@ pub struct StepLog {
     #[serde(skip)]
     stage: Option<Stage>,
     #[serde(skip)]
-    condition: Option<String>,
+    condition: Option<Condition>,
 }
 
 impl StepLog {
@@ -168,12 +421,12 @@ impl StepLog {
     }
 
     /// Sets (or clears) the condition for the steps recorded from now on.
-    pub fn set_condition(&mut self, condition: Option<String>) {
+    pub fn set_condition(&mut self, condition: Option<Condition>) {
         self.condition = condition;
     }
 
     /// Records a step.
-    pub fn push(&mut self, rule: Rule, text: impl Into<String>, equations: Vec<Equation>) {
+    pub fn push(&mut self, rule: Rule, text: impl Into<Sentence>, equations: Vec<Equation>) {
         self.push_cited(rule, text, equations, None);
     }
 
@@ -181,7 +434,7 @@ impl StepLog {
     pub fn push_cited(
         &mut self,
         rule: Rule,
-        text: impl Into<String>,
+        text: impl Into<Sentence>,
         equations: Vec<Equation>,
         cites: Option<&'static str>,
     ) {
