@@ -16,8 +16,9 @@ use std::path::Path;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
-/// The damped systems: every bundled derivation with a steady state, and the problems of
-/// `tests/fixtures/claims/` (base excitation, whose forcing is not one `F0 cos(omega t)`).
+/// The damped systems: every bundled derivation with a steady state (among them base
+/// excitation and a rotating unbalance, whose forcing is not one `F0 cos(omega t)`), and any
+/// problem of `tests/fixtures/claims/` with one.
 fn damped_derivations() -> Vec<(String, Derivation)> {
     let mut out = Vec::new();
     let mut paths = Vec::new();
@@ -202,7 +203,7 @@ fn magnification_and_lag_are_the_textbook_curve_at_the_operating_point() {
 /// and no formula for a single `f0 cos(omega t)` drive.
 #[test]
 fn base_excitation_worked_example_states_the_true_amplitude() {
-    let path = Path::new(ROOT).join("tests/fixtures/claims/base_excitation.toml");
+    let path = Path::new(ROOT).join("derivations/base_excitation.toml");
     let text = std::fs::read_to_string(&path).expect("the fixture");
     let d = harmonic::report::derive_source("base_excitation.toml", &text)
         .unwrap_or_else(|f| panic!("{f}"));

@@ -462,3 +462,48 @@ fn many_symbolic_frequencies_give_one_case_and_a_resonant_particular_each() {
     // The numbers still give one exact, checked case.
     assert!(d.numeric.is_some());
 }
+
+/// The modification-rule sentence of every stage names the forcing's own function as the
+/// usual guess, for a cosine and for a sine drive at exact resonance: the torsional disk of
+/// `tests/fixtures/claims/torsional_resonance.toml` (omega = omega_n = 50 rad/s), as written
+/// and with its drive turned into a sine.
+#[test]
+fn the_modification_rule_names_the_drive_own_function_at_resonance() {
+    let path = format!(
+        "{}/tests/fixtures/claims/torsional_resonance.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let cosine = std::fs::read_to_string(&path).expect("fixture");
+    let sine = cosine.replace("M0*cos(omega*t)", "M0*sin(omega*t)");
+    assert_ne!(sine, cosine);
+    for (src, own, other) in [(&cosine, "cos", "sin"), (&sine, "sin", "cos")] {
+        let d = derive_source(&path, src).unwrap_or_else(|f| panic!("{f}"));
+        assert!(
+            d.numeric.as_ref().is_some_and(|c| c.resonant),
+            "exact resonance"
+        );
+        for (stage, w) in [
+            (harmonic::steps::Stage::General, "omega_n"),
+            (harmonic::steps::Stage::Numeric, "50"),
+        ] {
+            let step = d
+                .steps
+                .steps()
+                .iter()
+                .find(|s| s.rule == Rule::ModificationRule && s.stage == stage)
+                .unwrap_or_else(|| panic!("a {stage:?} modification-rule step"));
+            let first = step.text.0.iter().find_map(|p| match p {
+                harmonic::steps::Inline::Math(f) => Some(f.to_string()),
+                _ => None,
+            });
+            assert_eq!(
+                first.as_deref(),
+                Some(harmonic::print::text(&e(&format!("X*{own}({w}*t)"))).as_str()),
+                "{}",
+                step.text
+            );
+            // Without damping only the other parity is needed: t times the other function.
+            assert_eq!(step.equations[0].rhs, e(&format!("X*t*{other}({w}*t)")));
+        }
+    }
+}

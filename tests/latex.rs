@@ -501,7 +501,12 @@ fn pdflatex_available() -> bool {
 /// Runs pdflatex on `source` in a fresh temporary directory; panics with the end of the log.
 fn compile(name: &str, source: &str) {
     let dir = tempfile::tempdir().expect("temp dir");
-    let file = dir.path().join(format!("{name}.tex"));
+    compile_in(dir.path(), name, source);
+}
+
+/// [`compile`] in `dir`, leaving `name.pdf` there.
+fn compile_in(dir: &Path, name: &str, source: &str) {
+    let file = dir.join(format!("{name}.tex"));
     std::fs::write(&file, source).expect("write");
     let out = Command::new("pdflatex")
         .args([
@@ -510,13 +515,13 @@ fn compile(name: &str, source: &str) {
             "-no-shell-escape",
         ])
         .arg(&file)
-        .current_dir(dir.path())
+        .current_dir(dir)
         .output()
         .expect("pdflatex runs");
-    let log = std::fs::read_to_string(dir.path().join(format!("{name}.log"))).unwrap_or_default();
+    let log = std::fs::read_to_string(dir.join(format!("{name}.log"))).unwrap_or_default();
     let errors: Vec<&str> = log.lines().filter(|l| l.starts_with('!')).collect();
     assert!(
-        out.status.success() && dir.path().join(format!("{name}.pdf")).exists(),
+        out.status.success() && dir.join(format!("{name}.pdf")).exists(),
         "pdflatex failed on {name}: {errors:?}\n{}",
         String::from_utf8_lossy(&out.stdout)
             .lines()
@@ -531,6 +536,51 @@ fn compile(name: &str, source: &str) {
     assert!(
         !log.contains("Overfull \\hbox"),
         "{name}: an overfull line (text or equation wider than the page)"
+    );
+}
+
+/// The response plot of a small amplitude (a rotating unbalance, |x| < 7e-4 m) has distinct,
+/// readable tick labels: pgfplots is told the common factor `10^-4`, so the labels read
+/// `-5 0 5` instead of `0 0 0` in fixed-point format.
+#[test]
+fn small_amplitudes_get_readable_tick_labels() {
+    if !pdflatex_available() {
+        eprintln!("SKIPPED small_amplitudes_get_readable_tick_labels: pdflatex is not installed (CI installs it; see .ci/run)");
+        return;
+    }
+    let d = derive_file(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("derivations/unbalance.toml")
+            .as_path(),
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    compile_in(dir.path(), "unbalance", &tex(&d));
+    let out = Command::new("pdftotext")
+        .args(["-layout", "unbalance.pdf", "-"])
+        .current_dir(dir.path())
+        .output()
+        .expect("pdftotext runs (poppler-utils; CI installs it)");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let plot: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.contains("Plot of the response"))
+        .take_while(|l| !l.contains("Check against numerical integration"))
+        .collect();
+    assert!(!plot.is_empty(), "no plot section in\n{text}");
+    assert!(
+        plot.iter().any(|l| l.contains("10−4")),
+        "no common factor 10^-4 on the axis:\n{}",
+        plot.join("\n")
+    );
+    // The y tick labels are the lines that hold one number and nothing else.
+    let ticks: std::collections::BTreeSet<String> = plot
+        .iter()
+        .map(|l| l.trim().replace('−', "-"))
+        .filter(|l| l.parse::<f64>().is_ok())
+        .collect();
+    assert!(
+        ticks.len() >= 3,
+        "y tick labels {ticks:?} should be at least three distinct numbers"
     );
 }
 

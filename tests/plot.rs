@@ -3,7 +3,7 @@
 
 use harmonic::derive::Derivation;
 use harmonic::emit::{
-    frequency_response, frequency_response_svg, render_all, response_svg, EmitError, Templates,
+    frequency_response_svg, render_all, response_svg, EmitError, Templates,
     FREQUENCY_RESPONSE_ZETAS,
 };
 use harmonic::report::derive_source;
@@ -778,12 +778,18 @@ fn magnification_agrees_with_the_derivation() {
             steady.phase
         );
     }
-    // The textbook values: 1 at r = 0, 1/(2 zeta) and 90 degrees at r = 1, 0 as r grows.
-    let (m, phase) = frequency_response(0.0, 0.3);
-    assert_eq!((m, phase), (1.0, 0.0));
-    let (m, phase) = frequency_response(1.0, 0.1);
-    assert!((m - 5.0).abs() <= 1e-15 && (phase - 90.0).abs() <= 1e-13);
-    assert!(frequency_response(1e3, 0.1).0 < 1.1e-6);
+}
+
+/// The textbook's magnification factor `1/sqrt((1 - r^2)^2 + (2 zeta r)^2)` and phase
+/// `atan2(2 zeta r, 1 - r^2)` in degrees, for a drive of constant amplitude (Inman §2.2):
+/// the independent reference for the curves, which the engine sweeps from its own solution.
+fn frequency_response(r: f64, zeta: f64) -> (f64, f64) {
+    let detuning = (1.0 - r) * (1.0 + r);
+    let damping = 2.0 * zeta * r;
+    (
+        1.0 / detuning.hypot(damping),
+        damping.atan2(detuning).to_degrees(),
+    )
 }
 
 #[test]

@@ -82,3 +82,127 @@ proptest! {
         );
     }
 }
+
+fn value(text: &str) -> f64 {
+    text.parse().expect("a decimal")
+}
+
+/// Every numeric claim of a random model's derivation against an independent route: the
+/// natural frequency `sqrt(k/m)`, the damping ratio `c/(2 sqrt(k m))` and its regime, and the
+/// steady state (amplitude and phase per frequency, from `eval --steady-state`'s numbers and,
+/// when damped, from the derivation's own `steady` and its lag behind the drive) against the
+/// complex transfer function `1/(k - m w^2 + i c w)` applied to each frequency's phasor.
+fn check_claims(m: &Model) -> Result<(), TestCaseError> {
+    use num_complex::Complex64;
+    let src = toml(m);
+    let d = derive_source("random.toml", &src)
+        .map_err(|f| TestCaseError::fail(format!("{src}\n{f}")))?;
+    let (k, mass) = (value(&m.k), value(&m.m));
+    let c = m.c.as_deref().map_or(0.0, value);
+    let num = |e: &harmonic::expr::Expr| e.eval_f64(&Default::default()).expect("a number");
+    let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-9 * scale.max(1e-300);
+    let wn = (k / mass).sqrt();
+    let stated_wn = num(d.standard.omega_n_value.as_ref().expect("omega_n"));
+    prop_assert!(
+        close(stated_wn, wn, wn),
+        "{src}\nomega_n {stated_wn} vs {wn}"
+    );
+    if let Some(damping) = &d.damping {
+        let zeta = c / (2.0 * (k * mass).sqrt());
+        let stated = num(damping.zeta_value.as_ref().expect("zeta"));
+        prop_assert!(close(stated, zeta, zeta), "{src}\nzeta {stated} vs {zeta}");
+        let want = if zeta < 1.0 {
+            harmonic::solve::Regime::Underdamped
+        } else if zeta > 1.0 {
+            harmonic::solve::Regime::Overdamped
+        } else {
+            harmonic::solve::Regime::CriticallyDamped
+        };
+        prop_assert_eq!(damping.regime, Some(want), "{}", src);
+    }
+    // The phasor of the forcing per frequency (cos -> 1, sin -> -i), summed over the drives.
+    let mut phasors: Vec<(f64, Complex64)> = Vec::new();
+    for (f, w, sine) in &m.forcing {
+        let (f, w) = (value(f), value(w));
+        let p = if *sine && w != 0.0 {
+            Complex64::new(0.0, -f)
+        } else if *sine {
+            Complex64::new(0.0, 0.0)
+        } else {
+            Complex64::new(f, 0.0)
+        };
+        match phasors.iter_mut().find(|(x, _)| *x == w) {
+            Some((_, q)) => *q += p,
+            None => phasors.push((w, p)),
+        }
+    }
+    phasors.retain(|(_, p)| p.norm() > 0.0);
+    let resonant = c == 0.0
+        && phasors
+            .iter()
+            .any(|(w, _)| (w * w * mass - k).abs() <= 1e-12 * k);
+    if resonant {
+        return Ok(());
+    }
+    let report = harmonic::steady_state(&d).map_err(TestCaseError::fail)?;
+    let expected = |w: f64, p: Complex64| {
+        let z = p / Complex64::new(k - mass * w * w, c * w);
+        (z.norm(), (-z.arg()).rem_euclid(std::f64::consts::TAU), z)
+    };
+    prop_assert_eq!(report.harmonics.len(), phasors.len(), "{}", src);
+    for &(w, p) in &phasors {
+        let (x, phi, _) = expected(w, p);
+        let line = report
+            .harmonics
+            .iter()
+            .find(|h| (h.0 - w).abs() <= 1e-12 * w.max(1.0));
+        let Some(&(_, stated_x, stated_phi)) = line else {
+            return Err(TestCaseError::fail(format!("{src}\nno harmonic at {w}")));
+        };
+        prop_assert!(close(stated_x, x, x), "{src}\nX at {w}: {stated_x} vs {x}");
+        if x > 1e-12 {
+            let dphi = (stated_phi - phi).rem_euclid(std::f64::consts::TAU);
+            prop_assert!(
+                dphi.min(std::f64::consts::TAU - dphi) <= 1e-8,
+                "{src}\nphi at {w}: {stated_phi} vs {phi}"
+            );
+        }
+        // Damped: the derivation's own steady state and its lag behind the drive.
+        if let Some(st) = d
+            .steady
+            .iter()
+            .find(|s| (num(&s.frequency) - w).abs() <= 1e-12 * w.max(1.0))
+        {
+            if let Some((r, magnification, lag)) = st.magnification(wn) {
+                let f = p.norm() / mass;
+                prop_assert!(close(r, w / wn, 1.0), "{src}\nr at {w}");
+                prop_assert!(
+                    close(magnification, x * wn * wn / f, magnification),
+                    "{src}\nX wn^2/f at {w}"
+                );
+                let want_lag = (p.arg() - expected(w, p).2.arg())
+                    .to_degrees()
+                    .rem_euclid(360.0);
+                let want_lag = if want_lag > 180.0 {
+                    want_lag - 360.0
+                } else {
+                    want_lag
+                };
+                prop_assert!(
+                    (lag - want_lag).abs() <= 1e-7,
+                    "{src}\nlag at {w}: {lag} vs {want_lag}"
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_models_claim_only_what_is_true(m in model()) {
+        check_claims(&m)?;
+    }
+}

@@ -4,7 +4,7 @@
 use crate::expr::{Expr, Symbol};
 use crate::sentence;
 use crate::solve::{self, Case, Problem, Regime};
-use crate::steps::{Condition, Equation, Formula, Op, Rule, StepLog};
+use crate::steps::{Condition, Equation, Formula, Op, Operand, Rule, StepLog};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -62,7 +62,7 @@ pub fn damping(
         eqs.push(Equation::new(zeta_sym.clone(), z.clone()));
     }
     let omega_n = Expr::var("omega_n");
-    let left_side = Expr::add([
+    let left_side = Formula::from(Operand::Sum(vec![
         qe[2].clone(),
         Expr::mul([
             Expr::int(2),
@@ -71,7 +71,7 @@ pub fn damping(
             qe[1].clone(),
         ]),
         Expr::mul([Expr::powi(&omega_n, 2), qe[0].clone()]),
-    ]);
+    ]));
     log.push(
         Rule::DampingRatio,
         sentence![
@@ -205,6 +205,40 @@ pub struct SteadyState {
     pub forcing_amplitude: Option<Expr>,
     /// `psi` in radians, in `[0, 2 pi)` (NaN without a forcing at this frequency).
     pub forcing_phase: f64,
+}
+
+/// A phase difference in degrees, in `(-180, 180]`.
+pub fn lag_degrees(radians: f64) -> f64 {
+    let mut lag = radians.to_degrees() % 360.0;
+    if lag <= -180.0 {
+        lag += 360.0;
+    } else if lag > 180.0 {
+        lag -= 360.0;
+    }
+    lag
+}
+
+impl SteadyState {
+    /// With the file's numbers and `omega_n`: the frequency ratio `r = omega/omega_n`, the
+    /// magnification `X omega_n^2/f` (the amplitude over the static deflection of the drive
+    /// at this frequency) and the lag `phi - psi` of the response behind that drive in
+    /// degrees, `(-180, 180]`; `None` without a drive at this frequency or without numbers.
+    pub fn magnification(&self, omega_n: f64) -> Option<(f64, f64, f64)> {
+        let v = |e: &Expr| value(e).filter(|x| x.is_finite());
+        // X from the coefficients: the exact amplitude, a radical over one denominator, loses
+        // digits to cancellation in floating point where the coefficients do not.
+        let (w, a, b, f) = (
+            v(&self.frequency)?,
+            v(&self.cos_coefficient)?,
+            v(&self.sin_coefficient)?,
+            v(self.forcing_amplitude.as_ref()?)?,
+        );
+        Some((
+            (w / omega_n).abs(),
+            a.hypot(b) * omega_n * omega_n / f,
+            lag_degrees(self.phase - self.forcing_phase),
+        ))
+    }
 }
 
 /// The particular solution of a damped case as amplitude and phase, per forcing frequency,

@@ -7,9 +7,11 @@
 
 mod beats;
 mod damping;
+mod sweep;
 
 pub use beats::{Beats, Growth, BEATS_RELATIVE_DETUNING};
 pub use damping::{Damping, SteadyState};
+pub use sweep::{sweep, Sweep, SweepPoint};
 
 use crate::expr::{Expr, Symbol};
 use crate::model::{Approximation, Model, Motion, System, Term};

@@ -11,7 +11,6 @@
 //! evaluated.
 
 use super::escape::{escape_latex, prose_latex};
-use super::plot::frequency_response;
 use super::sentence::{Latex, Markdown};
 use super::{EmitError, Templates};
 use crate::derive::Derivation;
@@ -1390,6 +1389,9 @@ struct PlotCtx {
     steady: bool,
     /// The integrated original equation, for approximated models: `t x` rows.
     original: Option<String>,
+    /// `k` when the tick labels of the response axis are multiplied by `10^k` (and the axis
+    /// shows `10^{-k}`), so that small or large amplitudes get distinct labels.
+    y_scale: Option<i32>,
 }
 
 #[derive(Debug, Serialize)]
@@ -1507,6 +1509,9 @@ struct SteadyCtx {
     r_max: String,
     /// The operating points (r, magnification, lag in degrees), as plot numbers.
     points: Vec<[String; 3]>,
+    /// The drive's amplitude changes with its frequency (the curve is then the amplitude
+    /// over the static deflection of the drive at the file's frequency).
+    varies: bool,
 }
 
 /// The amplitude and phase at one forcing frequency.
@@ -1533,7 +1538,7 @@ struct SteadyFreqCtx {
     forcing_amplitude: Option<String>,
     /// The forcing's phase `psi` in degrees, decimal.
     forcing_phase_degrees: String,
-    /// `1/sqrt((1 - r^2)^2 + (2 zeta r)^2)`, decimal.
+    /// `X omega_n^2 / f`, decimal.
     magnification: String,
     /// The lag `phi - psi` behind the drive, in degrees, decimal.
     lag_degrees: String,
@@ -1543,30 +1548,6 @@ struct SteadyFreqCtx {
 
 /// Points of the magnification curve in the worked example.
 const CURVE_POINTS: usize = 301;
-
-/// The magnification `X omega_n^2 / f` and the lag `phi - psi` (degrees, in `(-180, 180]`)
-/// of one frequency of the steady state, from the derivation's own amplitude and phases (NaN
-/// without a forcing amplitude at that frequency). The curve they lie on is drawn from the
-/// formula; `tests/claims.rs` checks each point against it.
-fn derived_response(st: &crate::derive::SteadyState, wn: f64) -> (f64, f64) {
-    // X from the coefficients: the exact amplitude, a radical over one denominator, loses
-    // digits to cancellation in floating point where the coefficients do not.
-    let (Some(a), Some(b), Some(f)) = (
-        value(&st.cos_coefficient),
-        value(&st.sin_coefficient),
-        st.forcing_amplitude.as_ref().and_then(value),
-    ) else {
-        return (f64::NAN, f64::NAN);
-    };
-    let x = a.hypot(b);
-    let mut lag = (st.phase - st.forcing_phase).to_degrees();
-    if lag <= -180.0 {
-        lag += 360.0;
-    } else if lag > 180.0 {
-        lag -= 360.0;
-    }
-    (x * wn * wn / f, lag)
-}
 
 fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
     if d.steady.is_empty() {
@@ -1598,7 +1579,7 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
         .map(|st| {
             let w = value(&st.frequency).unwrap_or(f64::NAN);
             let r = w / wn;
-            let (m, lag) = derived_response(st, wn);
+            let (_, m, lag) = st.magnification(wn).unwrap_or((r, f64::NAN, f64::NAN));
             let zero = st.frequency.is_zero();
             SteadyFreqCtx {
                 frequency: constant_latex(&st.frequency),
@@ -1625,10 +1606,8 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
         .iter()
         .filter(|st| !st.frequency.is_zero())
         .filter_map(|st| {
-            let r = value(&st.frequency)? / wn;
-            let (m, lag) = derived_response(st, wn);
-            (m.is_finite() && lag.is_finite())
-                .then(|| [plot_number(r), plot_number(m), plot_number(lag)])
+            let (r, m, lag) = st.magnification(wn)?;
+            Some([plot_number(r), plot_number(m), plot_number(lag)])
         })
         .collect();
     let r_top = d
@@ -1642,28 +1621,44 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
     } else {
         3.0
     };
-    let curve = (zeta.is_finite() && zeta > 0.0 && r_max.is_finite()).then(|| {
-        let mut table = Vec::with_capacity(CURVE_POINTS * 36);
-        table.extend_from_slice(b"r m phase \\\\\n");
-        for i in 0..CURVE_POINTS {
-            let r = r_max * i as f64 / (CURVE_POINTS - 1) as f64;
-            let (m, lag) = frequency_response(r, zeta);
-            push_plot_number(&mut table, r);
-            table.push(b' ');
-            push_plot_number(&mut table, m);
-            table.push(b' ');
-            push_plot_number(&mut table, lag);
-            table.extend_from_slice(b" \\\\\n");
-        }
-        ascii_string(table)
-    });
+    // The curve is the derivation's own sweep of the driving frequency.
+    let sweep = crate::derive::sweep(d);
+    let curve = (zeta.is_finite() && zeta > 0.0 && r_max.is_finite())
+        .then(|| {
+            let sweep = sweep.as_ref()?;
+            let mut table = Vec::with_capacity(CURVE_POINTS * 36);
+            table.extend_from_slice(b"r m phase \\\\\n");
+            for i in 0..CURVE_POINTS {
+                let r = r_max * i as f64 / (CURVE_POINTS - 1) as f64;
+                let Some((m, lag)) = sweep.magnification(r, zeta) else {
+                    continue;
+                };
+                push_plot_number(&mut table, r);
+                table.push(b' ');
+                push_plot_number(&mut table, m);
+                table.push(b' ');
+                push_plot_number(&mut table, lag);
+                table.extend_from_slice(b" \\\\\n");
+            }
+            Some(ascii_string(table))
+        })
+        .flatten();
     Some(SteadyCtx {
         split,
         frequencies,
         curve,
         r_max: plot_number(r_max),
         points,
+        varies: sweep.is_some_and(|s| s.amplitude_varies(zeta)),
     })
+}
+
+/// The power of ten that brings tick labels of an axis whose values reach `largest` in
+/// magnitude to between 1 and 10 (`4e-4` gives 4), when plain decimals would not read well
+/// (below 0.05 or from 10^4); `None` otherwise.
+fn tick_scale(largest: f64) -> Option<i32> {
+    (largest.is_finite() && largest > 0.0 && !(0.05..1e4).contains(&largest))
+        .then(|| -(largest.log10().floor() as i32))
 }
 
 fn first_step(d: &Derivation, stage: Stage, rule: Rule) -> Option<(usize, &Step)> {
@@ -2121,6 +2116,7 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
         });
     Some(PlotCtx {
         duration: plot_number(duration),
+        y_scale: tick_scale(samples.iter().fold(0.0, |m: f64, x| m.max(x.abs()))),
         table,
         envelope: envelope.is_some(),
         steady: envelope.is_none() && steady.is_some(),
@@ -2212,6 +2208,15 @@ mod tests {
         for (x, want) in cases {
             assert_eq!(decimal(*x), *want, "{x}");
         }
+    }
+
+    #[test]
+    fn small_and_large_axes_are_scaled() {
+        assert_eq!(tick_scale(4e-4), Some(4));
+        assert_eq!(tick_scale(0.0123), Some(2));
+        assert_eq!(tick_scale(2.5e5), Some(-5));
+        assert_eq!(tick_scale(0.3), None);
+        assert_eq!(tick_scale(0.0), None);
     }
 
     #[test]

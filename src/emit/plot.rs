@@ -17,10 +17,13 @@
 //! artifacts of a symbolic derivation are still written.
 //!
 //! A damped system also shows its steady state, dashed, in `response.svg`, and gets a second
-//! picture, `frequency_response.svg`: the magnification factor `X k / F0 =
-//! 1/sqrt((1 - r^2)^2 + (2 zeta r)^2)` against `r = omega/omega_n` for its damping ratio and
-//! for [`FREQUENCY_RESPONSE_ZETAS`], with the phase `atan2(2 zeta r, 1 - r^2)` in a second
-//! panel below and the driving frequency marked on both.
+//! picture, `frequency_response.svg`: `X omega_n^2 / f` against `r = omega/omega_n` for its
+//! damping ratio and for [`FREQUENCY_RESPONSE_ZETAS`], with the lag `phi - psi` in a second
+//! panel below and the driving frequency marked on both. The curves are the derivation's own
+//! sweep of the driving frequency ([`crate::derive::Sweep`]), not a textbook formula: for a
+//! drive of constant amplitude they are the magnification factor, and for one that grows
+//! with the frequency (unbalance, base excitation) the amplitude grows with it, over the
+//! drive `f` at the file's frequency.
 
 use super::EmitError;
 use crate::derive::Derivation;
@@ -481,17 +484,6 @@ const ZETA_COLORS: [RGBColor; 5] = [
 ];
 const SYSTEM_COLOR: RGBColor = RGBColor(214, 39, 40);
 
-/// The magnification factor `1/sqrt((1 - r^2)^2 + (2 zeta r)^2)` and the phase
-/// `atan2(2 zeta r, 1 - r^2)` in degrees.
-pub fn frequency_response(r: f64, zeta: f64) -> (f64, f64) {
-    let detuning = (1.0 - r) * (1.0 + r);
-    let damping = 2.0 * zeta * r;
-    (
-        1.0 / detuning.hypot(damping),
-        damping.atan2(detuning).to_degrees(),
-    )
-}
-
 /// One curve of the frequency response.
 struct ZetaCurve {
     label: String,
@@ -501,9 +493,9 @@ struct ZetaCurve {
     points: Vec<(f64, f64, f64)>,
 }
 
-/// The system's damping ratio and the driving frequencies as ratios `r`, when the
-/// derivation has numbers.
-fn operating(d: &Derivation) -> (Option<f64>, Vec<f64>) {
+/// The system's damping ratio and, per driving frequency, its ratio `r`, magnification and lag
+/// (see [`crate::derive::SteadyState::magnification`]), when the derivation has numbers.
+fn operating(d: &Derivation) -> (Option<f64>, Vec<(f64, f64, f64)>) {
     let value = |e: &Expr| {
         e.eval_f64(&std::collections::BTreeMap::new())
             .ok()
@@ -515,17 +507,16 @@ fn operating(d: &Derivation) -> (Option<f64>, Vec<f64>) {
         .and_then(|z| z.zeta_value.as_ref())
         .and_then(value);
     let wn = d.standard.omega_n_value.as_ref().and_then(value);
-    let ratios = match wn {
+    let points = match wn {
         Some(wn) if wn > 0.0 => d
             .steady
             .iter()
             .filter(|s| !s.frequency.is_zero())
-            .filter_map(|s| value(&s.frequency))
-            .map(|w| (w / wn).abs())
+            .filter_map(|s| s.magnification(wn))
             .collect(),
         _ => Vec::new(),
     };
-    (zeta, ratios)
+    (zeta, points)
 }
 
 /// A number for a label: its shortest form when that is short (`0.05`, `1.5`), else 4
@@ -549,7 +540,18 @@ fn short_number(v: f64) -> String {
     }
 }
 
-fn zeta_curves(system: Option<f64>, r_max: f64) -> Vec<ZetaCurve> {
+/// The curves of the frequency response, from the derivation's own sweep (see
+/// [`crate::derive::Sweep`]): the system's damping ratio and [`FREQUENCY_RESPONSE_ZETAS`],
+/// each on a uniform grid in `r` with its highest point found to within rounding, so that a
+/// sharp peak is drawn at its height. Empty without a sweep.
+fn zeta_curves(
+    system: Option<f64>,
+    r_max: f64,
+    sweep: Option<&crate::derive::Sweep>,
+) -> Vec<ZetaCurve> {
+    let Some(sweep) = sweep else {
+        return Vec::new();
+    };
     let mut zetas: Vec<(f64, bool)> = FREQUENCY_RESPONSE_ZETAS
         .iter()
         .filter(|z| system.is_none_or(|s| (s - **z).abs() > 1e-12 * z.abs()))
@@ -558,18 +560,9 @@ fn zeta_curves(system: Option<f64>, r_max: f64) -> Vec<ZetaCurve> {
     if let Some(s) = system.filter(|s| s.is_finite() && *s > 0.0) {
         zetas.push((s, true));
     }
-    let mut rs: Vec<f64> = (0..FR_GRID)
+    let grid: Vec<f64> = (0..FR_GRID)
         .map(|i| r_max * i as f64 / (FR_GRID - 1) as f64)
         .collect();
-    // The peaks, at r = sqrt(1 - 2 zeta^2), so that a sharp one is drawn at its height.
-    for &(z, _) in &zetas {
-        let peak = 1.0 - 2.0 * z * z;
-        if peak > 0.0 && peak.sqrt() < r_max {
-            rs.push(peak.sqrt());
-        }
-    }
-    rs.sort_by(f64::total_cmp);
-    rs.dedup();
     let mut standard = 0;
     zetas
         .into_iter()
@@ -581,6 +574,14 @@ fn zeta_curves(system: Option<f64>, r_max: f64) -> Vec<ZetaCurve> {
                 standard += 1;
                 c
             };
+            let at = |r: f64| sweep.magnification(r, zeta).map(|(m, lag)| (r, m, lag));
+            let mut points: Vec<(f64, f64, f64)> = grid.iter().filter_map(|&r| at(r)).collect();
+            if let Some(peak) = refined_peak(&points, |r| at(r).map(|p| p.1)) {
+                if let Some(p) = at(peak) {
+                    points.push(p);
+                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                }
+            }
             ZetaCurve {
                 label: if own {
                     format!("ζ = {} (this system)", short_number(zeta))
@@ -589,16 +590,31 @@ fn zeta_curves(system: Option<f64>, r_max: f64) -> Vec<ZetaCurve> {
                 },
                 color,
                 width: if own { 3 } else { 2 },
-                points: rs
-                    .iter()
-                    .map(|&r| {
-                        let (m, phase) = frequency_response(r, zeta);
-                        (r, m, phase)
-                    })
-                    .collect(),
+                points,
             }
         })
         .collect()
+}
+
+/// The abscissa of the highest point of `f` between the neighbours of the highest sample
+/// (golden-section search), if that sample is inside the grid.
+fn refined_peak(points: &[(f64, f64, f64)], f: impl Fn(f64) -> Option<f64>) -> Option<f64> {
+    let i =
+        (1..points.len().saturating_sub(1)).max_by(|&a, &b| points[a].1.total_cmp(&points[b].1))?;
+    if points[i].1 < points[i - 1].1 || points[i].1 < points[i + 1].1 {
+        return None;
+    }
+    let (mut lo, mut hi) = (points[i - 1].0, points[i + 1].0);
+    let golden = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..60 {
+        let (x1, x2) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
+        if f(x1)? < f(x2)? {
+            lo = x1;
+        } else {
+            hi = x2;
+        }
+    }
+    Some(0.5 * (lo + hi))
 }
 
 /// The runs of a curve inside `y <= y_max`, each ending where it crosses `y_max`.
@@ -627,11 +643,12 @@ fn clip_above(points: &[(f64, f64)], y_max: f64) -> Vec<Vec<(f64, f64)>> {
     runs.into_iter().filter(|r| r.len() >= 2).collect()
 }
 
-/// Renders `frequency_response.svg` for a damped derivation: the magnification factor
-/// `X k / F0 = 1/sqrt((1 - r^2)^2 + (2 zeta r)^2)` against `r = omega/omega_n` for the
-/// system's damping ratio (thick, red) and for [`FREQUENCY_RESPONSE_ZETAS`], with the phase
-/// `atan2(2 zeta r, 1 - r^2)` in degrees in a second panel below; the driving frequencies
-/// are marked on the system's curves. Without numbers only the standard curves are drawn.
+/// Renders `frequency_response.svg` for a damped derivation: the swept `X omega_n^2 / f`
+/// against `r = omega/omega_n` for the system's damping ratio (thick, red) and for
+/// [`FREQUENCY_RESPONSE_ZETAS`], with the lag `phi - psi` in degrees in a second panel
+/// below; the driving frequencies are marked with the derivation's numbers. Without a sweep
+/// (no numbers, or no single parameter that sets the driving frequency) only the marks are
+/// drawn.
 ///
 /// Errors: a derivation without damping, or a drawing failure.
 pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
@@ -641,13 +658,18 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
         ));
     }
     let (zeta, ratios) = operating(d);
-    let r_top = ratios.iter().copied().fold(0.0, f64::max);
+    let r_top = ratios.iter().map(|p| p.0).fold(0.0, f64::max);
     let r_max = if r_top > 2.4 {
         (1.25 * r_top).ceil()
     } else {
         3.0
     };
-    let curves = zeta_curves(zeta, r_max);
+    let sweep = crate::derive::sweep(d);
+    let curves = zeta_curves(zeta, r_max, sweep.as_ref());
+    let varies = match (&sweep, zeta) {
+        (Some(s), Some(z)) => s.amplitude_varies(z),
+        _ => false,
+    };
     let standard_peak = curves
         .iter()
         .filter(|c| c.color != SYSTEM_COLOR)
@@ -658,17 +680,9 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
         .flat_map(|c| c.points.iter().map(|p| p.1))
         .fold(1.0, f64::max);
     let m_max = 1.06 * peak.min(FR_PEAK_CAP * standard_peak);
-    let points: Vec<(f64, f64, f64)> = match zeta {
-        Some(z) => ratios
-            .iter()
-            .map(|&r| {
-                let (m, phase) = frequency_response(r, z);
-                (r, m, phase)
-            })
-            .filter(|p| p.1 <= m_max)
-            .collect(),
-        None => Vec::new(),
-    };
+    // The driving frequencies, as the worked example states them: read off the numeric
+    // solution.
+    let points: Vec<(f64, f64, f64)> = ratios.iter().copied().filter(|p| p.1 <= m_max).collect();
 
     let mut svg = String::new();
     {
@@ -696,7 +710,11 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
         chart
             .configure_mesh()
             .x_desc("r = ω/ωₙ")
-            .y_desc("magnification X ωₙ²/f")
+            .y_desc(if varies {
+                "X ωₙ²/f, f the drive at the file's ω"
+            } else {
+                "magnification X ωₙ²/f"
+            })
             .x_labels(X_LABELS)
             .y_labels(Y_LABELS)
             .x_label_formatter(&|v| tick_label(*v, r_decimals))

@@ -42,6 +42,9 @@ impl Markup for Latex {
     fn plus_minus(&self, unary: bool) -> String {
         if unary { "\\pm " } else { " \\pm " }.to_string()
     }
+    fn sign(&self, negative: bool) -> String {
+        if negative { " - " } else { " + " }.to_string()
+    }
     fn inline(&self, body: String) -> String {
         format!("${body}$")
     }
@@ -68,6 +71,9 @@ impl Markup for Markdown {
     }
     fn plus_minus(&self, unary: bool) -> String {
         Latex.plus_minus(unary)
+    }
+    fn sign(&self, negative: bool) -> String {
+        Latex.sign(negative)
     }
     fn inline(&self, body: String) -> String {
         format!("${body}$")
@@ -109,6 +115,14 @@ impl Markup for Html {
     }
     fn plus_minus(&self, _unary: bool) -> String {
         "<mo>±</mo>".to_string()
+    }
+    fn sign(&self, negative: bool) -> String {
+        if negative {
+            "<mo>−</mo>"
+        } else {
+            "<mo>+</mo>"
+        }
+        .to_string()
     }
     fn inline(&self, body: String) -> String {
         format!("<math><mrow>{body}</mrow></math>")

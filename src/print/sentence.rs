@@ -21,6 +21,8 @@ pub trait Markup {
     fn op(&self, op: Op) -> String;
     /// The `±` sign, with its spacing: between two operands, or `unary` before one.
     fn plus_minus(&self, unary: bool) -> String;
+    /// The sign between two terms of a sum: ` + `, or ` - ` when `negative`.
+    fn sign(&self, negative: bool) -> String;
     /// A formula's body set inside a line of prose.
     fn inline(&self, body: String) -> String;
 }
@@ -40,6 +42,24 @@ fn operand(m: &impl Markup, o: &Operand) -> String {
                 m.plus_minus(false),
                 m.expr(offset)
             )
+        }
+        Operand::Sum(terms) => {
+            let mut out = String::new();
+            for t in terms.iter().filter(|t| !t.is_zero()) {
+                if out.is_empty() {
+                    out.push_str(&m.expr(t));
+                } else if t.is_negative_form() {
+                    out.push_str(&m.sign(true));
+                    out.push_str(&m.expr(&Expr::neg(t)));
+                } else {
+                    out.push_str(&m.sign(false));
+                    out.push_str(&m.expr(t));
+                }
+            }
+            if out.is_empty() {
+                out = m.expr(&Expr::zero());
+            }
+            out
         }
     }
 }
@@ -128,6 +148,9 @@ impl Markup for Plain {
     fn plus_minus(&self, unary: bool) -> String {
         if unary { "±" } else { " ± " }.to_string()
     }
+    fn sign(&self, negative: bool) -> String {
+        if negative { " - " } else { " + " }.to_string()
+    }
     fn inline(&self, body: String) -> String {
         body
     }
@@ -166,6 +189,14 @@ mod tests {
             Operand::PlusMinus(Expr::zero(), Expr::mul([Expr::var("i"), wn])),
         );
         assert_eq!(roots.to_string(), "r = ±i*omega_n");
+        let r = Expr::var("r");
+        let polynomial = Formula::from(Operand::Sum(vec![
+            Expr::powi(&r, 2),
+            Expr::zero(),
+            Expr::mul([Expr::int(-3), r.clone()]),
+            Expr::var("omega_n"),
+        ]));
+        assert_eq!(polynomial.to_string(), "r^2 - 3*r + omega_n");
         assert_eq!(
             Formula::rel(Expr::var("zeta"), Op::Approx, 0.0707106781).to_string(),
             "zeta ≈ 0.0707107"

@@ -23,6 +23,9 @@ pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>
         };
         rows.push(row);
     }
+    if let Some(values) = cramer_2x2(&rows) {
+        return Ok(values);
+    }
     let mut pivot_row = 0;
     let mut pivots = Vec::with_capacity(n);
     for col in 0..n {
@@ -64,6 +67,32 @@ pub fn solve_linear(equations: &[Expr], unknowns: &[Symbol]) -> Result<Vec<Expr>
         return Err(SolveError::Singular);
     }
     Ok(pivots.into_iter().map(|r| simplest(&rows[r][n])).collect())
+}
+
+/// Two equations in two unknowns by Cramer's rule, `x_i = det_i / det`, with the
+/// determinants as products and sums of the entries (not expanded): the cosine and sine
+/// coefficients of one frequency come out over `(omega_n^2 - w^2)^2 + (2 zeta omega_n w)^2`
+/// instead of with a fraction nested in their denominators, as elimination leaves them.
+/// `None` when the system is not 2 x 2 or its determinant is identically zero.
+fn cramer_2x2(rows: &[Vec<Expr>]) -> Option<Vec<Expr>> {
+    let [r0, r1] = rows else { return None };
+    let ([a, b, e], [c, d, f]) = (r0.as_slice(), r1.as_slice()) else {
+        return None;
+    };
+    let det2 = |p: &Expr, q: &Expr, r: &Expr, s: &Expr| {
+        Expr::sub(
+            &Expr::mul([p.clone(), s.clone()]),
+            &Expr::mul([q.clone(), r.clone()]),
+        )
+    };
+    let det = det2(a, b, c, d);
+    if det.is_identically_zero() {
+        return None;
+    }
+    Some(vec![
+        simplest(&Expr::div(&det2(e, b, f, d), &det)),
+        simplest(&Expr::div(&det2(a, e, c, f), &det)),
+    ])
 }
 
 /// A row of the system: the derivative of `e` by each unknown, then `-e` with every unknown

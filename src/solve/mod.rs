@@ -343,8 +343,9 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             }
             None => by_substitution()?,
         };
-        let eq_pos = Equation::new(x_at0, p.x0.clone());
-        let eq_vel = Equation::new(v_at0, p.v0.clone());
+        // The given value on the left, so that a long right side breaks into lines.
+        let eq_pos = Equation::new(p.x0.clone(), x_at0);
+        let eq_vel = Equation::new(p.v0.clone(), v_at0);
         let unknowns = [Symbol::new("A_1"), Symbol::new("A_2")];
         let sol = linear::solve_linear(
             &[
@@ -475,7 +476,7 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, Sentence, Option<
     let i = Expr::var("i");
     // The characteristic equation of this problem, with its own coefficients.
     let characteristic = Formula::rel(
-        Expr::add([
+        Operand::Sum(vec![
             Expr::powi(&r, 2),
             Expr::mul([p.damping.clone(), r.clone()]),
             Expr::powi(wn, 2),

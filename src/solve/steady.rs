@@ -111,6 +111,8 @@ pub fn steady_state(particular: &Expr) -> SteadyState {
     }
     let harmonics = by_freq
         .into_iter()
+        // A zero particular solution (no forcing) has no harmonic, not one of amplitude 0.
+        .filter(|(_, (cs, ss))| cs.iter().chain(ss).any(|c| !c.is_zero()))
         .map(|(frequency, (cs, ss))| {
             let (a, b) = (Expr::add(cs), Expr::add(ss));
             let amplitude =

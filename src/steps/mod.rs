@@ -172,6 +172,9 @@ pub enum Operand {
     Decimal(f64),
     /// `center ± offset` (a pair of roots), with `center` zero for `±offset`.
     PlusMinus(Expr, Expr),
+    /// A sum written in the order given (a polynomial by descending powers), where printers
+    /// would otherwise order the terms their own way; zero terms are left out.
+    Sum(Vec<Expr>),
 }
 
 impl From<Expr> for Operand {
@@ -214,6 +217,15 @@ impl Formula {
     pub fn then(mut self, op: Op, rhs: impl Into<Operand>) -> Formula {
         self.chain.push((op, rhs.into()));
         self
+    }
+}
+
+impl From<Operand> for Formula {
+    fn from(first: Operand) -> Formula {
+        Formula {
+            first,
+            chain: Vec::new(),
+        }
     }
 }
 
