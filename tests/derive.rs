@@ -507,3 +507,48 @@ fn the_modification_rule_names_the_drive_own_function_at_resonance() {
         }
     }
 }
+
+/// Forcing abbreviations are numbered by the position of their term in the file, and the
+/// unknown coefficients carry one index through the case: a weight (no abbreviation: `g` is
+/// one symbol) and two drives written `F2` before `F1` give `f_1 = F2/m`, `f_2 = F1/m`, and
+/// `X_1 ... X_4`.
+#[test]
+fn names_follow_the_file() {
+    let src = SPRING_MASS_SYSTEM.replace(
+        r#"{ label = "applied force", expr = "F0*cos(omega*t)" },"#,
+        r#"{ label = "weight", expr = "m*g" },
+  { label = "second drive", expr = "F2*sin(w2*t)" },
+  { label = "first drive", expr = "F1*cos(w1*t)" },"#,
+    );
+    let params = r#"k = { value = "100", unit = "N/m" }
+m = { value = "1", unit = "kg" }
+g = { value = "9.81", unit = "m/s^2" }
+F1 = { value = "1", unit = "N" }
+F2 = { value = "2", unit = "N" }
+w1 = { value = "3", unit = "rad/s" }
+w2 = { value = "7", unit = "rad/s" }"#;
+    let text = format!("name = \"names\"\ntitle = \"names\"\n\n[parameters]\n{params}\n{src}");
+    let d = derive_source("names.toml", &text).unwrap_or_else(|f| panic!("{f}"));
+    let abbreviations: Vec<(String, Expr)> = d
+        .standard
+        .amplitudes
+        .iter()
+        .map(|a| (a.lhs.to_string(), a.rhs.clone()))
+        .collect();
+    assert_eq!(
+        abbreviations,
+        [
+            ("f_1".to_string(), e("F2/m")),
+            ("f_2".to_string(), e("F1/m"))
+        ]
+    );
+    let unknowns: Vec<String> = d
+        .steps
+        .steps()
+        .iter()
+        .filter(|s| s.rule == Rule::MatchCoefficients && s.stage == harmonic::steps::Stage::Numeric)
+        .flat_map(|s| s.equations.iter().map(|q| q.lhs.to_string()))
+        .collect();
+    // The constant (the weight) and the two drives: one coefficient each, without damping.
+    assert_eq!(unknowns, ["X_1", "X_2", "X_3"]);
+}

@@ -7,18 +7,18 @@
 //!
 //! ```text
 //! k*x + m*x'' = F0*cos(omega*t) + g*m
-//! x'' + x*omega_n^2 = g + f_2*cos(omega*t)
+//! x'' + x*omega_n^2 = g + f0*cos(omega*t)
 //! omega_n = sqrt(k/m)
-//! f_2 = F0/m
+//! f0 = F0/m
 //! ```
 //!
 //! General response, with x0 = x(0) and v0 = x'(0):
 //!
 //! ```text
 //! if omega != omega_n:
-//!     x(t) = f_2*cos(omega*t)/(-omega^2 + omega_n^2) - f_2*cos(omega_n*t)/(-omega^2 + omega_n^2) + g/omega_n^2 - g*cos(omega_n*t)/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f0*cos(omega*t)/(-omega^2 + omega_n^2) - f0*cos(omega_n*t)/(-omega^2 + omega_n^2) + g/omega_n^2 - g*cos(omega_n*t)/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
 //! if omega = omega_n:
-//!     x(t) = f_2*t*sin(omega_n*t)/(2*omega_n) + g/omega_n^2 - g*cos(omega_n*t)/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f0*t*sin(omega_n*t)/(2*omega_n) + g/omega_n^2 - g*cos(omega_n*t)/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
@@ -145,13 +145,13 @@ pub fn velocity_with(p: &Parameters, t: f64) -> f64 {
 fn response_with(p: &Parameters, t: f64) -> (f64, f64) {
     let Parameters { k, m, g, F0, omega, x0, v0 } = *p;
     let omega_n = (k / m).sqrt();
-    let f_2 = F0 / m;
+    let f0 = F0 / m;
     let (sin_n, cos_n) = (omega_n * t).sin_cos();
     let (xc_1, vc_1, _, _) = forced(omega_n, 0.0, t);
     let (xc_2, vc_2, _, _) = forced(omega_n, omega, t);
     (
-        cos_n * x0 + f_2 * xc_2 + g * xc_1 + sin_n * v0 / omega_n,
-        cos_n * v0 + f_2 * vc_2 + g * vc_1 - omega_n * sin_n * x0,
+        cos_n * x0 + f0 * xc_2 + g * xc_1 + sin_n * v0 / omega_n,
+        cos_n * v0 + f0 * vc_2 + g * vc_1 - omega_n * sin_n * x0,
     )
 }
 

@@ -764,11 +764,8 @@ fn is_linear(e: &Expr, qs: &[Symbol; 3]) -> bool {
 /// Writes `f(t)` as `sum f_j g_j(t)` with amplitude symbols `f0` (one term) or `f_1, f_2, …`.
 fn abbreviate_forcing(f_t: &Expr, model: &Model) -> (Expr, Vec<Equation>) {
     let t = solve::time();
-    let mut by_shape: BTreeMap<Expr, Vec<Expr>> = BTreeMap::new();
-    for term in f_t.terms() {
-        if term.is_zero() {
-            continue;
-        }
+    // The time-dependent factors of a term, and the rest.
+    let split = |term: &Expr| {
         let (mut shape, mut amp) = (Vec::new(), Vec::new());
         for f in term.factors() {
             if f.contains(&t) {
@@ -777,30 +774,62 @@ fn abbreviate_forcing(f_t: &Expr, model: &Model) -> (Expr, Vec<Equation>) {
                 amp.push(f.clone());
             }
         }
-        by_shape
-            .entry(Expr::mul(shape))
-            .or_default()
-            .push(Expr::mul(amp));
+        (Expr::mul(shape), Expr::mul(amp))
+    };
+    let mut by_shape: BTreeMap<Expr, Vec<Expr>> = BTreeMap::new();
+    for term in f_t.terms() {
+        if term.is_zero() {
+            continue;
+        }
+        let (shape, amp) = split(term);
+        by_shape.entry(shape).or_default().push(amp);
     }
+    // The shapes in the order of the file's terms that bring them (the first such term).
+    let file_terms: &[Term] = match &model.system {
+        System::Balance { terms, .. } => terms,
+        System::Energy { forces, .. } => forces,
+    };
+    let coordinate = [0, 1, 2].map(|p| model.coordinate.symbol_with(p));
+    let position = |shape: &Expr| {
+        file_terms.iter().position(|term| {
+            term.expr
+                .expand()
+                .terms()
+                .iter()
+                .any(|u| !coordinate.iter().any(|q| u.contains(q)) && &split(u).0 == shape)
+        })
+    };
+    let mut shapes: Vec<(usize, Expr, Vec<Expr>)> = by_shape
+        .into_iter()
+        .map(|(shape, amps)| (position(&shape).unwrap_or(usize::MAX), shape, amps))
+        .collect();
+    shapes.sort_by(|a, b| a.0.cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
     let taken =
         |n: &str| model.parameters.iter().any(|p| p.name == n) || n == model.coordinate.symbol;
-    let n = by_shape.len();
+    // A bare amplitude that already is one symbol (or a number) needs no abbreviation; the
+    // others are numbered f_1, f_2, ... in that order, or called f0 when there is one.
+    let abbreviated = shapes
+        .iter()
+        .filter(|(_, _, amps)| {
+            let amp = Expr::add(amps.clone());
+            amp.as_sym().is_none() && amp.as_num().is_none()
+        })
+        .count();
     let mut generic = Vec::new();
     let mut defs = Vec::new();
-    for (j, (shape, amps)) in by_shape.into_iter().enumerate() {
+    for (_, shape, amps) in shapes {
         let amp = Expr::add(amps);
-        let mut name = if n == 1 {
-            "f0".to_string()
-        } else {
-            format!("f_{}", j + 1)
-        };
-        while taken(&name) {
-            name.push('_');
-        }
-        // A bare amplitude that already is one symbol needs no abbreviation.
         if amp.as_sym().is_some() || amp.as_num().is_some() {
             generic.push(Expr::mul([amp, shape]));
             continue;
+        }
+        let mut name = if abbreviated == 1 {
+            "f0".to_string()
+        } else {
+            format!("f_{}", defs.len() + 1)
+        };
+        while taken(&name) {
+            name.push('_');
         }
         defs.push(Equation::new(Expr::var(&name), amp));
         generic.push(Expr::mul([Expr::var(&name), shape]));

@@ -259,6 +259,8 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         log.set_condition(condition.clone());
         let mut freq_cases = Vec::new();
         let mut particular_terms = Vec::new();
+        // The unknown coefficients are numbered through the case: X_1, X_2, ... (one index).
+        let mut unknowns_used = 0;
         let mut forcing_terms = Vec::new();
         for (i, g) in groups.iter().enumerate() {
             let mut g = g.clone();
@@ -309,7 +311,8 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 reason,
             });
             let forcing = group_expr(&g);
-            let xp = particular_for_group(p, &g, &forcing, s, groups.len(), i, log)?;
+            let xp =
+                particular_for_group(p, &g, &forcing, s, groups.len(), &mut unknowns_used, log)?;
             forcing_terms.push(forcing);
             particular_terms.push(xp);
         }
@@ -426,7 +429,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 vec![],
             );
             let forcing = group_expr(&g);
-            let xp = particular_for_group(p, &g, &forcing, 1, groups.len(), i, log)?;
+            let xp = particular_for_group(p, &g, &forcing, 1, groups.len(), &mut 0, log)?;
             // No case check covers it: check it here.
             let residual = Expr::sub(&p.operator(&xp)?, &forcing);
             if !residual.is_identically_zero() {
@@ -631,7 +634,7 @@ fn particular_for_group(
     rhs: &Expr,
     s: u32,
     ngroups: usize,
-    index: usize,
+    unknowns_used: &mut usize,
     log: &mut StepLog,
 ) -> Result<Expr, SolveError> {
     let degree = g.coeffs.keys().map(|(k, _)| *k).max().unwrap_or(0);
@@ -660,13 +663,13 @@ fn particular_for_group(
         basis
     };
     let basis = basis_for(s);
+    let first = *unknowns_used;
+    *unknowns_used += basis.len();
     let name = |i: usize| {
         if ngroups == 1 && basis.len() == 1 {
             "X".to_string()
-        } else if ngroups == 1 {
-            format!("X_{}", i + 1)
         } else {
-            format!("X_{}{}", index + 1, i + 1)
+            format!("X_{}", first + i + 1)
         }
     };
     let unknowns: Vec<Symbol> = (0..basis.len()).map(|i| Symbol::new(&name(i))).collect();
