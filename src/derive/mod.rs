@@ -265,8 +265,39 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     ];
     let qe: Vec<Expr> = qs.iter().cloned().map(Expr::sym).collect();
 
-    // 1. The balance or Lagrange's equation, as labelled pieces of `lhs = rhs`.
-    let (lhs_terms, rhs_terms) = equation_pieces(model, &qs, &mut log)?;
+    // 1. The balance or Lagrange's equation, as labelled pieces of `lhs = rhs`, with the
+    // prescribed motions substituted: after the balance as the file writes it, and into the
+    // energies before Lagrange's equation differentiates them (a motion of t has a total
+    // time derivative of its own).
+    let (lhs_terms, rhs_terms) = match &model.system {
+        System::Balance { .. } => {
+            let (l, r) = equation_pieces(model, &qs, &mut log)?;
+            let (l, r) = (
+                substitute_prescribed(model, &l)?,
+                substitute_prescribed(model, &r)?,
+            );
+            record_prescribed(model, Some((&l, &r)), &mut log)?;
+            (l, r)
+        }
+        System::Energy { .. } if !model.prescribed.is_empty() => {
+            record_prescribed(model, None, &mut log)?;
+            let mut substituted = model.clone();
+            if let System::Energy {
+                kinetic,
+                potential,
+                dissipation,
+                forces,
+            } = &mut substituted.system
+            {
+                for t in [kinetic, potential].into_iter().chain(dissipation.as_mut()) {
+                    *t = substitute_prescribed(model, std::slice::from_ref(t))?.remove(0);
+                }
+                *forces = substitute_prescribed(model, forces)?;
+            }
+            equation_pieces(&substituted, &qs, &mut log)?
+        }
+        System::Energy { .. } => equation_pieces(model, &qs, &mut log)?,
+    };
     let join = |ts: &[Term]| Expr::add(ts.iter().map(|t| t.expr.clone()).collect::<Vec<_>>());
     let original = Equation::new(join(&lhs_terms), join(&rhs_terms));
     let original_residual = Expr::sub(&original.lhs, &original.rhs);
@@ -858,6 +889,90 @@ fn quasi_check(p: &Problem, case: &Case, x: &Expr, v: &Expr, omega2: &Expr) -> b
     residual.coefficients_vanish()
         && Expr::sub(&xq.at_zero(), &p.x0).is_identically_zero()
         && Expr::sub(&vq.at_zero(), &p.v0).is_identically_zero()
+}
+
+/// Each prescribed motion `y` and its derivatives `y'`, `y''` (by `t`) as expressions.
+fn prescribed_values(model: &Model) -> Result<Vec<(Symbol, Expr)>, DeriveError> {
+    let t = solve::time();
+    let mut out = Vec::new();
+    for p in &model.prescribed {
+        let mut e = p.expr.clone();
+        for primes in 0..=2u8 {
+            out.push((Symbol::with_primes(&p.name, primes), e.clone()));
+            e = e.diff(&t)?;
+        }
+    }
+    Ok(out)
+}
+
+/// The terms with every prescribed motion and derivative substituted.
+fn substitute_prescribed(model: &Model, terms: &[Term]) -> Result<Vec<Term>, DeriveError> {
+    if model.prescribed.is_empty() {
+        return Ok(terms.to_vec());
+    }
+    let map: BTreeMap<Symbol, Expr> = prescribed_values(model)?.into_iter().collect();
+    Ok(terms
+        .iter()
+        .map(|t| Term {
+            expr: t.expr.subs(&map),
+            ..t.clone()
+        })
+        .collect())
+}
+
+/// Records the `prescribed-motion` step: each prescribed motion and the derivatives of it
+/// that the system uses, and, for a balance, the balance after substitution.
+fn record_prescribed(
+    model: &Model,
+    balance: Option<(&[Term], &[Term])>,
+    log: &mut StepLog,
+) -> Result<(), DeriveError> {
+    if model.prescribed.is_empty() {
+        return Ok(());
+    }
+    let used = |s: &Symbol| {
+        let exprs: Vec<&Expr> = match &model.system {
+            System::Balance { terms, .. } => terms.iter().map(|t| &t.expr).collect(),
+            System::Energy {
+                kinetic,
+                potential,
+                dissipation,
+                forces,
+            } => [kinetic, potential]
+                .into_iter()
+                .chain(dissipation)
+                .chain(forces)
+                .map(|t| &t.expr)
+                .collect(),
+        };
+        exprs.iter().any(|e| e.contains(s))
+    };
+    let mut eqs: Vec<Equation> = prescribed_values(model)?
+        .into_iter()
+        .filter(|(s, _)| s.primes() == 0 || used(s))
+        .map(|(s, e)| Equation::new(Expr::sym(s), e))
+        .collect();
+    let mut names = Sentence::default();
+    for (i, p) in model.prescribed.iter().enumerate() {
+        if i > 0 {
+            names = names.and(" and ");
+        }
+        names = names.and(Expr::var(&p.name));
+    }
+    let text = match balance {
+        Some((lhs, rhs)) => {
+            let join = |ts: &[Term]| Expr::add(ts.iter().map(|t| t.expr.clone()).collect::<Vec<_>>());
+            eqs.push(Equation::new(join(lhs), join(rhs)));
+            sentence!["The prescribed motion "]
+                .extend(names)
+                .and(" is a known function of time; with it and its derivatives the balance reads as below.")
+        }
+        None => sentence!["The prescribed motion "]
+            .extend(names)
+            .and(" is a known function of time, substituted into the energies before Lagrange's equation differentiates them."),
+    };
+    log.push(Rule::PrescribedMotion, text, eqs);
+    Ok(())
 }
 
 /// Substitutes the solution into the equation of motion and the initial conditions; the

@@ -1179,6 +1179,8 @@ struct EomCtx {
     approximated: Vec<ApproxCtx>,
     /// The collected linear equation.
     linear: Row,
+    /// The prescribed motions and the derivatives of them that the system uses.
+    prescribed: Vec<Row>,
 }
 
 #[derive(Debug, Serialize)]
@@ -2007,6 +2009,19 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
             })
             .collect(),
         linear: rows(std::slice::from_ref(&d.eom.linear), linear_cite).remove(0),
+        prescribed: first_step(d, Stage::Model, Rule::PrescribedMotion)
+            .map(|(_, s)| {
+                s.equations
+                    .iter()
+                    .filter(|e| {
+                        e.lhs
+                            .as_sym()
+                            .is_some_and(|y| m.prescribed.iter().any(|p| p.name == y.name()))
+                    })
+                    .map(row)
+                    .collect()
+            })
+            .unwrap_or_default(),
     }
 }
 

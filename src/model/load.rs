@@ -7,14 +7,15 @@
 //! value (no escapes, single-line quotes), and otherwise point at the whole value.
 
 use super::error::{closest, from_toml, ModelError};
-use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawTerm, Text};
-use super::{Approximation, Coordinate, Model, Motion, Parameter, System, Term};
+use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawPrescribed, RawTerm, Text};
+use super::{Approximation, Coordinate, Model, Motion, Parameter, Prescribed, System, Term};
 use crate::expr::{EvalError, Expr, Symbol};
 use crate::parse::{
     self, AstKind, AstNode, ParseError, Span, FUNCTIONS, MAX_EXPANDED_TERMS, MAX_EXPRESSION_TERMS,
     MAX_SYSTEM_TERMS,
 };
 use crate::units::{self, DimError, Dimension};
+use indexmap::IndexMap;
 use std::collections::{BTreeMap, BTreeSet};
 use toml::Spanned;
 
@@ -354,11 +355,20 @@ struct Scope<'a> {
     params: &'a [ParamInfo],
     coord: Option<&'a str>,
     coord_dim: Option<Dimension>,
+    /// The prescribed motions that checked, with their dimensions.
+    prescribed: &'a [(String, Dimension)],
 }
 
 impl Scope<'_> {
     fn param(&self, name: &str) -> Option<&ParamInfo> {
         self.params.iter().find(|p| p.name == name)
+    }
+
+    fn prescribed(&self, name: &str) -> Option<&Dimension> {
+        self.prescribed
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, d)| d)
     }
 
     /// The dimension of a symbol: parameters their unit's, `t` seconds, the coordinate with `p`
@@ -370,6 +380,9 @@ impl Scope<'_> {
         if Some(s.name()) == self.coord {
             let p = i64::from(s.primes());
             return self.coord_dim.as_ref().map(|d| d / &seconds().powi(p));
+        }
+        if let Some(d) = self.prescribed(s.name()) {
+            return Some(d / &seconds().powi(i64::from(s.primes())));
         }
         if s.primes() == 0 {
             return self.param(s.name()).and_then(|p| p.dim.clone());
@@ -385,6 +398,10 @@ impl Scope<'_> {
         } else {
             format!("parameters are {}", names.join(", "))
         };
+        if allow.time && !self.prescribed.is_empty() {
+            let names: Vec<&str> = self.prescribed.iter().map(|(n, _)| n.as_str()).collect();
+            help.push_str(&format!("; prescribed motions are {}", names.join(", ")));
+        }
         if let (Some(coord), Some(primes)) = (self.coord, allow.coord) {
             help.push_str(&format!(
                 "; the coordinate is {}",
@@ -532,7 +549,34 @@ impl Checker<'_> {
             }
             let is_coord = Some(name) == scope.coord;
             let is_param = !is_coord && scope.param(name).is_some();
-            let problem: Option<(String, String, String)> = if is_coord {
+            let is_prescribed = !is_coord && !is_param && scope.prescribed(name).is_some();
+            let problem: Option<(String, String, String)> = if is_coord
+                && allow.time
+                && allow.coord.is_none()
+            {
+                Some((
+                    format!("{what} may not depend on the coordinate `{sym}`"),
+                    "the coordinate".to_string(),
+                    "a prescribed motion is a known function of t: use t, numbers, pi and parameters"
+                        .to_string(),
+                ))
+            } else if is_prescribed {
+                if !allow.time {
+                    Some((
+                        format!("{what} may not use the prescribed motion `{sym}`"),
+                        "a motion of time, in a constant".to_string(),
+                        "it is a constant: use numbers, pi and parameters".to_string(),
+                    ))
+                } else if sym.primes() > 2 {
+                    Some((
+                        format!("`{sym}`: derivatives of `{name}` beyond the second cannot appear"),
+                        format!("a derivative of order {}", sym.primes()),
+                        format!("the prescribed motion is {}", with_primes(name, 2)),
+                    ))
+                } else {
+                    None
+                }
+            } else if is_coord {
                 match allow.coord {
                     None => Some((
                         format!("{what} may not depend on the coordinate `{sym}`"),
@@ -707,10 +751,16 @@ impl Checker<'_> {
             self.parameter_value(i, value, &mut params, coord_symbol.as_deref());
         }
 
-        let scope = Scope {
+        let base = Scope {
             params: &params,
             coord: coord_symbol.as_deref(),
             coord_dim: coord_dim.clone(),
+            prescribed: &[],
+        };
+        let (prescribed, prescribed_dims) = self.prescribed(raw.prescribed, &base);
+        let scope = Scope {
+            prescribed: &prescribed_dims,
+            ..base
         };
 
         let (position, velocity) = match &raw.initial {
@@ -797,8 +847,83 @@ impl Checker<'_> {
             parameters,
             initial_position: position?,
             initial_velocity: velocity?,
+            prescribed,
             system: system?,
         })
+    }
+
+    /// `[prescribed]`: each motion's name (an identifier not used by a parameter, the
+    /// coordinate or `t`), its unit, and its expression in `t`, numbers, `pi` and parameters,
+    /// whose dimension must be the unit's. The motions that check, in file order, and the
+    /// name and dimension of every motion with a valid name and unit (so that the terms that
+    /// use a motion whose expression is wrong are not reported too).
+    fn prescribed(
+        &mut self,
+        raw: Option<IndexMap<Spanned<String>, Spanned<RawPrescribed>>>,
+        scope: &Scope,
+    ) -> (Vec<Prescribed>, Vec<(String, Dimension)>) {
+        let mut known = Vec::new();
+        let mut entries: Vec<(Spanned<String>, Spanned<RawPrescribed>)> =
+            raw.unwrap_or_default().into_iter().collect();
+        entries.sort_by_key(|(k, _)| k.span().start);
+        let mut out = Vec::new();
+        for (key, value) in &entries {
+            let name = key.get_ref().clone();
+            let clash = if let Some(why) = reserved(&name) {
+                Some(why)
+            } else if scope.param(&name).is_some() {
+                Some(format!("`{name}` is already a parameter"))
+            } else if Some(name.as_str()) == scope.coord {
+                Some(format!("`{name}` is the coordinate"))
+            } else {
+                None
+            };
+            if let Some(why) = clash {
+                self.push(
+                    ModelError::at(
+                        span_of(key),
+                        format!("invalid name of a prescribed motion: {why}"),
+                        "not a name for a prescribed motion",
+                    )
+                    .with_help("name the motion with a new identifier, such as y or y_base"),
+                );
+                continue;
+            }
+            let p = value.get_ref();
+            let what = format!("the prescribed motion `{name}`");
+            let (Some(expr_text), Some(unit)) = (&p.expr, &p.unit) else {
+                self.push(
+                    ModelError::at(
+                        span_of(value),
+                        format!("{what} needs `expr` and `unit`"),
+                        "`expr` or `unit` missing in this table",
+                    )
+                    .with_help("write it as { expr = \"Y*sin(omega*t)\", unit = \"m\" }"),
+                );
+                continue;
+            };
+            let Some(dimension) = self.unit(unit) else {
+                continue;
+            };
+            known.push((name.clone(), dimension.clone()));
+            let allow = Allow {
+                time: true,
+                coord: None,
+            };
+            let Some((expr, _)) =
+                self.system_expr(expr_text, scope, allow, &what, Some(&dimension))
+            else {
+                continue;
+            };
+            out.push(Prescribed {
+                name,
+                expr,
+                unit: unit.get_ref().clone(),
+                dimension,
+                about: p.about.clone().unwrap_or_default(),
+            });
+        }
+        (out, known)
     }
 
     fn name(&mut self, name: Option<&Spanned<String>>) -> Option<String> {
@@ -1095,6 +1220,7 @@ impl Checker<'_> {
                     params: earlier,
                     coord: None,
                     coord_dim: None,
+                    prescribed: &[],
                 };
                 let what = format!("the value of `{name}`");
                 match units::infer(expr, &|s: &Symbol| scope.dim(s)) {

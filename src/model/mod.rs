@@ -88,6 +88,23 @@ pub struct Term {
     pub span: Span,
 }
 
+/// A known motion of another point, a function of `t` (`[prescribed]`), such as the
+/// displacement of a moving base. It and its primes may appear in the system's expressions;
+/// the derivation substitutes them.
+#[derive(Clone, Debug, Serialize)]
+pub struct Prescribed {
+    /// Its name, e.g. `y`.
+    pub name: String,
+    /// The motion, in `t`, numbers, `pi` and parameters.
+    pub expr: Expr,
+    /// Its unit as written.
+    pub unit: String,
+    /// Its dimension.
+    pub dimension: Dimension,
+    /// The description, e.g. "displacement of the base".
+    pub about: String,
+}
+
 /// How the equation of motion is to be found.
 #[derive(Clone, Debug, Serialize)]
 #[serde(rename_all = "kebab-case", tag = "form")]
@@ -133,6 +150,8 @@ pub struct Model {
     pub initial_position: Term,
     /// `q'(0)`.
     pub initial_velocity: Term,
+    /// The prescribed motions, in file order.
+    pub prescribed: Vec<Prescribed>,
     /// The balance or the energies.
     pub system: System,
 }

@@ -50,6 +50,8 @@ pub(super) fn read(source: &str) -> Option<RawFile> {
         coordinate: None,
         parameters: None,
         initial: None,
+        // `[prescribed]` is outside the subset: a file with it goes to `toml`.
+        prescribed: None,
         balance: None,
         energy: None,
     };
@@ -661,7 +663,9 @@ mod tests {
         let files = files_under("derivations");
         assert!(files.len() >= 10, "found only {} derivations", files.len());
         for (path, text) in &files {
-            assert_eq!(agree(text), Ok(true), "{}", path.display());
+            // `[prescribed]` is outside the subset: such a file is read by `toml`, and agrees.
+            let fast = !text.contains("\n[prescribed]");
+            assert_eq!(agree(text), Ok(fast), "{}", path.display());
         }
     }
 

@@ -20,6 +20,8 @@ pub(super) struct RawFile {
     /// In the order `toml` hands them out, which is not always file order: sort by key span.
     pub parameters: Option<IndexMap<Spanned<String>, Spanned<RawParameter>>>,
     pub initial: Option<Spanned<RawInitial>>,
+    /// Known motions of other points as functions of `t`, in the order `toml` hands them out.
+    pub prescribed: Option<IndexMap<Spanned<String>, Spanned<RawPrescribed>>>,
     pub balance: Option<Spanned<RawBalance>>,
     pub energy: Option<Spanned<RawEnergy>>,
 }
@@ -41,6 +43,18 @@ pub(super) struct RawCoordinate {
 )]
 pub(super) struct RawParameter {
     pub value: Option<Spanned<Text>>,
+    pub unit: Option<Spanned<String>>,
+    pub about: Option<String>,
+}
+
+/// One entry of `[prescribed]`: `y = { expr = "Y*sin(omega_b*t)", unit = "m" }`.
+#[derive(Debug, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a prescribed motion such as { expr = \"Y*sin(omega*t)\", unit = \"m\" }"
+)]
+pub(super) struct RawPrescribed {
+    pub expr: Option<Spanned<String>>,
     pub unit: Option<Spanned<String>>,
     pub about: Option<String>,
 }

@@ -20,6 +20,8 @@ pub enum Rule {
     MomentBalance,
     /// Lagrange's equation from kinetic and potential energy.
     Lagrange,
+    /// The prescribed motions (and their derivatives) substituted.
+    PrescribedMotion,
     /// First-order Taylor expansion about the equilibrium.
     SmallAngle,
     /// The equation collected as `a q'' + b q' + c q = F(t)`.
@@ -73,6 +75,7 @@ impl Rule {
             Rule::NewtonSecondLaw => "newton-second-law",
             Rule::MomentBalance => "moment-balance",
             Rule::Lagrange => "lagrange",
+            Rule::PrescribedMotion => "prescribed-motion",
             Rule::SmallAngle => "small-angle",
             Rule::EquationOfMotion => "equation-of-motion",
             Rule::StandardForm => "standard-form",
