@@ -227,6 +227,21 @@ fn omega_n(d: &Derivation) -> f64 {
         .expect("omega_n with numbers")
 }
 
+/// The nonzero forcing frequency of the numeric solution nearest to `omega_n` (the page's
+/// rule reads the frequencies of the forcing, which for `cos(omega t)^2` is `2 omega`).
+fn nearest_frequency(d: &Derivation) -> f64 {
+    let wn = omega_n(d);
+    d.numeric
+        .as_ref()
+        .expect("numbers")
+        .frequencies
+        .iter()
+        .filter_map(|f| f.frequency.eval_f64(&Default::default()).ok())
+        .filter(|w| *w != 0.0)
+        .min_by(|a, b| (a - wn).abs().total_cmp(&(b - wn).abs()))
+        .expect("a driving frequency")
+}
+
 /// The page's regime rule, on the frequency alone.
 fn regime(w: f64, wn: f64) -> &'static str {
     let detuning = (w - wn).abs();
@@ -333,23 +348,22 @@ fn cases(name: &str) -> Vec<Case> {
         query: String::new(),
         omega: file_omega,
         peak: peak(&d),
-        regime: regime(file_omega, wn),
+        regime: regime(nearest_frequency(&d), wn),
     }];
-    let mut candidates = vec![
-        shortest((0.6 * wn * 1000.0).round() / 1000.0),
-        shortest((0.95 * wn * 1000.0).round() / 1000.0),
-        shortest((1.04 * wn * 1000.0).round() / 1000.0),
-    ];
-    let exact = shortest(wn);
+    // The slider sets omega; the driving frequency is omega times this (2 for cos^2).
+    let per_unit = nearest_frequency(&d) / file_omega;
+    let at = |r: f64| shortest((r * wn / per_unit * 1000.0).round() / 1000.0);
+    let mut candidates = vec![at(0.6), at(0.95), at(1.04)];
+    let exact = shortest(wn / per_unit);
     candidates.push(exact.clone());
     for v in candidates {
         let dv = derive(&path, &with_omega(&text, &v));
         let w: f64 = v.parse().expect("a number");
-        let expected = regime(w, wn);
+        let expected = regime(nearest_frequency(&dv), wn);
         if v == exact {
             // Only where omega_n is a decimal number, so that the derivation sees the same
             // frequency (and, undamped, decides resonance exactly).
-            let same = format!("{}", omega_n(&dv)) == v;
+            let same = format!("{}", omega_n(&dv)) == shortest(w * per_unit);
             let resonant = dv.numeric.as_ref().is_some_and(|c| c.resonant);
             if !(same && (resonant || dv.damping.is_some())) {
                 continue;

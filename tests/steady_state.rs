@@ -326,3 +326,84 @@ G = { value = "5", unit = "N/s" }"#,
     // x_p = G t / k - c G / k^2: the constant is -0.001, so X = 0.001 at phi = pi.
     assert_close("ramp", &lines, &[(0.0, 0.001, std::f64::consts::PI)]);
 }
+
+/// Products of drives (`cos^2`, `sin sin`, `sin cos`), rewritten by the engine's
+/// product-to-sum step, against the transfer function applied to the sums written out here
+/// by hand: `cos^2 a = 1/2 + cos(2a)/2`, `sin a sin b = cos(a - b)/2 - cos(a + b)/2`,
+/// `sin a cos a = sin(2a)/2`.
+#[test]
+fn products_of_drives_are_their_sums() {
+    let bundled = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/derivations/cos_squared.toml"
+    ))
+    .expect("the bundled cos^2 drive");
+    let (_, lines) = steady_state("cos_squared", &bundled);
+    let half = |w: f64, c: f64, s: f64| Drive {
+        w,
+        cos_amp: c,
+        sin_amp: s,
+    };
+    // k = 1000, m = 10, F0 = 100, omega = 8.16.
+    assert_close(
+        "cos_squared",
+        &lines,
+        &expected(
+            10.0,
+            0.0,
+            1000.0,
+            &[half(0.0, 50.0, 0.0), half(16.32, 50.0, 0.0)],
+        ),
+    );
+    let params = r#"k = { value = "400", unit = "N/m" }
+m = { value = "2", unit = "kg" }
+c = { value = "3", unit = "N*s/m" }
+F = { value = "6", unit = "N" }
+w1 = { value = "3", unit = "rad/s" }
+w2 = { value = "5", unit = "rad/s" }"#;
+    for (name, drive, drives) in [
+        (
+            "sin_sin",
+            "F*sin(w1*t)*sin(w2*t)",
+            vec![half(2.0, 3.0, 0.0), half(8.0, -3.0, 0.0)],
+        ),
+        (
+            "sin_cos",
+            "F*sin(w1*t)*cos(w1*t)",
+            vec![half(6.0, 0.0, 3.0)],
+        ),
+    ] {
+        let toml = system(
+            params,
+            &format!(
+                r#"{{ label = "spring", expr = "-k*x" }},
+{{ label = "damper", expr = "-c*x'" }},
+{{ label = "drive", expr = "{drive}" }},"#
+            ),
+        );
+        let (_, lines) = steady_state(name, &toml);
+        assert_close(name, &lines, &expected(2.0, 3.0, 400.0, &drives));
+    }
+}
+
+/// A frequency that the product-to-sum step brings can be a resonance: `cos^2(5 t)` has the
+/// harmonic `cos(10 t)/2` at `omega_n = 10`, and the modification rule gives its growing term.
+#[test]
+fn a_product_drive_can_resonate_at_a_sum_frequency() {
+    let bundled = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/derivations/cos_squared.toml"
+    ))
+    .expect("the bundled cos^2 drive");
+    let toml = bundled.replace(r#"value = "8.16""#, r#"value = "5""#);
+    assert_ne!(toml, bundled);
+    let (notes, lines) = steady_state("cos_squared_resonance", &toml);
+    // The constant part F0/(2 k) stays; the harmonic at 10 rad/s grows, (F0/(2 m)) t sin(10 t)/20.
+    assert_close("cos_squared_resonance", &lines, &[(0.0, 0.05, 0.0)]);
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.starts_with("resonance") && n.contains("t*sin(10*t)/4")),
+        "{notes:?}"
+    );
+}

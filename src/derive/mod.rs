@@ -379,6 +379,74 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         }
     };
 
+    // A forcing term that multiplies sinusoids (or raises one to a power) becomes a sum of
+    // harmonic terms by the product-to-sum identities.
+    let mut rewritten = Vec::new();
+    let mut to_sums = |ts: Vec<Term>| -> Vec<Term> {
+        ts.into_iter()
+            .map(|t| {
+                if qs.iter().any(|s| t.expr.contains(s)) {
+                    return t;
+                }
+                match solve::products_to_sums(&t.expr) {
+                    Some(sum) => {
+                        rewritten
+                            .push((t.label.clone(), Equation::new(t.expr.clone(), sum.clone())));
+                        Term { expr: sum, ..t }
+                    }
+                    None => t,
+                }
+            })
+            .collect()
+    };
+    let (lhs_lin, rhs_lin) = (to_sums(lhs_lin), to_sums(rhs_lin));
+    if !rewritten.is_empty() {
+        let mut text = sentence!["The forcing term "];
+        for (i, (label, _)) in rewritten.iter().enumerate() {
+            if i > 0 {
+                text = text.and(" and ");
+            }
+            text = text.and(Inline::Name(label.clone()));
+        }
+        let (a, b) = (Expr::var("A"), Expr::var("B"));
+        let (sum, difference) = (Expr::add([a.clone(), b.clone()]), Expr::sub(&a, &b));
+        let half = |f: Expr| Expr::mul([Expr::ratio(1, 2), f]);
+        let identities = [
+            (
+                Expr::mul([Expr::cos(a.clone()), Expr::cos(b.clone())]),
+                Expr::add([
+                    half(Expr::cos(difference.clone())),
+                    half(Expr::cos(sum.clone())),
+                ]),
+            ),
+            (
+                Expr::mul([Expr::sin(a.clone()), Expr::sin(b.clone())]),
+                Expr::sub(
+                    &half(Expr::cos(difference.clone())),
+                    &half(Expr::cos(sum.clone())),
+                ),
+            ),
+            (
+                Expr::mul([Expr::sin(a), Expr::cos(b)]),
+                Expr::add([half(Expr::sin(sum)), half(Expr::sin(difference))]),
+            ),
+        ];
+        text = text.and(" multiplies sinusoids of the time; the product-to-sum identities ");
+        let n = identities.len();
+        for (i, (product, sum)) in identities.into_iter().enumerate() {
+            if i > 0 {
+                text = text.and(if i + 1 == n { " and " } else { ", " });
+            }
+            text = text.and(Formula::rel(product, Op::Eq, sum));
+        }
+        text = text.and(" write it as a sum of single sines and cosines, which undetermined coefficients solve frequency by frequency.");
+        log.push(
+            Rule::ProductToSum,
+            text,
+            rewritten.into_iter().map(|(_, e)| e).collect(),
+        );
+    }
+
     // Every term free of the coordinate is forcing: check it here, to point at it in the file.
     for t in lhs_lin.iter().chain(&rhs_lin) {
         if !qs.iter().any(|s| t.expr.contains(s)) && solve::check_forcing(&t.expr).is_err() {

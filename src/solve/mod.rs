@@ -802,6 +802,102 @@ pub fn check_forcing(forcing: &Expr) -> Result<(), SolveError> {
     classify(forcing).map(|_| ())
 }
 
+/// The most factors of one product that [`products_to_sums`] rewrites (a power counts its
+/// exponent): each factor doubles the number of terms.
+pub const MAX_TRIG_PRODUCT: u32 = 8;
+
+/// `forcing` with every product of sines and cosines of `t` (and every positive integer
+/// power of one) rewritten as a sum of single sines and cosines by the product-to-sum
+/// identities, `cos A cos B = (cos(A - B) + cos(A + B))/2`, `sin A sin B = (cos(A - B) -
+/// cos(A + B))/2`, `sin A cos B = (sin(A + B) + sin(A - B))/2`; `None` when there is no such
+/// product (or one of more than [`MAX_TRIG_PRODUCT`] factors).
+pub fn products_to_sums(forcing: &Expr) -> Option<Expr> {
+    let t = time();
+    let trig = |f: &Expr| match f.node() {
+        Node::Func(func @ (Func::Cos | Func::Sin), arg) if arg.contains(&t) => {
+            Some((*func, arg.clone()))
+        }
+        _ => None,
+    };
+    let mut changed = false;
+    let mut out = Vec::new();
+    for term in forcing.expand().terms() {
+        let (mut trigs, mut rest) = (Vec::new(), Vec::new());
+        for f in term.factors() {
+            if let Some(one) = trig(f) {
+                trigs.push(one);
+                continue;
+            }
+            if let Node::Pow(b, x) = f.node() {
+                let n = x.as_num().filter(|q| q.is_integer() && q.is_positive());
+                if let (Some(one), Some(n)) = (trig(b), n.and_then(num_traits::ToPrimitive::to_u32))
+                {
+                    if n <= MAX_TRIG_PRODUCT {
+                        trigs.extend(std::iter::repeat_n(one, n as usize));
+                        continue;
+                    }
+                }
+            }
+            rest.push(f.clone());
+        }
+        if trigs.len() < 2 {
+            out.push(term.clone());
+            continue;
+        }
+        if trigs.len() > MAX_TRIG_PRODUCT as usize {
+            return None;
+        }
+        changed = true;
+        rest.push(reduce_product(&trigs));
+        out.push(Expr::mul(rest));
+    }
+    changed.then(|| Expr::add(out).expand())
+}
+
+/// The product of `trigs` as a sum of single sines and cosines.
+fn reduce_product(trigs: &[(Func, Expr)]) -> Expr {
+    let [(f1, a), (f2, b), rest @ ..] = trigs else {
+        return Expr::mul(
+            trigs
+                .iter()
+                .map(|(f, u)| Expr::func(*f, u.clone()))
+                .collect::<Vec<_>>(),
+        );
+    };
+    let plus = Expr::add([a.clone(), b.clone()]).expand();
+    let minus = Expr::sub(a, b).expand();
+    let half = Expr::ratio(1, 2);
+    let pieces = match (f1, f2) {
+        (Func::Cos, Func::Cos) => [(half.clone(), Func::Cos, minus), (half, Func::Cos, plus)],
+        (Func::Sin, Func::Sin) => [
+            (half.clone(), Func::Cos, minus),
+            (Expr::ratio(-1, 2), Func::Cos, plus),
+        ],
+        (Func::Sin, _) => [(half.clone(), Func::Sin, plus), (half, Func::Sin, minus)],
+        _ => [
+            (half.clone(), Func::Sin, plus),
+            (Expr::ratio(-1, 2), Func::Sin, minus),
+        ],
+    };
+    Expr::add(
+        pieces
+            .into_iter()
+            .map(|(c, f, arg)| {
+                let single = Expr::func(f, arg.clone());
+                // cos 0 = 1 and sin 0 = 0 leave no factor to combine further.
+                let value = if matches!(single.node(), Node::Func(..)) {
+                    let mut next = vec![(f, arg)];
+                    next.extend(rest.iter().cloned());
+                    reduce_product(&next)
+                } else {
+                    Expr::mul([single, reduce_product(rest)])
+                };
+                Expr::mul([c, value])
+            })
+            .collect::<Vec<_>>(),
+    )
+}
+
 /// Groups the forcing by frequency. Phases `cos(w t + phi)` are expanded by angle addition.
 fn classify(forcing: &Expr) -> Result<Vec<Group>, SolveError> {
     let expanded = expand_phases(&forcing.expand())?.expand();

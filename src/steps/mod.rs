@@ -24,6 +24,8 @@ pub enum Rule {
     PrescribedMotion,
     /// First-order Taylor expansion about the equilibrium.
     SmallAngle,
+    /// Products of sinusoids in the forcing rewritten as sums (product-to-sum identities).
+    ProductToSum,
     /// The equation collected as `a q'' + b q' + c q = F(t)`.
     EquationOfMotion,
     /// Divided by the inertia coefficient.
@@ -77,6 +79,7 @@ impl Rule {
             Rule::Lagrange => "lagrange",
             Rule::PrescribedMotion => "prescribed-motion",
             Rule::SmallAngle => "small-angle",
+            Rule::ProductToSum => "product-to-sum",
             Rule::EquationOfMotion => "equation-of-motion",
             Rule::StandardForm => "standard-form",
             Rule::NaturalFrequency => "natural-frequency",
