@@ -413,7 +413,7 @@ fn bad_inputs_are_reported_where_they_are() {
         ("value dimension", "value = \"100\"", "value = \"k*10\"", &[("the value of `F0` is N/m, but its unit is `N`", "15:20")]),
         ("primed parameter", "\"-k*x\"", "\"-k'*x\"", &[("`k'`: `k` has no derivatives", "25:32")]),
         ("third derivative", "\"-k*x\"", "\"-k*x'''\"", &[("`x'''`: derivatives of `x` beyond the second cannot appear", "25:34")]),
-        ("dimensioned cosine", "cos(omega*t)", "cos(t)", &[("in the term `applied force`: argument of cos must be dimensionless…", "26:38")]),
+        ("dimensioned cosine", "cos(omega*t)", "cos(m*t)", &[("in the term `applied force`: argument of cos must be dimensionless…", "26:38")]),
         ("time in initial", "position = \"0.01\"", "position = \"t\"", &[("the initial position may not depend on time `t`", "19:13")]),
         ("initial dimension", "velocity = \"0.01\"", "velocity = \"F0/k\"", &[("the initial velocity is m, expected m/s (the unit of `x` per second)", "20:13")]),
         ("inertia dimension", "inertia = \"m\"", "inertia = \"k\"", &[("the inertia is N/m, expected a mass, kg", "23:12")]),

@@ -407,3 +407,40 @@ fn a_product_drive_can_resonate_at_a_sum_frequency() {
         "{notes:?}"
     );
 }
+
+/// A frequency written as a plain number (`cos(3*t)`, as textbooks write `cos 3t`) is read as
+/// 3 rad/s: the derivation states the assumption first, and the steady state is the transfer
+/// function's at 3 rad/s.
+#[test]
+fn a_plain_number_times_t_is_a_frequency_in_rad_per_s() {
+    let toml = system(
+        r#"k = { value = "100", unit = "N/m" }
+m = { value = "1", unit = "kg" }
+c = { value = "2", unit = "N*s/m" }
+F0 = { value = "3", unit = "N" }"#,
+        r#"{ label = "spring", expr = "-k*x" },
+{ label = "damper", expr = "-c*x'" },
+{ label = "drive", expr = "F0*cos(3*t) + F0*sin(2*pi*t)" },"#,
+    );
+    let (_, lines) = steady_state("plain_rate", &toml);
+    let drives = [
+        Drive {
+            w: 3.0,
+            cos_amp: 3.0,
+            sin_amp: 0.0,
+        },
+        Drive {
+            w: TAU,
+            cos_amp: 0.0,
+            sin_amp: 3.0,
+        },
+    ];
+    assert_close("plain_rate", &lines, &expected(1.0, 2.0, 100.0, &drives));
+    let d = harmonic::report::derive_source("plain_rate.toml", &toml).expect("derives");
+    let first = &d.steps.steps()[0];
+    assert_eq!(first.rule, harmonic::steps::Rule::PlainRate);
+    let mut rates: Vec<String> = d.model.rates.iter().map(|r| r.to_string()).collect();
+    rates.sort();
+    assert_eq!(rates, ["2*pi*t", "3*t"]);
+    assert!(first.text.to_string().contains("rad/s"), "{}", first.text);
+}

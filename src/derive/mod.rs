@@ -265,6 +265,25 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     ];
     let qe: Vec<Expr> = qs.iter().cloned().map(Expr::sym).collect();
 
+    // 0. The assumption the file's plain frequencies rest on, stated before anything uses it.
+    if !model.rates.is_empty() {
+        let mut text = sentence!["The time in "];
+        for (i, r) in model.rates.iter().enumerate() {
+            if i > 0 {
+                text = text.and(if i + 1 == model.rates.len() {
+                    " and "
+                } else {
+                    ", "
+                });
+            }
+            text = text.and(r);
+        }
+        text = text.and(
+            " is multiplied by a plain number, which is read as a frequency in rad/s (a rate in 1/s), so that the argument of the sinusoid is dimensionless.",
+        );
+        log.push(Rule::PlainRate, text, Vec::new());
+    }
+
     // 1. The balance or Lagrange's equation, as labelled pieces of `lhs = rhs`, with the
     // prescribed motions substituted: after the balance as the file writes it, and into the
     // energies before Lagrange's equation differentiates them (a motion of t has a total

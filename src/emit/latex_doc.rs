@@ -1181,6 +1181,8 @@ struct EomCtx {
     linear: Row,
     /// The prescribed motions and the derivatives of them that the system uses.
     prescribed: Vec<Row>,
+    /// The plain multiples of `t` read as rates (`3 t`), LaTeX math.
+    rates: Vec<String>,
 }
 
 #[derive(Debug, Serialize)]
@@ -2009,6 +2011,7 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
             })
             .collect(),
         linear: rows(std::slice::from_ref(&d.eom.linear), linear_cite).remove(0),
+        rates: m.rates.iter().map(latex).collect(),
         prescribed: first_step(d, Stage::Model, Rule::PrescribedMotion)
             .map(|(_, s)| {
                 s.equations

@@ -162,6 +162,37 @@ fn dim_label(e: &DimError) -> String {
     }
 }
 
+/// The plain multiples of `t` read as rates in the prescribed motions and the system's
+/// expressions, each once, expression by expression in file order.
+fn plain_rates(system: &System, prescribed: &[Prescribed]) -> Vec<Expr> {
+    let terms: Vec<&Expr> = match system {
+        System::Balance { inertia, terms } => std::iter::once(inertia)
+            .chain(terms)
+            .map(|t| &t.expr)
+            .collect(),
+        System::Energy {
+            kinetic,
+            potential,
+            dissipation,
+            forces,
+        } => [kinetic, potential]
+            .into_iter()
+            .chain(dissipation)
+            .chain(forces)
+            .map(|t| &t.expr)
+            .collect(),
+    };
+    let mut out: Vec<Expr> = Vec::new();
+    for e in prescribed.iter().map(|p| &p.expr).chain(terms) {
+        for r in units::plain_rates(e) {
+            if !out.contains(&r) {
+                out.push(r);
+            }
+        }
+    }
+    out
+}
+
 /// `[A-Za-z_][A-Za-z0-9_]*`, the identifiers of the expression language.
 fn is_identifier(s: &str) -> bool {
     let mut chars = s.chars();
@@ -653,11 +684,14 @@ impl Checker<'_> {
             Ok(d) => Some(d),
             Err(DimError::UnknownSymbol(_)) => None,
             Err(e) => {
-                self.push(ModelError::at(
-                    span,
-                    format!("in {what}: {e}"),
-                    dim_label(&e),
-                ));
+                let mut error = ModelError::at(span, format!("in {what}: {e}"), dim_label(&e));
+                if matches!(e, DimError::FuncArg { .. }) {
+                    error = error.with_help(
+                        "the argument must be dimensionless: a frequency parameter in rad/s times t (`omega*t`), \
+                         or a plain number times t, read as rad/s (`cos(3*t)` is 3 rad/s)",
+                    );
+                }
+                self.push(error);
                 None
             }
         }
@@ -847,6 +881,7 @@ impl Checker<'_> {
             parameters,
             initial_position: position?,
             initial_velocity: velocity?,
+            rates: plain_rates(system.as_ref()?, &prescribed),
             prescribed,
             system: system?,
         })

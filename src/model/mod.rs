@@ -152,6 +152,9 @@ pub struct Model {
     pub initial_velocity: Term,
     /// The prescribed motions, in file order.
     pub prescribed: Vec<Prescribed>,
+    /// The plain multiples of `t` in arguments of `sin`, `cos`, `tan` and `exp` (`3*t`), each
+    /// read as a rate in rad/s (1/s) times the time; each once, by expression in file order.
+    pub rates: Vec<Expr>,
     /// The balance or the energies.
     pub system: System,
 }

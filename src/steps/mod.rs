@@ -22,6 +22,8 @@ pub enum Rule {
     Lagrange,
     /// The prescribed motions (and their derivatives) substituted.
     PrescribedMotion,
+    /// A plain number times `t` in a sinusoid's argument read as a rate in rad/s.
+    PlainRate,
     /// First-order Taylor expansion about the equilibrium.
     SmallAngle,
     /// Products of sinusoids in the forcing rewritten as sums (product-to-sum identities).
@@ -78,6 +80,7 @@ impl Rule {
             Rule::MomentBalance => "moment-balance",
             Rule::Lagrange => "lagrange",
             Rule::PrescribedMotion => "prescribed-motion",
+            Rule::PlainRate => "plain-rate",
             Rule::SmallAngle => "small-angle",
             Rule::ProductToSum => "product-to-sum",
             Rule::EquationOfMotion => "equation-of-motion",

@@ -240,6 +240,46 @@ pub enum DimError {
     },
 }
 
+/// True for `t` times plain numbers (and `pi`): `3*t`, `t/2`, `2*pi*t`, `t`.
+fn is_plain_rate(term: &Expr) -> bool {
+    let factors = term.factors();
+    factors
+        .iter()
+        .filter(|f| f.as_sym().is_some_and(Symbol::is_time))
+        .count()
+        == 1
+        && factors
+            .iter()
+            .all(|f| f.as_sym().is_some_and(Symbol::is_time) || !f.has_symbols())
+}
+
+/// The terms `c*t` with a plain number `c` in the arguments of `sin`, `cos`, `tan` and `exp`
+/// in `e`, each once, in the order met: [`infer`] reads each as a rate of `c` rad/s (1/s)
+/// times the time, and the derivation states that it did.
+pub fn plain_rates(e: &Expr) -> Vec<Expr> {
+    fn walk(e: &Expr, out: &mut Vec<Expr>) {
+        match e.node() {
+            Node::Func(_, arg) => {
+                for t in arg.terms() {
+                    if is_plain_rate(t) && !out.contains(t) {
+                        out.push(t.clone());
+                    }
+                }
+                walk(arg, out);
+            }
+            Node::Add(xs) | Node::Mul(xs) => xs.iter().for_each(|x| walk(x, out)),
+            Node::Pow(b, x) => {
+                walk(b, out);
+                walk(x, out);
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(e, &mut out);
+    out
+}
+
 /// The dimension of `e`, given the dimension of each symbol (`None` for an unknown symbol).
 ///
 /// Numbers and π are dimensionless; the terms of a sum must share one dimension; a product
@@ -294,7 +334,21 @@ pub fn infer(
             }
         }
         Node::Func(func, arg) => {
-            let found = infer(arg, dim_of)?;
+            // A plain number times `t` (`3*t`, `2*pi*t`) is read as a rate in rad/s (1/s)
+            // times the time: dimensionless (see `plain_rates`).
+            let found = if arg.terms().iter().any(is_plain_rate) {
+                let mut found = Dimension::dimensionless();
+                for term in arg.terms().iter().filter(|t| !is_plain_rate(t)) {
+                    let d = infer(term, dim_of)?;
+                    if !d.is_dimensionless() {
+                        found = d;
+                        break;
+                    }
+                }
+                found
+            } else {
+                infer(arg, dim_of)?
+            };
             if found.is_dimensionless() {
                 Ok(found)
             } else {
