@@ -548,11 +548,23 @@ fn exact_decimal(e: &Expr) -> Option<String> {
 }
 
 /// A value as inline MathML: as written when that is an expression (`l/2`, `4*pi`), then
-/// the exact value as a decimal where one shows it exactly, else as printed.
+/// the exact value as a decimal where one shows it exactly (`10^-8` and `2 × 10^11` with an
+/// exponent), else as printed.
 fn value_mathml(written: Option<&Expr>, exact: &Expr) -> String {
-    let exact_ml = match exact_decimal(exact) {
-        Some(dec) => format!("<mn>{}</mn>", dec.replace('-', "−")),
-        None => print::mathml(exact),
+    let scientific = exact.as_num().and_then(|q| {
+        let v = value(exact)?;
+        let text = print::sentence::plain_decimal(v);
+        let back = crate::expr::parse_decimal(text.trim_start_matches('-')).ok()?;
+        let back = if v < 0.0 { -back } else { back };
+        (text.contains('e') && &back == q).then(|| {
+            use print::sentence::Markup;
+            super::sentence::Html.decimal(v)
+        })
+    });
+    let exact_ml = match (scientific, exact_decimal(exact)) {
+        (Some(ml), _) => ml,
+        (None, Some(dec)) => format!("<mn>{}</mn>", dec.replace('-', "−")),
+        (None, None) => print::mathml(exact),
     };
     let written_ml = written
         .filter(|w| w.as_num().is_none())
@@ -1502,6 +1514,20 @@ fn fallback(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn values_with_exponents_are_shown_with_a_power_of_ten() {
+        let tiny = Expr::num(crate::expr::Rational::new(1.into(), 100_000_000.into()));
+        let ml = value_mathml(None, &tiny);
+        assert!(ml.contains("<msup><mn>10</mn><mn>−8</mn></msup>"), "{ml}");
+        let big = Expr::int(200_000_000_000);
+        assert!(value_mathml(None, &big).contains("<mn>2</mn><mo>×</mo>"));
+        // A short decimal stays as it is.
+        assert_eq!(
+            value_mathml(None, &Expr::ratio(1, 100)),
+            "<math><mn>0.01</mn></math>"
+        );
+    }
 
     #[test]
     fn escapes() {
