@@ -1183,6 +1183,10 @@ struct EomCtx {
     prescribed: Vec<Row>,
     /// The plain multiples of `t` read as rates (`3 t`), LaTeX math.
     rates: Vec<String>,
+    /// Forcing terms that multiply sinusoids, each rewritten as a sum (product-to-sum).
+    product_to_sum: Vec<Row>,
+    /// The sentence of that step (with the identities it used), LaTeX.
+    product_to_sum_text: String,
 }
 
 #[derive(Debug, Serialize)]
@@ -2012,6 +2016,12 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
             .collect(),
         linear: rows(std::slice::from_ref(&d.eom.linear), linear_cite).remove(0),
         rates: m.rates.iter().map(latex).collect(),
+        product_to_sum: first_step(d, Stage::Model, Rule::ProductToSum)
+            .map(|(_, s)| s.equations.iter().map(row).collect())
+            .unwrap_or_default(),
+        product_to_sum_text: first_step(d, Stage::Model, Rule::ProductToSum)
+            .map(|(_, s)| sentence(&Latex, &s.text))
+            .unwrap_or_default(),
         prescribed: first_step(d, Stage::Model, Rule::PrescribedMotion)
             .map(|(_, s)| {
                 s.equations
