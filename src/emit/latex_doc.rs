@@ -1187,6 +1187,19 @@ struct EomCtx {
     product_to_sum: Vec<Row>,
     /// The sentence of that step (with the identities it used), LaTeX.
     product_to_sum_text: String,
+    /// The prescribed motions as the problem states them.
+    motions: Vec<MotionCtx>,
+}
+
+/// A prescribed motion for the problem statement.
+#[derive(Debug, Serialize)]
+struct MotionCtx {
+    /// Its name, LaTeX math.
+    name: String,
+    /// Its expression in `t`, LaTeX math.
+    expr: String,
+    /// Its description, escaped ("prescribed motion" when the file gives none).
+    about: String,
 }
 
 #[derive(Debug, Serialize)]
@@ -2016,6 +2029,19 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
             .collect(),
         linear: rows(std::slice::from_ref(&d.eom.linear), linear_cite).remove(0),
         rates: m.rates.iter().map(latex).collect(),
+        motions: m
+            .prescribed
+            .iter()
+            .map(|p| MotionCtx {
+                name: latex(&Expr::var(&p.name)),
+                expr: latex(&p.expr),
+                about: if p.about.is_empty() {
+                    "motion".to_string()
+                } else {
+                    escape_latex(&p.about)
+                },
+            })
+            .collect(),
         product_to_sum: first_step(d, Stage::Model, Rule::ProductToSum)
             .map(|(_, s)| s.equations.iter().map(row).collect())
             .unwrap_or_default(),
