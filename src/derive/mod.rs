@@ -288,31 +288,26 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     // prescribed motions substituted: after the balance as the file writes it, and into the
     // energies before Lagrange's equation differentiates them (a motion of t has a total
     // time derivative of its own).
+    let prescribed = prescribed_values(model)?;
+    let motions: BTreeMap<Symbol, Expr> = prescribed.iter().cloned().collect();
+    let substitute = |t: &mut Term| t.expr = t.expr.subs(&motions);
     let (lhs_terms, rhs_terms) = match &model.system {
         System::Balance { .. } => {
-            let (l, r) = equation_pieces(model, &qs, &mut log)?;
-            let (l, r) = (
-                substitute_prescribed(model, &l)?,
-                substitute_prescribed(model, &r)?,
-            );
-            record_prescribed(model, Some((&l, &r)), &mut log)?;
+            let (mut l, mut r) = equation_pieces(model, &qs, &mut log)?;
+            if !prescribed.is_empty() {
+                l.iter_mut().chain(&mut r).for_each(substitute);
+                record_prescribed(model, &prescribed, Some((&l, &r)), &mut log);
+            }
             (l, r)
         }
-        System::Energy { .. } if !model.prescribed.is_empty() => {
-            record_prescribed(model, None, &mut log)?;
+        System::Energy { .. } if !prescribed.is_empty() => {
+            record_prescribed(model, &prescribed, None, &mut log);
             let mut substituted = model.clone();
-            if let System::Energy {
-                kinetic,
-                potential,
-                dissipation,
-                forces,
-            } = &mut substituted.system
-            {
-                for t in [kinetic, potential].into_iter().chain(dissipation.as_mut()) {
-                    *t = substitute_prescribed(model, std::slice::from_ref(t))?.remove(0);
-                }
-                *forces = substitute_prescribed(model, forces)?;
-            }
+            substituted
+                .system
+                .terms_mut()
+                .into_iter()
+                .for_each(substitute);
             equation_pieces(&substituted, &qs, &mut log)?
         }
         System::Energy { .. } => equation_pieces(model, &qs, &mut log)?,
@@ -992,52 +987,21 @@ fn prescribed_values(model: &Model) -> Result<Vec<(Symbol, Expr)>, DeriveError> 
     Ok(out)
 }
 
-/// The terms with every prescribed motion and derivative substituted.
-fn substitute_prescribed(model: &Model, terms: &[Term]) -> Result<Vec<Term>, DeriveError> {
-    if model.prescribed.is_empty() {
-        return Ok(terms.to_vec());
-    }
-    let map: BTreeMap<Symbol, Expr> = prescribed_values(model)?.into_iter().collect();
-    Ok(terms
-        .iter()
-        .map(|t| Term {
-            expr: t.expr.subs(&map),
-            ..t.clone()
-        })
-        .collect())
-}
-
-/// Records the `prescribed-motion` step: each prescribed motion and the derivatives of it
-/// that the system uses, and, for a balance, the balance after substitution.
+/// Records the `prescribed-motion` step: each prescribed motion (`values`, from
+/// [`prescribed_values`]) and the derivatives of it that the system uses, and, for a balance,
+/// the balance after substitution.
 fn record_prescribed(
     model: &Model,
+    values: &[(Symbol, Expr)],
     balance: Option<(&[Term], &[Term])>,
     log: &mut StepLog,
-) -> Result<(), DeriveError> {
-    if model.prescribed.is_empty() {
-        return Ok(());
-    }
-    let used = |s: &Symbol| {
-        let exprs: Vec<&Expr> = match &model.system {
-            System::Balance { terms, .. } => terms.iter().map(|t| &t.expr).collect(),
-            System::Energy {
-                kinetic,
-                potential,
-                dissipation,
-                forces,
-            } => [kinetic, potential]
-                .into_iter()
-                .chain(dissipation)
-                .chain(forces)
-                .map(|t| &t.expr)
-                .collect(),
-        };
-        exprs.iter().any(|e| e.contains(s))
-    };
-    let mut eqs: Vec<Equation> = prescribed_values(model)?
-        .into_iter()
+) {
+    let written = model.system.terms();
+    let used = |s: &Symbol| written.iter().any(|t| t.expr.contains(s));
+    let mut eqs: Vec<Equation> = values
+        .iter()
         .filter(|(s, _)| s.primes() == 0 || used(s))
-        .map(|(s, e)| Equation::new(Expr::sym(s), e))
+        .map(|(s, e)| Equation::new(Expr::sym(s.clone()), e.clone()))
         .collect();
     let mut names = Sentence::default();
     for (i, p) in model.prescribed.iter().enumerate() {
@@ -1059,7 +1023,6 @@ fn record_prescribed(
             .and(" is a known function of time, substituted into the energies before Lagrange's equation differentiates them."),
     };
     log.push(Rule::PrescribedMotion, text, eqs);
-    Ok(())
 }
 
 /// Substitutes the solution into the equation of motion and the initial conditions; the

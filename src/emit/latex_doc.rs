@@ -2004,6 +2004,7 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
             }
         }
     }
+    let product_to_sum = first_step(d, Stage::Model, Rule::ProductToSum).map(|(_, s)| s);
     let linear_cite = first_step(d, Stage::Model, Rule::EquationOfMotion)
         .and_then(|(_, s)| s.cites)
         .filter(|_| cites_module(d));
@@ -2042,11 +2043,11 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
                 },
             })
             .collect(),
-        product_to_sum: first_step(d, Stage::Model, Rule::ProductToSum)
-            .map(|(_, s)| s.equations.iter().map(row).collect())
+        product_to_sum: product_to_sum
+            .map(|s| s.equations.iter().map(row).collect())
             .unwrap_or_default(),
-        product_to_sum_text: first_step(d, Stage::Model, Rule::ProductToSum)
-            .map(|(_, s)| sentence(&Latex, &s.text))
+        product_to_sum_text: product_to_sum
+            .map(|s| sentence(&Latex, &s.text))
             .unwrap_or_default(),
         prescribed: first_step(d, Stage::Model, Rule::PrescribedMotion)
             .map(|(_, s)| {

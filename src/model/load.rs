@@ -165,23 +165,7 @@ fn dim_label(e: &DimError) -> String {
 /// The plain multiples of `t` read as rates in the prescribed motions and the system's
 /// expressions, each once, expression by expression in file order.
 fn plain_rates(system: &System, prescribed: &[Prescribed]) -> Vec<Expr> {
-    let terms: Vec<&Expr> = match system {
-        System::Balance { inertia, terms } => std::iter::once(inertia)
-            .chain(terms)
-            .map(|t| &t.expr)
-            .collect(),
-        System::Energy {
-            kinetic,
-            potential,
-            dissipation,
-            forces,
-        } => [kinetic, potential]
-            .into_iter()
-            .chain(dissipation)
-            .chain(forces)
-            .map(|t| &t.expr)
-            .collect(),
-    };
+    let terms = system.terms().into_iter().map(|t| &t.expr);
     let mut out: Vec<Expr> = Vec::new();
     for e in prescribed.iter().map(|p| &p.expr).chain(terms) {
         for r in units::plain_rates(e) {

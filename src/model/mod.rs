@@ -129,6 +129,43 @@ pub enum System {
     },
 }
 
+impl System {
+    /// Every expression the file writes for the system, in file order: the inertia and the
+    /// terms of a balance, or the energies and the generalised forces.
+    pub fn terms(&self) -> Vec<&Term> {
+        match self {
+            System::Balance { inertia, terms } => std::iter::once(inertia).chain(terms).collect(),
+            System::Energy {
+                kinetic,
+                potential,
+                dissipation,
+                forces,
+            } => [kinetic, potential]
+                .into_iter()
+                .chain(dissipation)
+                .chain(forces)
+                .collect(),
+        }
+    }
+
+    /// [`System::terms`], to change them in place.
+    pub fn terms_mut(&mut self) -> Vec<&mut Term> {
+        match self {
+            System::Balance { inertia, terms } => std::iter::once(inertia).chain(terms).collect(),
+            System::Energy {
+                kinetic,
+                potential,
+                dissipation,
+                forces,
+            } => [kinetic, potential]
+                .into_iter()
+                .chain(dissipation)
+                .chain(forces)
+                .collect(),
+        }
+    }
+}
+
 /// A validated derivation file.
 #[derive(Clone, Debug, Serialize)]
 pub struct Model {
