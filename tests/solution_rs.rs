@@ -1038,7 +1038,7 @@ fn near_resonance_file_keeps_its_digits_in_position() {
         let value = line.split('"').nth(1).expect("a quoted value");
         let text = base.replace(line, &line.replace(value, omega));
         let d = derive_text("near.toml", &text);
-        assert!(harmonic::near_resonance(&d), "{omega}");
+        assert!(harmonic::response::uses_kernel(&d), "{omega}");
         let solution = render(&d);
         assert!(
             solution.contains("position_with(&Parameters::default(), t)"),

@@ -2108,7 +2108,7 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
     }
     let n = PLOT_SAMPLES - 1;
     let times: Vec<f64> = (0..=n).map(|i| duration * i as f64 / n as f64).collect();
-    let samples = crate::evaluate_positions(d, &times).ok()?;
+    let samples = crate::response::evaluate_positions(d, &times).ok()?;
     let envelope = d
         .beats
         .as_ref()

@@ -279,7 +279,7 @@ fn context(d: &Derivation) -> Result<SolutionContext, EmitError> {
     let mut numeric = numeric;
     if let Some(n) = numeric
         .as_mut()
-        .filter(|_| has_default && crate::near_resonance(d))
+        .filter(|_| has_default && crate::response::uses_kernel(d))
     {
         let delegate = |which: &str, f: &FnContext| FnContext {
             closed_form: f.closed_form.clone(),
