@@ -687,3 +687,61 @@ fn js_printer_agrees_with_eval() {
     }
     assert!(checked >= 150, "only {checked} finite cases were compared");
 }
+
+#[path = "support/sweep.rs"]
+mod sweep;
+
+/// Every digit near every resonance in the page (issue #23): with the driving frequency set
+/// by the query from a relative 1e-15 to 1 off `omega_n` on both sides and onto it, the
+/// page's peak over its grid (the full-precision `data-value` of `#peak`) agrees to 1e-12
+/// with `harmonic::evaluate`'s (itself checked against a 320-bit reference in
+/// tests/detuning_sweep.rs), for a polynomial factor, a phase with light damping, and an
+/// extra term with a tiny damper.
+#[test]
+fn page_keeps_every_digit_at_every_detuning() {
+    let Some(browser) = skip() else {
+        return;
+    };
+    use sweep::{file, frequencies, SHAPES};
+    let root = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser-sweep");
+    let _ = std::fs::remove_dir_all(&root);
+    let templates = harmonic::emit::Templates::new().expect("templates");
+    for (i, (shape, c)) in [
+        (&SHAPES[2], None),
+        (&SHAPES[4], Some("0.12")),
+        (&SHAPES[5], Some("0.0000006")),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let source = |omega: &str| {
+            file(shape.forcing, shape.f_unit, shape.g_unit, c, omega)
+                .replace("name = \"sweep\"", &format!("name = \"sweep_{i}\""))
+        };
+        let dir = harmonic::emit::write_all(&derive("sweep.toml", &source("6")), &templates, &root)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let page = dir.join("index.html");
+        let detunings = frequencies();
+        let urls: Vec<String> = detunings
+            .iter()
+            .map(|(_, omega)| file_url(&page, &format!("?omega={omega}")))
+            .collect();
+        let doms = dump_pages(browser, &urls, None);
+        for ((detuning, omega), dom) in detunings.iter().zip(&doms) {
+            let what = format!(
+                "{} with c = {c:?} at omega = {omega} ({detuning})",
+                shape.forcing
+            );
+            check_ran(dom, &what);
+            let got: f64 = attribute_of(dom, "peak", "data-value")
+                .and_then(|v| v.parse().ok())
+                .unwrap_or_else(|| panic!("{what}: no data-value on #peak"));
+            let expected = peak(&derive("sweep.toml", &source(omega)));
+            assert!(
+                (got - expected).abs() <= 1e-12 * expected,
+                "{what}: the page's peak {got:e}, evaluate's {expected:e} (relative {:e})",
+                (got - expected).abs() / expected
+            );
+        }
+    }
+}

@@ -452,7 +452,7 @@ fn several_frequencies_each_at_resonance() {
             .replace("OMEGA2", omega2);
         let d = derive_text("two_tones.toml", &text);
         let solution = render(&d);
-        assert!(solution.contains("fn forced("), "{solution}");
+        assert!(solution.contains("kernel::response("), "{solution}");
         let scenarios = [
             Scenario {
                 label: "default",
@@ -520,11 +520,13 @@ terms = [
 "#;
 
 #[test]
-fn other_forcing_chooses_the_general_case_at_run_time() {
+fn a_ramp_is_a_drive_of_the_kernel() {
     let d = derive_text("ramp.toml", RAMP);
     let solution = render(&d);
-    assert!(solution.contains("RESONANCE_TOLERANCE"), "{solution}");
-    assert!(!solution.contains("fn forced("), "{solution}");
+    // One response plan for every forcing: the cosine and the ramp are both drives of the
+    // kernel, and nothing is chosen at run time.
+    assert!(solution.contains("kernel::response("), "{solution}");
+    assert!(!solution.contains("TOLERANCE"), "{solution}");
     let scenarios = [
         Scenario {
             label: "default",
@@ -708,7 +710,10 @@ terms = [ { label = "spring", expr = "-k*y" } ]
     let d = derive_text("free.toml", text);
     let solution = render(&d);
     assert!(solution.contains("pub y0: f64,"), "{solution}");
-    assert!(!solution.contains("fn forced("), "{solution}");
+    assert!(
+        solution.contains("kernel::response(0.0, k / m, y0, v0, &[], t)"),
+        "{solution}"
+    );
     let scenarios = [Scenario {
         label: "default",
         parameters: "base",
@@ -743,9 +748,8 @@ fn damped_solutions_compile_and_agree() {
         assert!(d.damping.is_some(), "{name}");
         let solution = render(&d);
         for needle in [
-            "fn transient(",
-            "fn steady_state(",
-            "const CRITICAL_TOLERANCE: f64 = 1e-9;",
+            "mod kernel {",
+            "kernel::response(c / ",
             "zeta = c/(2*sqrt(",
         ] {
             assert!(
@@ -915,10 +919,10 @@ fn damped_several_frequencies() {
     }
 }
 
-/// A ramp force with a damper is outside the family of the helpers: the general cases of the
-/// three regimes are chosen at run time from zeta.
+/// A ramp force with a damper, in the three damping regimes: the kernel needs no choice of
+/// regime either.
 #[test]
-fn damped_other_forcing_chooses_the_regime_at_run_time() {
+fn a_damped_ramp_is_a_drive_of_the_kernel_in_every_regime() {
     let damped = RAMP
         .replace(
             "G     =",
@@ -930,9 +934,8 @@ fn damped_other_forcing_chooses_the_regime_at_run_time() {
         );
     let d = derive_text("ramp_damped.toml", &damped.replace("CVALUE", "20"));
     let solution = render(&d);
-    assert!(solution.contains("CRITICAL_TOLERANCE"), "{solution}");
-    assert!(solution.contains("let omega_d = "), "{solution}");
-    assert!(!solution.contains("fn transient("), "{solution}");
+    assert!(solution.contains("kernel::response("), "{solution}");
+    assert!(!solution.contains("TOLERANCE"), "{solution}");
     let scenarios = [
         Scenario {
             label: "default",
@@ -986,7 +989,10 @@ terms = [ { label = "spring", expr = "-k*y" }, { label = "damper", expr = "-c*y'
 "#;
     let d = derive_text("free_damped.toml", &text.replace("CVALUE", "1"));
     let solution = render(&d);
-    assert!(!solution.contains("fn forced("), "{solution}");
+    assert!(
+        solution.contains("kernel::response(c / m, k / m, y0, v0, &[], t)"),
+        "{solution}"
+    );
     let scenarios = [
         Scenario {
             label: "default",
@@ -1054,5 +1060,73 @@ fn near_resonance_file_keeps_its_digits_in_position() {
         );
         compare_with_evaluate(&probe, &d, "numeric", 1e-12);
         check_finite_difference(&probe, "numeric", 1e-6);
+    }
+}
+
+#[path = "support/fixed.rs"]
+mod fixed;
+#[path = "support/sweep.rs"]
+mod sweep;
+
+/// Every digit near every resonance in the emitted code (issue #23): `position_with` and
+/// `velocity_with`, with the driving frequency moved from a relative 1e-15 to 1 off
+/// `omega_n` on both sides and onto it, agree to 1e-12 of the peak with the exact closed form
+/// of each detuned file evaluated in 320-bit fixed point (tests/support/fixed.rs), for a
+/// polynomial factor, a phase with light damping, and an extra term with a tiny damper.
+#[test]
+fn emitted_code_keeps_every_digit_at_every_detuning() {
+    use sweep::{file, frequencies, SHAPES};
+    for (shape, c) in [
+        (&SHAPES[2], None),
+        (&SHAPES[4], Some("0.12")),
+        (&SHAPES[5], Some("0.0000006")),
+    ] {
+        let source = |omega: &str| file(shape.forcing, shape.f_unit, shape.g_unit, c, omega);
+        let solution = render(&derive_text("sweep.toml", &source("6")));
+        let detunings = frequencies();
+        let labels: Vec<String> = (0..detunings.len()).map(|i| format!("d{i}")).collect();
+        let parameters: Vec<String> = detunings
+            .iter()
+            .map(|(_, omega)| {
+                let literal = if omega.contains('.') {
+                    omega.clone()
+                } else {
+                    format!("{omega}.0")
+                };
+                format!("Parameters {{ omega: {literal}, ..base }}")
+            })
+            .collect();
+        let scenarios: Vec<Scenario> = labels
+            .iter()
+            .zip(&parameters)
+            .map(|(label, parameters)| Scenario { label, parameters })
+            .collect();
+        let probe = compile_and_probe(&solution, true, &scenarios);
+        for (label, (detuning, omega)) in labels.iter().zip(&detunings) {
+            let d = derive_text("sweep.toml", &source(omega));
+            let case = d.numeric.as_ref().expect("numbers");
+            let exact: Vec<(f64, f64)> = TIMES
+                .iter()
+                .map(|&t| {
+                    let t = fixed::Fx::from_f64(t);
+                    (
+                        fixed::reference(&case.response, &t).to_f64(),
+                        fixed::reference(&case.velocity, &t).to_f64(),
+                    )
+                })
+                .collect();
+            let peak_x = exact.iter().fold(0.0f64, |m, r| m.max(r.0.abs()));
+            let peak_v = exact.iter().fold(0.0f64, |m, r| m.max(r.1.abs()));
+            let rows = get(&probe, label);
+            for (&t, (xr, vr)) in TIMES.iter().zip(&exact) {
+                let [x, v, _, _] = rows[&t.to_bits()];
+                let (ex, ev) = ((x - xr).abs() / peak_x, (v - vr).abs() / peak_v);
+                assert!(
+                    ex <= 1e-12 && ev <= 1e-12,
+                    "{} with c = {c:?}, detuning {detuning} (omega = {omega}), t = {t}: x = {x:e} (exact {xr:e}, {ex:e} of the peak), x' = {v:e} (exact {vr:e}, {ev:e})",
+                    shape.forcing
+                );
+            }
+        }
     }
 }

@@ -138,159 +138,275 @@ pub fn velocity_with(p: &Parameters, t: f64) -> f64 {
     response_with(p, t).1
 }
 
-/// The distance |zeta - 1| of the damping ratio from 1 at or below which the damping counts as
-/// critical.
-const CRITICAL_TOLERANCE: f64 = 1e-9;
-
 /// (x(t), x'(t)) for the parameters.
 ///
 /// ```text
-/// x(t) = x_h(t) + sum over the forcing terms a cos(w t) + b sin(w t) of x_p(t)
-/// x_p: the steady state of the term, see `steady_state`; finite also at w = omega_n,
-/// since zeta > 0. x_h: the free response, see `transient`, from
-/// x_h(0) = x0 - sum of x_p(0) and x_h'(0) = v0 - sum of x_p'(0); it chooses
-/// the regime at run time: underdamped, critically damped (|zeta - 1| <= CRITICAL_TOLERANCE)
-/// or overdamped, and is accurate through zeta = 1.
-/// With zeta = 0 (the damper removed) the undamped response is used instead, which is
-/// smooth through w = omega_n (see `forced`). For 0 < zeta << 1 near resonance x_h
-/// and x_p nearly cancel at first: about a relative 1e-16 / (zeta omega_n t) is lost.
+/// x'' + a1 x' + a0 x = f(t), a1 = c/m, a0 = k/m
+/// f(t) = F0*cos(omega*t)/m
 /// ```
+///
+/// f(t) is handed to [`kernel::response`] as a sum of drives Re[c t^k e^(s t)], with the
+/// initial conditions. The kernel writes the response as divided differences of e^(z t)
+/// over the characteristic roots and each drive's s, which stay finite and accurate when two
+/// of them meet, so the same code holds at, near and far from resonance and critical damping.
 #[allow(non_snake_case)]
 fn response_with(p: &Parameters, t: f64) -> (f64, f64) {
     let Parameters { k, m, c, F0, omega, x0, v0 } = *p;
-    let omega_n = (k / m).sqrt();
-    let zeta = (1.0 / 2.0) * c / (k * m).sqrt();
-    let f0 = F0 / m;
-    if zeta == 0.0 {
-        // No damping: the undamped response, smooth through resonance.
-        let (sin_n, cos_n) = (omega_n * t).sin_cos();
-        let (xc_1, vc_1, _, _) = forced(omega_n, omega, t);
-        (
-            cos_n * x0 + f0 * xc_1 + sin_n * v0 / omega_n,
-            cos_n * v0 + f0 * vc_1 - omega_n * sin_n * x0,
-        )
-    } else {
-        // Damped: the free response plus the steady state.
-        let (xp_1, vp_1, xp0_1, vp0_1) = steady_state(omega_n, zeta, omega, f0, 0.0, t);
-        let (x_h, v_h) = transient(omega_n, zeta, x0 - xp0_1, v0 - vp0_1, t);
-        (
-            x_h + xp_1,
-            v_h + vp_1,
-        )
+    let drives = [
+        kernel::Drive {
+            c: kernel::C::new(F0 / m, 0.0),
+            s: kernel::C::new(0.0, omega),
+            k: 0,
+        },
+    ];
+    kernel::response(c / m, k / m, x0, v0, &drives, t)
+}
+
+// The response kernel of harmonic (`src/response/kernel.rs`), copied verbatim.
+mod kernel {
+    //! The response of `q'' + a1 q' + a0 q = f(t)`, `f(t) = sum of Re[c t^k e^(s t)]`, from
+    //! `q(0) = x0` and `q'(0) = v0`, evaluated without cancellation for every forcing frequency,
+    //! damping and time, at resonance, near it and far from it.
+    //!
+    //! With the characteristic roots `l1`, `l2` of `z^2 + a1 z + a0` and `E[z_0, ..., z_n]` the
+    //! divided difference of `z -> e^(z t)` at the nodes `z_i`:
+    //!
+    //! ```text
+    //! q(t)  = x0 (e^(l2 t) - l2 E[l1, l2]) + v0 E[l1, l2] + sum of Re[c k! E[l1, l2, s, ..., s]]
+    //! q'(t) = -a0 x0 E[l1, l2] + v0 (l1 E[l1, l2] + e^(l2 t)) + sum of Re[c k! (s E[N] + E[N - s])]
+    //! ```
+    //!
+    //! where `s` is repeated `k + 1` times in the multiset `N` of a drive, and `N - s` is `N`
+    //! with one `s` less. The response from rest to `e^(s t)` is the convolution of the impulse
+    //! response `E[l1, l2]` with it, `E[l1, l2, s]`, and differentiating `k` times in `s` gives
+    //! `t^k e^(s t)`; a velocity is the divided difference of `z e^(z t)`, which Leibniz's rule
+    //! for divided differences writes as above.
+    //!
+    //! A divided difference is a smooth function of its nodes: it has no singularity where two
+    //! nodes meet (a resonance `s = l1`, critical damping `l1 = l2`), so nothing here chooses a
+    //! case. What would lose digits is only the textbook way of computing it near such a meeting,
+    //! `(e^(a t) - e^(b t)) / (a - b)`. [`divided_difference`] therefore groups the nodes into
+    //! clusters that lie within [`CLUSTER`] of each other in `z t` and sums a cluster's divided
+    //! differences from their Taylor series about the cluster's mean (a series in the detuning
+    //! times `t`); only nodes of different clusters are combined by the recurrence, whose
+    //! denominators are then at least [`CLUSTER`].
+    //!
+    //! This file is self-contained: harmonic compiles it as `response::kernel`, and copies it
+    //! verbatim into every emitted `solution.rs`.
+
+    use std::ops::{Add, Div, Mul, Neg, Sub};
+
+    /// A complex number `re + i im`.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct C {
+        /// The real part.
+        pub re: f64,
+        /// The imaginary part.
+        pub im: f64,
     }
-}
 
-/// The responses from rest (zero initial position and velocity) of
-/// `q'' + wn^2 q = cos(w t)` and of `q'' + wn^2 q = sin(w t)`, with their velocities:
-/// `(c, c', s, s')`, where
-///
-/// ```text
-/// c(t) = (cos(w t) - cos(wn t)) / (wn^2 - w^2)
-/// s(t) = (sin(w t) - (w/wn) sin(wn t)) / (wn^2 - w^2)
-/// ```
-///
-/// Both are written with the half sum h = (wn + w) t / 2 and the half difference
-/// e = (wn - w) t / 2 of the phases, so that no digits are lost to cancellation near
-/// resonance and w = wn needs no special case (there c(t) = t sin(wn t) / (2 wn), Eq. (21)):
-///
-/// ```text
-/// c(t)  = (t^2 / 2) sinc(h) sinc(e)
-/// c'(t) = (t / 2) (cos(h) sinc(e) + sinc(h) cos(e))
-/// s(t)  = (t / (2 wn)) (sinc(h) cos(e) - cos(h) sinc(e))
-/// s'(t) = w c(t)
-/// ```
-fn forced(wn: f64, w: f64, t: f64) -> (f64, f64, f64, f64) {
-    let h = 0.5 * (wn + w) * t;
-    let e = 0.5 * (wn - w) * t;
-    let (sin_h, cos_h) = h.sin_cos();
-    let (sin_e, cos_e) = e.sin_cos();
-    let sinc_h = sinc(h, sin_h);
-    let sinc_e = sinc(e, sin_e);
-    let c = 0.5 * t * t * sinc_h * sinc_e;
-    let c_dot = 0.5 * t * (cos_h * sinc_e + sinc_h * cos_e);
-    let s = 0.5 * t / wn * (sinc_h * cos_e - cos_h * sinc_e);
-    (c, c_dot, s, w * c)
-}
+    impl C {
+        /// `re + i im`.
+        pub const fn new(re: f64, im: f64) -> C {
+            C { re, im }
+        }
 
-/// sin(u) / u from u and sin(u); 1 at u = 0 (exact in f64 for |u| < 1e-8).
-fn sinc(u: f64, sin_u: f64) -> f64 {
-    if u.abs() < 1e-8 {
-        1.0
-    } else {
-        sin_u / u
+        /// `|z|`.
+        pub fn abs(self) -> f64 {
+            self.re.hypot(self.im)
+        }
+
+        /// `e^z`.
+        pub fn exp(self) -> C {
+            let m = self.re.exp();
+            let (sin, cos) = self.im.sin_cos();
+            C::new(m * cos, m * sin)
+        }
+
+        /// `x z` for a real `x`.
+        pub fn scale(self, x: f64) -> C {
+            C::new(self.re * x, self.im * x)
+        }
     }
-}
 
-/// The steady state of `q'' + 2 zeta wn q' + wn^2 q = a cos(w t) + b sin(w t)`,
-/// `q_p(t) = As cos(w t) + Bs sin(w t)`, with its velocity and their values at t = 0:
-/// `(q_p(t), q_p'(t), q_p(0), q_p'(0))`, where
-///
-/// ```text
-/// D  = (wn^2 - w^2)^2 + (2 zeta wn w)^2
-/// As = (a (wn^2 - w^2) - b 2 zeta wn w) / D
-/// Bs = (a 2 zeta wn w + b (wn^2 - w^2)) / D
-/// ```
-///
-/// that is, the amplitude sqrt(As^2 + Bs^2) = sqrt(a^2 + b^2) / sqrt(D). With damping D > 0,
-/// also at w = wn; a constant force is w = 0, b = 0 (q_p = a / wn^2).
-fn steady_state(wn: f64, zeta: f64, w: f64, a: f64, b: f64, t: f64) -> (f64, f64, f64, f64) {
-    let detuning = (wn - w) * (wn + w);
-    let damping = 2.0 * zeta * wn * w;
-    let d = detuning * detuning + damping * damping;
-    let cos_coefficient = (a * detuning - b * damping) / d;
-    let sin_coefficient = (a * damping + b * detuning) / d;
-    let (sin_w, cos_w) = (w * t).sin_cos();
-    (
-        cos_coefficient * cos_w + sin_coefficient * sin_w,
-        w * (sin_coefficient * cos_w - cos_coefficient * sin_w),
-        cos_coefficient,
-        w * sin_coefficient,
-    )
-}
+    impl Add for C {
+        type Output = C;
+        fn add(self, b: C) -> C {
+            C::new(self.re + b.re, self.im + b.im)
+        }
+    }
 
-/// The free response of `q'' + 2 zeta wn q' + wn^2 q = 0` from `q(0) = x0`, `q'(0) = v0`,
-/// with its velocity: `(q(t), q'(t))`. With the decay rate a = zeta wn and
-/// wd^2 = wn^2 (1 - zeta^2),
-///
-/// ```text
-/// q(t)  = e^(-a t) (x0 C(t) + (v0 + a x0) S(t))
-/// q'(t) = e^(-a t) (v0 C(t) - (a v0 + wn^2 x0) S(t))
-/// ```
-///
-/// where the regime is chosen at run time from zeta:
-///
-/// ```text
-/// underdamped,       |zeta| < 1: C = cos(wd t),  S = sin(wd t) / wd
-/// critically damped, |zeta| = 1: C = 1,          S = t
-/// overdamped,        |zeta| > 1: C = cosh(s t),  S = sinh(s t) / s,  s = wn sqrt(zeta^2 - 1)
-/// ```
-///
-/// Within CRITICAL_TOLERANCE of |zeta| = 1 the Taylor series in u = wd^2 t^2 is cut after its
-/// second term, C = 1 - u/2 and S = t (1 - u/6), so nothing is divided by a vanishing wd or
-/// s and the error, of order u^2, is below the rounding error. Overdamped, the exponentials
-/// are combined as e^(-a t) C = g (1 + m/2) and e^(-a t) S = -g m / (2 s), with
-/// g = e^(-(a - s) t), a - s = wn^2 / (a + s), and m = expm1(-2 s t): nothing overflows and
-/// nothing cancels, also for zeta >> 1.
-fn transient(wn: f64, zeta: f64, x0: f64, v0: f64, t: f64) -> (f64, f64) {
-    let a = zeta * wn;
-    let wd2 = wn * wn * (1.0 - zeta) * (1.0 + zeta);
-    let (c, s) = if (zeta.abs() - 1.0).abs() <= CRITICAL_TOLERANCE {
-        let decay = (-a * t).exp();
-        let u = wd2 * t * t;
-        (decay * (1.0 - u / 2.0), decay * t * (1.0 - u / 6.0))
-    } else if zeta.abs() < 1.0 {
-        let wd = wd2.sqrt();
-        let decay = (-a * t).exp();
-        let (sin_d, cos_d) = (wd * t).sin_cos();
-        (decay * cos_d, decay * sin_d / wd)
-    } else {
-        let s = (-wd2).sqrt();
-        let g = (-wn * wn / (a + s) * t).exp();
-        let m = (-2.0 * s * t).exp_m1();
-        (g * (1.0 + 0.5 * m), -g * m / (2.0 * s))
-    };
-    (
-        x0 * c + (v0 + a * x0) * s,
-        v0 * c - (a * v0 + wn * wn * x0) * s,
-    )
+    impl Sub for C {
+        type Output = C;
+        fn sub(self, b: C) -> C {
+            C::new(self.re - b.re, self.im - b.im)
+        }
+    }
+
+    impl Mul for C {
+        type Output = C;
+        fn mul(self, b: C) -> C {
+            C::new(
+                self.re * b.re - self.im * b.im,
+                self.re * b.im + self.im * b.re,
+            )
+        }
+    }
+
+    impl Div for C {
+        type Output = C;
+        /// Smith's algorithm: no overflow or underflow in `|b|^2`.
+        fn div(self, b: C) -> C {
+            if b.re.abs() >= b.im.abs() {
+                let r = b.im / b.re;
+                let d = b.re + b.im * r;
+                C::new((self.re + self.im * r) / d, (self.im - self.re * r) / d)
+            } else {
+                let r = b.re / b.im;
+                let d = b.re * r + b.im;
+                C::new((self.re * r + self.im) / d, (self.im * r - self.re) / d)
+            }
+        }
+    }
+
+    impl Neg for C {
+        type Output = C;
+        fn neg(self) -> C {
+            C::new(-self.re, -self.im)
+        }
+    }
+
+    /// One term `Re[c t^k e^(s t)]` of the forcing per unit inertia: a constant is `s = 0`,
+    /// `A cos(w t + p)` is `c = A e^(i p)`, `s = i w`, and `A sin(w t + p)` is `c = -i A e^(i p)`.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Drive {
+        /// The complex amplitude.
+        pub c: C,
+        /// The complex frequency.
+        pub s: C,
+        /// The power of `t`.
+        pub k: u32,
+    }
+
+    /// Nodes closer than this in `z t` are summed together from a Taylor series.
+    pub const CLUSTER: f64 = 1.0;
+
+    /// The roots of `z^2 + a1 z + a0`, the one of larger magnitude first when they are real
+    /// (the other is `a0` divided by it, so that neither is lost to cancellation).
+    pub fn roots(a1: f64, a0: f64) -> (C, C) {
+        let h = -0.5 * a1;
+        let disc = h * h - a0;
+        if disc < 0.0 {
+            let w = (-disc).sqrt();
+            (C::new(h, w), C::new(h, -w))
+        } else {
+            let r = disc.sqrt();
+            let big = if h < 0.0 { h - r } else { h + r };
+            let small = if big == 0.0 { 0.0 } else { a0 / big };
+            (C::new(big, 0.0), C::new(small, 0.0))
+        }
+    }
+
+    /// `(q(t), q'(t))` of `q'' + a1 q' + a0 q = sum of the drives`, `q(0) = x0`, `q'(0) = v0`.
+    pub fn response(a1: f64, a0: f64, x0: f64, v0: f64, drives: &[Drive], t: f64) -> (f64, f64) {
+        let (l1, l2) = roots(a1, a0);
+        let e12 = divided_difference(&[l1, l2], t);
+        let e2 = l2.scale(t).exp();
+        let mut x = (e2 - l2 * e12).scale(x0) + e12.scale(v0);
+        let mut v = e12.scale(-a0 * x0) + (l1 * e12 + e2).scale(v0);
+        let mut nodes = Vec::new();
+        for d in drives {
+            nodes.clear();
+            nodes.extend([l1, l2]);
+            nodes.extend(std::iter::repeat_n(d.s, d.k as usize + 1));
+            let full = divided_difference(&nodes, t);
+            nodes.pop();
+            let rest = divided_difference(&nodes, t);
+            let k_factorial: f64 = (1..=d.k).map(f64::from).product();
+            let c = d.c.scale(k_factorial);
+            x = x + c * full;
+            v = v + c * (d.s * full + rest);
+        }
+        (x.re, v.re)
+    }
+
+    /// The divided difference of `z -> e^(z t)` at `nodes` (in any order, repeated or not).
+    pub fn divided_difference(nodes: &[C], t: f64) -> C {
+        let n = nodes.len();
+        if n == 0 {
+            return C::new(0.0, 0.0);
+        }
+        // Clusters by single linkage: each node is labelled with the first node of its cluster.
+        let mut label: Vec<usize> = (0..n).collect();
+        let mut merged = true;
+        while merged {
+            merged = false;
+            for i in 0..n {
+                for j in i + 1..n {
+                    if label[i] != label[j] && (nodes[i] - nodes[j]).scale(t).abs() <= CLUSTER {
+                        let (keep, drop) = (label[i].min(label[j]), label[i].max(label[j]));
+                        for l in label.iter_mut().filter(|l| **l == drop) {
+                            *l = keep;
+                        }
+                        merged = true;
+                    }
+                }
+            }
+        }
+        // The nodes cluster by cluster, so that a run of nodes that spans two clusters starts and
+        // ends in different ones.
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&i| (label[i], i));
+        let z: Vec<C> = order.iter().map(|&i| nodes[i]).collect();
+        let label: Vec<usize> = order.iter().map(|&i| label[i]).collect();
+        // table[i] holds E[z_i, ..., z_(i + len)] (in units of z t) after the pass for `len`.
+        let mut table: Vec<C> = z.iter().map(|zi| zi.scale(t).exp()).collect();
+        for len in 1..n {
+            for i in 0..n - len {
+                let j = i + len;
+                table[i] = if label[i] == label[j] {
+                    taylor(&z[i..=j], t)
+                } else {
+                    (table[i + 1] - table[i]) / (z[j] - z[i]).scale(t)
+                };
+            }
+        }
+        table[0].scale(t.powi(n as i32 - 1))
+    }
+
+    /// The divided difference of `w -> e^w` at the nodes `z_i t` of one cluster:
+    /// `e^c sum over p of h_p(u) / (p + m)!`, with `c` the mean node, `u_i = z_i t - c`, `m + 1`
+    /// nodes and `h_p` the complete homogeneous symmetric polynomial of degree `p`.
+    fn taylor(z: &[C], t: f64) -> C {
+        let count = z.len();
+        let m = count - 1;
+        let mean = z
+            .iter()
+            .fold(C::new(0.0, 0.0), |a, &b| a + b)
+            .scale(1.0 / count as f64);
+        let u: Vec<C> = z.iter().map(|&zi| (zi - mean).scale(t)).collect();
+        let radius = u.iter().map(|ui| ui.abs()).fold(0.0, f64::max);
+        // |h_p(u)| / (p + m)! <= radius^p / (p! m!): stop once that is below the rounding error of
+        // the sum, which is at least about e^(-radius) / m!.
+        let stop = 1e-17 * (-radius).exp();
+        let mut inverse_factorial: f64 = (1..=m).map(|i| 1.0 / i as f64).product();
+        let mut h = vec![C::new(1.0, 0.0); count];
+        let mut sum = C::new(inverse_factorial, 0.0);
+        let mut bound = 1.0;
+        for p in 1..200 {
+            // h_p(u_0..u_j) = h_p(u_0..u_(j-1)) + u_j h_(p-1)(u_0..u_j).
+            let mut previous = C::new(0.0, 0.0);
+            for (hj, &uj) in h.iter_mut().zip(&u) {
+                *hj = previous + uj * *hj;
+                previous = *hj;
+            }
+            inverse_factorial /= (p + m) as f64;
+            sum = sum + previous.scale(inverse_factorial);
+            bound *= radius / p as f64;
+            if bound <= stop {
+                break;
+            }
+        }
+        mean.scale(t).exp() * sum
+    }
 }

@@ -6,19 +6,14 @@
 //! JavaScript that evaluates the response is printed from the derivation's `Expr`s by
 //! [`print::js`].
 //!
-//! **The response in the page.** `omega_n`, `zeta` and the forcing amplitudes are computed
-//! from the parameters at run time, as in `solution.rs`; the forcing is that of the general
-//! case with no resonant frequency, grouped by frequency (`a cos(w t) + b sin(w t)`, a
-//! constant being frequency 0). Undamped, the response is the free vibration plus `a c(t) +
-//! b s(t)` per group, where `c` and `s` are the responses from rest of the template's helper
-//! `$forced(wn, w, t)`, written with the half sum and half difference of the phases and smooth
-//! through `w = omega_n` (no case is chosen, no digits are lost). Damped, it is the steady
-//! state of each group (`$steadyState`) plus the free response (`$transient`, which chooses
-//! the regime from `zeta` at run time) that makes up the initial conditions, and the undamped
-//! form when `zeta` is 0. Any other forcing falls back to the derivation's general cases,
-//! chosen at run time by the relative tolerance [`RESONANCE_TOLERANCE`] and by the damping
-//! regime; and if the general solution cannot be evaluated in the parameters at all, the page
-//! plots the response with the file's numbers, without a slider.
+//! **The response in the page.** The page evaluates the response plan
+//! ([`crate::response::Plan`]) as `solution.rs` does: the generated `$plan` computes the
+//! standard form's coefficients and the drives `Re[c t^k e^(s t)]` from the parameters, and
+//! the template's `$response` is the JavaScript port of the kernel
+//! ([`crate::response::kernel`]), accurate at, near and far from resonance and critical
+//! damping, so nothing is chosen at run time. `omega_n = sqrt(a0)` and `zeta = a1 / (2
+//! omega_n)` come from the plan; so do the forcing groups of the readouts (the drives with
+//! `k = 0` and a real part of `s` of 0 are `a cos(w t) + b sin(w t)` with `a - i b = c`).
 //!
 //! **The driving frequency.** The slider sets the parameter that makes up the first nonzero
 //! forcing frequency: that frequency must contain exactly one parameter with a value (`omega`,
@@ -46,13 +41,13 @@
 //! expressions are sums and products rebuilt from the derivation's terms with local names.
 //! Free text is escaped for HTML here (tera's autoescape is off in this crate).
 
-use super::rust_code::{harmonic_groups, Names};
+use super::rust_code::Names;
 use super::{EmitError, Templates};
 use crate::derive::{Derivation, BEATS_RELATIVE_DETUNING};
 use crate::expr::{Expr, Symbol};
 use crate::model::{Approximation, Motion, Parameter, System, Term};
 use crate::print::{self, js_ident};
-use crate::solve::{time, Case, Regime};
+use crate::response::Plan;
 use crate::steps::{Condition, Equation, Rule, Stage, Step};
 use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
@@ -63,12 +58,8 @@ pub(super) const TEMPLATE: &str = "html/index.html.tera";
 /// The number of points of the page's uniform time grid (plot and `#peak`).
 pub const PAGE_SAMPLES: usize = 2001;
 
-/// The relative detuning below which the page (and its fallback path) treats a forcing
-/// frequency as resonant.
+/// The relative detuning below which the page's readout calls a forcing frequency resonant.
 pub const RESONANCE_TOLERANCE: f64 = 1e-9;
-
-/// `|zeta - 1|` at or below which the damping counts as critical (as in `solution.rs`).
-pub const CRITICAL_TOLERANCE: f64 = 1e-9;
 
 /// Renders `index.html` for a derivation.
 pub fn index_html(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
@@ -815,20 +806,8 @@ struct ScriptContext {
     beats: String,
     /// The resonance tolerance, a number.
     tolerance: String,
-    /// The tolerance of critical damping, a number.
-    critical: String,
-    /// How the response is computed (comment lines).
-    method: Vec<String>,
-    /// `$omegaN`.
-    omega_n: JsFunction,
-    /// `$zeta` (0 without damping).
-    zeta: JsFunction,
-    /// `$response`.
-    response: JsFunction,
-    /// `$forcing`.
-    forcing: JsFunction,
-    /// `$groups`.
-    groups: JsFunction,
+    /// `$plan`.
+    plan: JsFunction,
 }
 
 /// The body of a generated function of `($P, $q0, $v0, t)`.
@@ -840,52 +819,19 @@ struct JsFunction {
     value: String,
 }
 
-/// The bindings a generated function can draw on, and a builder of function bodies.
+/// The parameter locals of a generated function: (local symbol, key of `$P`).
 struct Scope {
-    /// Parameter locals: (local symbol, key of `$P`).
     params: Vec<(Symbol, String)>,
-    /// The general solution's symbols for `q(0)` and `q'(0)`.
-    q0: Symbol,
-    v0: Symbol,
-    /// Definitions in order: `omega_n`, then the amplitudes (values in parameter locals).
-    defs: Vec<(Symbol, Expr)>,
-}
-
-/// A statement of a function body with the symbols it reads and the names it declares.
-struct Line {
-    text: String,
-    reads: BTreeSet<Symbol>,
-    binds: Vec<Symbol>,
 }
 
 impl Scope {
-    /// A function body returning `value` (which reads `reads`) after `helpers`, with exactly
-    /// the bindings that are needed. Errors name a symbol that nothing binds.
-    fn function(
-        &self,
-        helpers: &[Line],
-        value: String,
-        reads: BTreeSet<Symbol>,
-    ) -> Result<JsFunction, String> {
-        let t = time();
-        let mut needed: BTreeSet<Symbol> = reads;
-        for h in helpers {
-            needed.extend(h.reads.iter().cloned());
-        }
-        // Definitions read parameters (and earlier definitions): close over them.
-        let mut defs_used: Vec<bool> = Vec::with_capacity(self.defs.len());
-        for (sym, def) in self.defs.iter().rev() {
-            let used = needed.contains(sym);
-            if used {
-                needed.extend(def.symbols());
-            }
-            defs_used.push(used);
-        }
-        defs_used.reverse();
+    /// A function body returning `value` (which reads `reads`), with the parameter locals
+    /// that it needs. Errors name a symbol that nothing binds.
+    fn function(&self, value: String, reads: BTreeSet<Symbol>) -> Result<JsFunction, String> {
         let mut lines = Vec::new();
-        let mut bound: BTreeSet<Symbol> = [t].into_iter().collect();
+        let mut bound = BTreeSet::new();
         for (local, key) in &self.params {
-            if needed.contains(local) {
+            if reads.contains(local) {
                 lines.push(format!(
                     "const {} = $P[{}];",
                     js_ident(local),
@@ -894,38 +840,14 @@ impl Scope {
                 bound.insert(local.clone());
             }
         }
-        for (sym, arg) in [(&self.q0, "$q0"), (&self.v0, "$v0")] {
-            if needed.contains(sym) && !bound.contains(sym) {
-                lines.push(format!("const {} = {arg};", js_ident(sym)));
-                bound.insert(sym.clone());
-            }
-        }
-        for ((sym, def), used) in self.defs.iter().zip(defs_used) {
-            if used {
-                lines.push(format!("const {} = {};", js_ident(sym), print::js(def)));
-                bound.insert(sym.clone());
-            }
-        }
-        for h in helpers {
-            lines.push(h.text.clone());
-            bound.extend(h.binds.iter().cloned());
-        }
-        if let Some(s) = needed.iter().find(|s| !bound.contains(s)) {
+        if let Some(s) = reads.iter().find(|s| !bound.contains(s)) {
             return Err(format!(
-                "The response uses <code>{}</code>, which is neither a parameter nor defined.",
+                "The response uses <code>{}</code>, which is not a parameter.",
                 escape_html(&s.to_string())
             ));
         }
         Ok(JsFunction { lines, value })
     }
-}
-
-/// The general case with the forcing frequencies as written: the one with the fewest
-/// resonant frequencies (the first such).
-fn base_case(general: &[Case]) -> Option<&Case> {
-    general
-        .iter()
-        .min_by_key(|c| c.frequencies.iter().filter(|f| f.multiplicity > 0).count())
 }
 
 /// The nice number at or above `x > 0`: 1, 2, 2.5 or 5 times a power of ten.
@@ -965,22 +887,12 @@ fn explore(d: &Derivation) -> Result<ExploreContext, String> {
     if !(duration.is_finite() && duration > 0.0) {
         return Err("The duration is not a positive number of seconds.".to_string());
     }
-    let parametric = base_case(&d.general)
-        .ok_or_else(|| "The derivation has no general solution.".to_string())
-        .and_then(|base| Ok((base, parametric(d, base)?)));
-    let (script, slider) = match parametric {
-        Ok((base, functions)) => {
-            let drive = drive_param(d, base).map(|(p, _)| p);
-            (
-                script(d, x0, v0, drive, functions),
-                slider(d, base, wn_value),
-            )
-        }
-        Err(why) => match numeric(d) {
-            Some(functions) => (script(d, x0, v0, None, functions), None),
-            None => return Err(why),
-        },
-    };
+    let plan = Plan::of(d).ok_or_else(|| {
+        "The forcing is not a sum of polynomials times sines and cosines of t, so the page cannot evaluate the response.".to_string()
+    })?;
+    let drive = drive_param(d, &plan);
+    let script = script(d, x0, v0, drive.map(|(p, _)| p), plan_function(d, &plan)?);
+    let slider = slider(d, &plan, wn_value);
     let unit = unit_text(&m.coordinate.unit);
     Ok(ExploreContext {
         motion: motion_word(m.coordinate.motion),
@@ -1000,25 +912,19 @@ fn motion_word(motion: Motion) -> &'static str {
     }
 }
 
-/// The nonzero forcing frequencies of the base case, in order.
-fn frequencies(base: &Case) -> Vec<Expr> {
-    match harmonic_groups(&base.forcing) {
-        Some(groups) => groups.into_iter().map(|(w, _, _)| w).collect::<Vec<_>>(),
-        None => base
-            .frequencies
-            .iter()
-            .map(|f| f.frequency.clone())
-            .collect(),
-    }
-    .into_iter()
-    .filter(|w| !w.is_zero())
-    .collect()
+/// The nonzero forcing frequencies of the plan, in order.
+fn frequencies(plan: &Plan) -> Vec<Expr> {
+    plan.drives
+        .iter()
+        .map(|dr| dr.s.1.clone())
+        .filter(|w| !w.is_zero())
+        .collect()
 }
 
 /// The driving parameter: the only parameter with a value in the first nonzero forcing
 /// frequency, with that frequency.
-fn drive_param<'a>(d: &'a Derivation, base: &Case) -> Option<(&'a Parameter, Expr)> {
-    let first = frequencies(base).into_iter().next()?;
+fn drive_param<'a>(d: &'a Derivation, plan: &Plan) -> Option<(&'a Parameter, Expr)> {
+    let first = frequencies(plan).into_iter().next()?;
     let in_freq = first.symbols();
     let mut candidates = d
         .model
@@ -1031,8 +937,8 @@ fn drive_param<'a>(d: &'a Derivation, base: &Case) -> Option<(&'a Parameter, Exp
     }
 }
 
-fn slider(d: &Derivation, base: &Case, wn: &Expr) -> Option<SliderContext> {
-    let (p, first) = drive_param(d, base)?;
+fn slider(d: &Derivation, plan: &Plan, wn: &Expr) -> Option<SliderContext> {
+    let (p, first) = drive_param(d, plan)?;
     let w0 = p.value.as_ref().and_then(value)?;
     let wn = value(wn)?;
     let top = (2.0 * wn).max(1.25 * w0.abs());
@@ -1052,224 +958,60 @@ fn slider(d: &Derivation, base: &Case, wn: &Expr) -> Option<SliderContext> {
     })
 }
 
-/// The generated functions of the script, with the description of the method.
-struct Functions {
-    method: Vec<String>,
-    omega_n: JsFunction,
-    zeta: JsFunction,
-    response: JsFunction,
-    forcing: JsFunction,
-    groups: JsFunction,
-}
-
-/// The functions in the parameters, from the general solution (see the module docs).
-fn parametric(d: &Derivation, base: &Case) -> Result<Functions, String> {
-    let m = &d.model;
-    let t = time();
-    let q0_sym = Symbol::new(&format!("{}0", m.coordinate.symbol));
-    let v0_sym = Symbol::new("v0");
-    let omega_n_sym = Symbol::new("omega_n");
-    let mut generic: Vec<Symbol> = vec![omega_n_sym.clone()];
-    generic.extend(
-        d.standard
-            .amplitudes
-            .iter()
-            .filter_map(|a| a.lhs.as_sym().cloned()),
-    );
-    generic.push(q0_sym.clone());
-    generic.push(v0_sym.clone());
-    let zeta_sym = Symbol::new("zeta");
-    if d.damping.is_some() {
-        generic.extend([zeta_sym.clone(), Symbol::new("omega_d")]);
-    }
-
-    // Parameter locals: their own identifiers unless a symbol of the general solution has
-    // taken it; such a parameter may only feed the definitions.
+/// `$plan($P, $q0, $v0)`: the response plan with the parameters' values.
+fn plan_function(d: &Derivation, plan: &Plan) -> Result<JsFunction, String> {
     let mut names = Names::default();
-    names.take(&js_ident(&t));
-    for g in &generic {
-        names.take(&js_ident(g));
-    }
-    let forcing_symbols: BTreeSet<Symbol> =
-        d.general.iter().flat_map(|c| c.forcing.symbols()).collect();
-    let mut rename_defs: BTreeMap<Symbol, Expr> = BTreeMap::new();
-    let mut rename_body: BTreeMap<Symbol, Expr> = BTreeMap::new();
     let mut params = Vec::new();
-    for p in &m.parameters {
+    let mut rename: BTreeMap<Symbol, Expr> = BTreeMap::new();
+    for p in &d.model.parameters {
         let sym = Symbol::new(&p.name);
-        if generic.contains(&sym) && forcing_symbols.contains(&sym) {
-            return Err(format!(
-                "The parameter <code>{}</code> has the name of a symbol of the general solution and appears in its forcing, so the page cannot evaluate the response.",
-                escape_html(&p.name)
-            ));
+        let local = Symbol::new(&names.fresh(&js_ident(&sym)));
+        if local != sym {
+            rename.insert(sym, Expr::sym(local.clone()));
         }
-        let local_sym = Symbol::new(&names.fresh(&js_ident(&sym)));
-        if local_sym != sym {
-            rename_defs.insert(sym.clone(), Expr::sym(local_sym.clone()));
-            if !generic.contains(&sym) {
-                rename_body.insert(sym.clone(), Expr::sym(local_sym.clone()));
-            }
-        }
-        params.push((local_sym, p.name.clone()));
+        params.push((local, p.name.clone()));
     }
-    let renamed = |e: &Expr, map: &BTreeMap<Symbol, Expr>| {
-        if map.is_empty() {
+    let scope = Scope { params };
+    let mut reads = BTreeSet::new();
+    let mut js = |e: &Expr| {
+        let e = if rename.is_empty() {
             e.clone()
         } else {
-            e.subs(map)
-        }
+            e.subs(&rename)
+        };
+        reads.extend(e.symbols());
+        print::js(&e)
     };
-    let mut defs = vec![(
-        omega_n_sym.clone(),
-        renamed(&d.standard.omega_n, &rename_defs),
-    )];
-    if let Some(damping) = &d.damping {
-        defs.push((zeta_sym.clone(), renamed(&damping.zeta, &rename_defs)));
-    }
-    for a in &d.standard.amplitudes {
-        if let Some(sym) = a.lhs.as_sym() {
-            defs.push((sym.clone(), renamed(&a.rhs, &rename_defs)));
-        }
-    }
-    let scope = Scope {
-        params,
-        q0: q0_sym.clone(),
-        v0: v0_sym.clone(),
-        defs,
-    };
-    let body = |e: &Expr| renamed(e, &rename_body);
-    let expr_fn = |helpers: &[Line], e: &Expr| scope.function(helpers, print::js(e), e.symbols());
-
-    let wn = Expr::sym(omega_n_sym.clone());
-    let omega_n = expr_fn(&[], &wn)?;
-    let forcing = expr_fn(&[], &body(&base.forcing))?;
-
-    let zeta = match d.damping {
-        Some(_) => expr_fn(&[], &Expr::sym(zeta_sym.clone()))?,
-        None => JsFunction {
-            lines: Vec::new(),
-            value: "0".to_string(),
-        },
-    };
-    let damped = d.damping.is_some() && !d.eom.damping.is_zero();
-    let g = GenericSymbols {
-        omega_n: &omega_n_sym,
-        zeta: &zeta_sym,
-        q0: &q0_sym,
-        v0: &v0_sym,
-    };
-    let q = &m.coordinate.symbol;
-    let mut method = Vec::new();
-    let harmonic = harmonic_groups(&body(&base.forcing)).filter(|g| !g.is_empty());
-    let (response, groups_fn) = match harmonic {
-        Some(groups) => {
-            let mut entries = Vec::new();
-            let mut entry_reads = BTreeSet::new();
-            for (w, a, b) in &groups {
-                entries.push(format!(
-                    "{{ w: {}, a: {}, b: {} }}",
-                    print::js(w),
-                    print::js(a),
-                    print::js(b)
-                ));
-                for e in [w, a, b] {
-                    entry_reads.extend(e.symbols());
-                }
-            }
-            let groups_fn =
-                scope.function(&[], format!("[{}]", entries.join(", ")), entry_reads)?;
-            let undamped = undamped_body(&groups, &g);
-            let response = if damped {
-                let body = damped_body(&groups, &g);
-                method.extend(damped_method(q));
-                if groups.iter().any(|(w, _, _)| !w.is_zero()) {
-                    // With the damper removed at run time the steady state is singular at
-                    // resonance: the undamped response, smooth through it, takes over.
-                    let mut helpers = undamped.helpers;
-                    helpers.extend(body.helpers);
-                    let mut reads = undamped.value.symbols();
-                    reads.extend(body.value.symbols());
-                    reads.insert(zeta_sym.clone());
-                    method.push("With zeta = 0 the undamped response is used instead.".to_string());
-                    let value = format!(
-                        "{} === 0 ? {} : {}",
-                        js_ident(&zeta_sym),
-                        print::js(&undamped.value),
-                        print::js(&body.value)
-                    );
-                    scope.function(&helpers, value, reads)?
-                } else {
-                    scope.function(&body.helpers, print::js(&body.value), body.value.symbols())?
-                }
-            } else {
-                method.extend(undamped_method(q));
-                scope.function(
-                    &undamped.helpers,
-                    print::js(&undamped.value),
-                    undamped.value.symbols(),
-                )?
-            };
-            (response, groups_fn)
-        }
-        None => fallback(d, base, &scope, &body, &mut method)?,
-    };
-    Ok(Functions {
-        method,
-        omega_n,
-        zeta,
-        response,
-        forcing,
-        groups: groups_fn,
-    })
-}
-
-/// The functions of time alone, from the numeric case: the page can still plot and animate
-/// the file's response when the general solution cannot be evaluated in the parameters.
-fn numeric(d: &Derivation) -> Option<Functions> {
-    let case = d.numeric.as_ref()?;
-    let t = time();
-    let only_t = |e: &Expr| e.symbols().iter().all(|s| *s == t);
-    let (wn, forcing) = (
-        d.standard.omega_n_value.as_ref()?,
-        d.standard.forcing_value.as_ref()?,
-    );
-    if ![&case.response, wn, forcing].into_iter().all(only_t) {
-        return None;
-    }
-    let frequencies: Vec<&Expr> = case.frequencies.iter().map(|f| &f.frequency).collect();
-    if frequencies.iter().any(|w| w.has_symbols()) {
-        return None;
-    }
-    let function = |value: String| JsFunction {
-        lines: Vec::new(),
-        value,
-    };
-    let entries: Vec<String> = frequencies
+    let drives: Vec<String> = plan
+        .drives
         .iter()
-        .map(|w| format!("{{ w: {}, a: null, b: null }}", print::js(w)))
+        .map(|dr| {
+            format!(
+                "{{ c: [{}, {}], s: [{}, {}], k: {} }}",
+                js(&dr.c.0),
+                js(&dr.c.1),
+                js(&dr.s.0),
+                js(&dr.s.1),
+                dr.k
+            )
+        })
         .collect();
-    let zeta = match d.damping.as_ref().map(|dm| dm.zeta_value.as_ref()) {
-        None => Expr::zero(),
-        Some(Some(z)) if only_t(z) => z.clone(),
-        Some(_) => return None,
-    };
-    Some(Functions {
-        method: vec!["The response with the file's numbers (there is no slider).".to_string()],
-        omega_n: function(print::js(wn)),
-        zeta: function(print::js(&zeta)),
-        response: function(print::js(&case.response)),
-        forcing: function(print::js(forcing)),
-        groups: function(format!("[{}]", entries.join(", "))),
-    })
+    let value = format!(
+        "{{ a1: {}, a0: {}, x0: $q0, v0: $v0, drives: [{}] }}",
+        js(&plan.a1),
+        js(&plan.a0),
+        drives.join(", ")
+    );
+    scope.function(value, reads)
 }
 
-/// The script's context: the data of the model and its functions.
+/// The script's context: the data of the model and its plan.
 fn script(
     d: &Derivation,
     x0: &Expr,
     v0: &Expr,
     drive: Option<&Parameter>,
-    f: Functions,
+    plan: JsFunction,
 ) -> ScriptContext {
     let m = &d.model;
     let defaults = m
@@ -1292,223 +1034,8 @@ fn script(
         samples: PAGE_SAMPLES,
         beats: number(BEATS_RELATIVE_DETUNING),
         tolerance: number(RESONANCE_TOLERANCE),
-        critical: number(CRITICAL_TOLERANCE),
-        method: f.method,
-        omega_n: f.omega_n,
-        zeta: f.zeta,
-        response: f.response,
-        forcing: f.forcing,
-        groups: f.groups,
+        plan,
     }
-}
-
-/// The symbols of the general solution that the helper paths use.
-struct GenericSymbols<'a> {
-    omega_n: &'a Symbol,
-    zeta: &'a Symbol,
-    q0: &'a Symbol,
-    v0: &'a Symbol,
-}
-
-/// The helper statements of a response and the response in their names.
-struct HelperBody {
-    helpers: Vec<Line>,
-    value: Expr,
-}
-
-/// The undamped response from the free vibration and `$forced`, smooth through resonance:
-/// `q0 cos(omega_n t) + (v0/omega_n) sin(omega_n t) + sum of a c(t) + b s(t)`.
-fn undamped_body(groups: &[(Expr, Expr, Expr)], g: &GenericSymbols) -> HelperBody {
-    let t = time();
-    let wn = Expr::sym(g.omega_n.clone());
-    let (sn, cn) = (Symbol::new("$sn"), Symbol::new("$cn"));
-    let wnt = Expr::mul([wn.clone(), Expr::time()]);
-    let mut helpers = vec![Line {
-        text: format!(
-            "const $sn = {}, $cn = {};",
-            print::js(&Expr::sin(wnt.clone())),
-            print::js(&Expr::cos(wnt))
-        ),
-        reads: [g.omega_n.clone(), t.clone()].into_iter().collect(),
-        binds: vec![sn.clone(), cn.clone()],
-    }];
-    let mut position = vec![
-        Expr::mul([Expr::sym(g.q0.clone()), Expr::sym(cn)]),
-        Expr::mul([Expr::sym(g.v0.clone()), Expr::sym(sn), Expr::powi(&wn, -1)]),
-    ];
-    for (j, (w, a, b)) in groups.iter().enumerate() {
-        let (c, s) = (format!("$c{}", j + 1), format!("$s{}", j + 1));
-        let mut reads: BTreeSet<Symbol> = w.symbols();
-        reads.extend([g.omega_n.clone(), t.clone()]);
-        helpers.push(Line {
-            text: format!(
-                "const [{c}, {s}] = $forced({}, {}, {});",
-                js_ident(g.omega_n),
-                print::js(w),
-                js_ident(&t)
-            ),
-            reads,
-            binds: vec![Symbol::new(&c), Symbol::new(&s)],
-        });
-        if !a.is_zero() {
-            position.push(Expr::mul([a.clone(), Expr::var(&c)]));
-        }
-        if !b.is_zero() {
-            position.push(Expr::mul([b.clone(), Expr::var(&s)]));
-        }
-    }
-    HelperBody {
-        helpers,
-        value: Expr::add(position),
-    }
-}
-
-/// The damped response from the template's helpers: the steady state of each forcing group
-/// (`$steadyState`) plus the free response (`$transient`) that makes up the initial
-/// conditions, as in `solution.rs`.
-fn damped_body(groups: &[(Expr, Expr, Expr)], g: &GenericSymbols) -> HelperBody {
-    let t = time();
-    let (wn, zeta) = (js_ident(g.omega_n), js_ident(g.zeta));
-    let mut helpers = Vec::new();
-    let mut position = Vec::new();
-    let mut start_x = vec![Expr::sym(g.q0.clone())];
-    let mut start_v = vec![Expr::sym(g.v0.clone())];
-    for (j, (w, a, b)) in groups.iter().enumerate() {
-        let [xp, xp0, vp0] = ["$p", "$p0_", "$pv0_"].map(|base| format!("{base}{}", j + 1));
-        let mut reads: BTreeSet<Symbol> = [g.omega_n.clone(), g.zeta.clone(), t.clone()]
-            .into_iter()
-            .collect();
-        for e in [w, a, b] {
-            reads.extend(e.symbols());
-        }
-        helpers.push(Line {
-            text: format!(
-                "const [{xp}, {xp0}, {vp0}] = $steadyState({wn}, {zeta}, {}, {}, {}, {});",
-                print::js(w),
-                print::js(a),
-                print::js(b),
-                js_ident(&t)
-            ),
-            reads,
-            binds: [&xp, &xp0, &vp0].map(|n| Symbol::new(n)).to_vec(),
-        });
-        position.push(Expr::var(&xp));
-        start_x.push(Expr::neg(&Expr::var(&xp0)));
-        start_v.push(Expr::neg(&Expr::var(&vp0)));
-    }
-    let (start_x, start_v) = (Expr::add(start_x), Expr::add(start_v));
-    let mut reads: BTreeSet<Symbol> = [g.omega_n.clone(), g.zeta.clone(), t.clone()]
-        .into_iter()
-        .collect();
-    reads.extend(start_x.symbols());
-    reads.extend(start_v.symbols());
-    helpers.push(Line {
-        text: format!(
-            "const $h = $transient({wn}, {zeta}, {}, {}, {});",
-            print::js(&start_x),
-            print::js(&start_v),
-            js_ident(&t)
-        ),
-        reads,
-        binds: vec![Symbol::new("$h")],
-    });
-    position.insert(0, Expr::var("$h"));
-    HelperBody {
-        helpers,
-        value: Expr::add(position),
-    }
-}
-
-fn undamped_method(q: &str) -> Vec<String> {
-    vec![
-        format!("{q}(t) = {q}0 cos(omega_n t) + (v0/omega_n) sin(omega_n t)"),
-        "       + the sum over the forcing groups a cos(w t) + b sin(w t) of a c(t) + b s(t),"
-            .to_string(),
-        "with c and s the responses from rest of $forced, smooth through w = omega_n.".to_string(),
-    ]
-}
-
-fn damped_method(q: &str) -> Vec<String> {
-    vec![
-        format!("{q}(t) = x_h(t) + the sum over the forcing groups a cos(w t) + b sin(w t) of x_p(t),"),
-        "with x_p the steady state of the group ($steadyState, finite at w = omega_n since zeta > 0)"
-            .to_string(),
-        format!("and x_h the free response ($transient) from {q}0 - sum of x_p(0), v0 - sum of x_p'(0)."),
-    ]
-}
-
-/// The response from the general cases, chosen at run time: a frequency within a relative
-/// [`RESONANCE_TOLERANCE`] of `omega_n` selects the case where it is resonant.
-fn fallback(
-    d: &Derivation,
-    base: &Case,
-    scope: &Scope,
-    body: &dyn Fn(&Expr) -> Expr,
-    method: &mut Vec<String>,
-) -> Result<(JsFunction, JsFunction), String> {
-    let wn = Expr::var("omega_n");
-    let mut value = String::new();
-    let mut reads = BTreeSet::new();
-    let mut arms = 0;
-    for case in d.general.iter().filter(|c| !std::ptr::eq(*c, base)) {
-        if case.frequencies.len() != base.frequencies.len() {
-            return Err("The general cases have different forcing groups.".to_string());
-        }
-        let mut tests = Vec::new();
-        if case.regime != base.regime {
-            reads.insert(Symbol::new("zeta"));
-            tests.push(match case.regime {
-                Regime::CriticallyDamped => {
-                    format!("Math.abs(zeta - 1) <= {}", number(CRITICAL_TOLERANCE))
-                }
-                Regime::Overdamped => "zeta > 1".to_string(),
-                Regime::Underdamped => "zeta < 1".to_string(),
-                Regime::Undamped => {
-                    return Err("An undamped case is among the damped ones.".to_string())
-                }
-            });
-        }
-        for (f, fb) in case.frequencies.iter().zip(&base.frequencies) {
-            if f.multiplicity != fb.multiplicity {
-                let w = body(&fb.frequency);
-                reads.extend(w.symbols());
-                reads.insert(Symbol::new("omega_n"));
-                tests.push(format!(
-                    "Math.abs({}) <= {} * omega_n",
-                    print::js(&Expr::sub(&w, &wn)),
-                    number(RESONANCE_TOLERANCE)
-                ));
-            }
-        }
-        if tests.is_empty() {
-            return Err("A general case differs from the others in no frequency.".to_string());
-        }
-        let x = body(&case.response);
-        reads.extend(x.symbols());
-        value.push_str(&format!("{} ? ({}) : ", tests.join(" && "), print::js(&x)));
-        arms += 1;
-    }
-    let x = body(&base.response);
-    reads.extend(x.symbols());
-    value.push_str(&format!("({})", print::js(&x)));
-    method.push(if arms > 0 {
-        format!("The general cases, chosen at run time: a frequency within a relative {} of omega_n counts as resonance.", number(RESONANCE_TOLERANCE))
-    } else {
-        "The general response, with the parameters' values.".to_string()
-    });
-    let response = scope.function(&[], value, reads)?;
-    let mut entry_reads = BTreeSet::new();
-    let entries: Vec<String> = base
-        .frequencies
-        .iter()
-        .map(|f| {
-            let w = body(&f.frequency);
-            entry_reads.extend(w.symbols());
-            format!("{{ w: {}, a: null, b: null }}", print::js(&w))
-        })
-        .collect();
-    let groups = scope.function(&[], format!("[{}]", entries.join(", ")), entry_reads)?;
-    Ok((response, groups))
 }
 
 #[cfg(test)]
@@ -1591,7 +1118,9 @@ terms = [
             html.contains("id=\"omega-slider\" min=\"0\" max=\"20\" step=\"0.02\" value=\"8.16\"")
         );
         assert!(html.contains("drive: \"omega\","));
-        assert!(html.contains("const [$c1, $s1] = $forced(omega_n, omega, t);"));
+        assert!(html.contains(
+            "return { a1: 0, a0: k / m, x0: $q0, v0: $v0, drives: [{ c: [F0 / m, 0], s: [0, omega], k: 0 }] };"
+        ));
     }
 
     #[test]
@@ -1604,15 +1133,18 @@ terms = [
     }
 
     #[test]
-    fn a_parameter_named_like_a_symbol_of_the_solution_is_renamed() {
-        // `v0` is the general solution's initial velocity; the parameter keeps its own local.
+    fn parameters_named_like_the_solution_symbols_need_no_renaming() {
+        // `v0` and `omega_n` name no local of `$plan`: the parameters keep their names.
         let src = SPRING_MASS
             .replace("m     = { value = \"10\",", "v0    = { value = \"10\",")
-            .replace("inertia = \"m\"", "inertia = \"v0\"");
+            .replace("inertia = \"m\"", "inertia = \"v0\"")
+            .replace("omega = {", "omega_n = {")
+            .replace("F0*cos(omega*t)", "F0*cos(omega_n*t)");
         let html = page_of(&src);
-        assert!(html.contains("const v0_ = $P[\"v0\"];"), "{html}");
-        assert!(html.contains("const omega_n = Math.sqrt(k / v0_);"));
-        assert!(html.contains("const v0 = $v0;"));
+        assert!(html.contains("const v0 = $P[\"v0\"];"), "{html}");
+        assert!(html.contains("a0: k / v0, x0: $q0, v0: $v0"), "{html}");
+        assert!(html.contains("s: [0, omega_n]"), "{html}");
+        assert!(html.contains("id=\"omega-slider\""));
     }
 
     #[test]
@@ -1620,7 +1152,7 @@ terms = [
         let src = SPRING_MASS.replace("F0*cos(omega*t)", "F0*sin(2*omega*t)");
         let html = page_of(&src);
         assert!(html.contains("drive: \"omega\","));
-        assert!(html.contains("$forced(omega_n, 2 * omega, t)"));
+        assert!(html.contains("s: [0, 2 * omega]"), "{html}");
         assert!(!html.contains("id=\"to-resonance\""));
     }
 
@@ -1635,11 +1167,11 @@ terms = [
         let html = page_of(&src);
         assert!(html.contains("drive: null,"), "{html}");
         assert!(!html.contains("id=\"omega-slider\""));
-        assert!(html.contains("[{ w: omega + w2, a: f0, b: 0 }]"));
+        assert!(html.contains("s: [0, omega + w2]"), "{html}");
     }
 
     #[test]
-    fn a_damped_system_gets_the_damped_helpers() {
+    fn a_damped_system_has_its_damping_in_the_plan() {
         let src = SPRING_MASS
             .replace(
                 "  { label = \"spring\", expr = \"-k*x\" },",
@@ -1651,26 +1183,6 @@ terms = [
             );
         let html = page_of(&src);
         assert!(html.contains("id=\"omega-slider\""), "{html}");
-        assert!(html.contains("const zeta = (1 / 2) * c / Math.sqrt(k * m);"));
-        assert!(html.contains(
-            "const [$p1, $p0_1, $pv0_1] = $steadyState(omega_n, zeta, omega, f0, 0, t);"
-        ));
-        assert!(
-            html.contains("const $h = $transient(omega_n, zeta, -$p0_1 + x0, -$pv0_1 + v0, t);")
-        );
-        assert!(html.contains("return zeta === 0 ? "));
-    }
-
-    #[test]
-    fn without_a_parametric_form_the_file_numbers_are_plotted() {
-        // A parameter named like the natural frequency in the forcing: the general solution
-        // cannot be evaluated in the parameters, the numeric response still can.
-        let src = SPRING_MASS
-            .replace("omega = {", "omega_n = {")
-            .replace("F0*cos(omega*t)", "F0*cos(omega_n*t)");
-        let html = page_of(&src);
-        assert!(html.contains("id=\"plot\""), "{html}");
-        assert!(!html.contains("id=\"omega-slider\""));
-        assert!(html.contains("The response with the file's numbers (there is no slider)."));
+        assert!(html.contains("return { a1: c / m, a0: k / m, x0: $q0, v0: $v0,"));
     }
 }

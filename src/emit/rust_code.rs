@@ -11,19 +11,13 @@
 //!   `cos(w t)` by the rotation `(cos(w dt), sin(w dt))` and re-anchoring every
 //!   `SAMPLE_BLOCK` samples.
 //! - Parametric: `Parameters` (one field per model parameter plus the initial position and
-//!   velocity) and `position_with` / `velocity_with`, which compute `omega_n` and the forcing
-//!   amplitudes from the parameters at run time, so that they stay right when the parameters
-//!   are moved to resonance. For undamped forcing by constants, cosines and sines the response
-//!   is assembled from the free vibration and a fixed helper `forced(omega_n, w, t)` of the
-//!   template that is smooth through `w = omega_n`; any other forcing falls back to the
-//!   derivation's general cases, chosen at run time by a relative tolerance.
-//! - Damped, the damping ratio `zeta` is computed from the parameters too. For the same
-//!   forcing family the response is the sum of the steady states of the forcing terms (the
-//!   helper `steady_state`, finite at resonance) and the free response that makes up the
-//!   initial conditions (the helper `transient`, which chooses the regime from `zeta` at run
-//!   time and is smooth through `zeta = 1`); with `zeta = 0` (the damper removed) the undamped
-//!   path takes over. Any other forcing falls back to the three general cases, chosen by
-//!   `zeta` with `CRITICAL_TOLERANCE` around 1 (`omega_d` is computed in its arm).
+//!   velocity) and `position_with` / `velocity_with`. Their `response_with` prints the
+//!   response plan ([`crate::response::Plan`]): the standard form's coefficients and the
+//!   drives `Re[c t^k e^(s t)]` in the parameters, handed to the kernel
+//!   ([`crate::response::kernel`], copied verbatim into the file as `mod kernel`), which is
+//!   accurate at, near and far from resonance and critical damping, so nothing is chosen at
+//!   run time. Where the kernel is what `harmonic eval` uses for the file's numbers, the
+//!   numeric `position` and `velocity` evaluate `response_with` with the defaults too.
 //!
 //! **Invariant:** no algebra. Expressions reach the template printed by [`print::rust`] and
 //! [`print::text`]; the only new expressions are products and sums rebuilt from existing terms
@@ -33,7 +27,8 @@ use super::{EmitError, Templates};
 use crate::derive::Derivation;
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use crate::print::{self, rust_ident};
-use crate::solve::{time, Case, Regime};
+use crate::response::Plan;
+use crate::solve::{time, Case};
 use num_traits::One;
 use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
@@ -41,30 +36,19 @@ use std::collections::{BTreeMap, BTreeSet};
 /// The name of the template of `solution.rs`.
 pub(super) const TEMPLATE: &str = "rust/solution.rs.tera";
 
-/// Relative detuning `|w - omega_n| / omega_n` below which the fallback path uses the
-/// resonance case (as printed into the generated file).
-const RESONANCE_TOLERANCE: &str = "1e-9";
-
-/// `|zeta - 1|` at or below which the damping counts as critical (as printed into the
-/// generated file). The helper `transient` of the template stays accurate inside the band: it
-/// keeps the first two terms of the Taylor series in `omega_d^2 t^2` there.
-const CRITICAL_TOLERANCE: &str = "1e-9";
+/// The source of the response kernel, which `solution.rs` carries as `mod kernel`.
+const KERNEL: &str = include_str!("../response/kernel.rs");
 
 /// The items of the generated file, which no local variable may shadow.
 const ITEM_NAMES: &[&str] = &[
-    "CRITICAL_TOLERANCE",
     "NATURAL_FREQUENCY",
     "Parameters",
-    "RESONANCE_TOLERANCE",
     "SAMPLE_BLOCK",
-    "forced",
+    "kernel",
     "position",
     "position_with",
     "response_with",
     "sample",
-    "sinc",
-    "steady_state",
-    "transient",
     "velocity",
     "velocity_with",
 ];
@@ -104,6 +88,10 @@ struct SolutionContext {
     fields_allow_non_snake_case: bool,
     /// The parametric half.
     parametric: ParametricContext,
+    /// The response kernel's source, indented for `mod kernel`.
+    kernel: String,
+    /// [`crate::response::NEAR`], as printed.
+    near: String,
 }
 
 /// `NATURAL_FREQUENCY`, `position` and `velocity`.
@@ -171,49 +159,24 @@ struct FieldContext {
 /// `position_with`, `velocity_with` and the private `response_with`.
 #[derive(Debug, Serialize)]
 struct ParametricContext {
-    /// The name of the `&Parameters` argument.
-    arg: String,
-    /// The name of the time argument.
-    time: String,
     /// True when some local is not snake case.
     allow_non_snake_case: bool,
-    /// `let Parameters { .. } = *p;`, if any field is used.
-    destructure: Option<String>,
-    /// `let` statements: natural frequency, amplitudes, trigonometric values.
-    lets: Vec<String>,
-    /// The result, case by case; one branch without a condition when there is no choice.
-    branches: Vec<BranchContext>,
-    /// True when the smooth helper `forced` is used.
-    smooth: bool,
-    /// True when the damped helper `transient` is used.
-    damped: bool,
-    /// True when the damped helper `steady_state` is used.
-    steady: bool,
-    /// True when `CRITICAL_TOLERANCE` is used.
-    uses_critical: bool,
-    /// The critical tolerance, as printed.
-    critical_tolerance: String,
-    /// True when a branch compares with `RESONANCE_TOLERANCE`.
-    uses_tolerance: bool,
-    /// The tolerance, as printed.
-    tolerance: String,
-    /// How the response is computed, for the doc comments (lines).
-    method_lines: Vec<String>,
-}
-
-/// One arm of the run-time choice of a case.
-#[derive(Debug, Serialize)]
-struct BranchContext {
-    /// The Rust condition (`None` for the last, unconditional, arm).
-    condition: Option<String>,
-    /// The case's condition as text.
-    comment: String,
-    /// `let` statements of this arm (its sines and cosines).
-    lets: Vec<String>,
-    /// The position.
-    position: String,
-    /// The velocity.
-    velocity: String,
+    /// `let Parameters { .. } = *p;`.
+    destructure: String,
+    /// The coefficient of `q'` in the standard form, in the locals.
+    a1: String,
+    /// The coefficient of `q`.
+    a0: String,
+    /// The local of the initial position.
+    x0: String,
+    /// The local of the initial velocity.
+    v0: String,
+    /// The forcing per unit inertia, drive by drive.
+    drives: Vec<DriveContext>,
+    /// The standard form with its coefficients, as text for the doc comment.
+    standard_form: String,
+    /// The forcing per unit inertia, as text.
+    forcing: String,
 }
 
 fn unsupported(message: impl Into<String>) -> EmitError {
@@ -241,7 +204,7 @@ fn context(d: &Derivation) -> Result<SolutionContext, EmitError> {
         (Some(case), Some(wn)) => Some(numeric_context(case, wn)?),
         _ => None,
     };
-    let parametric = parametric_context(d, base, &fields)?;
+    let parametric = parametric_context(d, &fields)?;
 
     let mut field_contexts = Vec::new();
     for (p, name) in model.parameters.iter().zip(&fields.params) {
@@ -308,6 +271,18 @@ fn context(d: &Derivation) -> Result<SolutionContext, EmitError> {
         has_default,
         fields_allow_non_snake_case,
         parametric,
+        kernel: KERNEL
+            .lines()
+            .map(|l| {
+                if l.is_empty() {
+                    String::new()
+                } else {
+                    format!("    {l}")
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n"),
+        near: format!("{:e}", crate::response::NEAR),
     })
 }
 
@@ -456,14 +431,6 @@ impl Fields {
         let v0 = names.fresh("v0");
         Fields { params, x0, v0 }
     }
-}
-
-/// The symbols of the general solution for `q(0)` and `q'(0)` (the derivation's convention).
-fn initial_symbols(d: &Derivation) -> (Symbol, Symbol) {
-    (
-        Symbol::new(&format!("{}0", d.model.coordinate.symbol)),
-        Symbol::new("v0"),
-    )
 }
 
 // ---------------------------------------------------------------------------------------
@@ -800,628 +767,126 @@ fn receiver(factor: &Expr) -> Result<String, EmitError> {
 // ---------------------------------------------------------------------------------------
 // Parametric
 
-/// The forcing of the base case as `(frequency, cosine coefficient, sine coefficient)` per
-/// frequency, in order of first appearance, when every term is a constant or a constant times
-/// `cos(w t)` or `sin(w t)` (a constant is a cosine of frequency 0). `None` otherwise.
-pub(super) fn harmonic_groups(forcing: &Expr) -> Option<Vec<(Expr, Expr, Expr)>> {
+/// One drive `Re[c t^k e^(s t)]` of the plan, printed.
+#[derive(Debug, Serialize)]
+struct DriveContext {
+    /// The real part of `c`.
+    c_re: String,
+    /// The imaginary part of `c`.
+    c_im: String,
+    /// The real part of `s`.
+    s_re: String,
+    /// The imaginary part of `s`.
+    s_im: String,
+    /// The power of `t`.
+    k: u32,
+}
+
+/// `response_with`: the response plan in Rust.
+fn parametric_context(d: &Derivation, fields: &Fields) -> Result<ParametricContext, EmitError> {
+    let plan = Plan::of(d).ok_or_else(|| {
+        unsupported(format!(
+            "the forcing {} is not a sum of polynomials times sines and cosines of t",
+            print::text(&d.standard.forcing)
+        ))
+    })?;
     let t = time();
-    let mut groups: Vec<(Expr, Vec<Expr>, Vec<Expr>)> = Vec::new();
-    for term in forcing.terms() {
-        if term.is_zero() {
-            continue;
-        }
-        let mut trig = None;
-        let mut coeff = Vec::new();
-        for f in term.factors() {
-            if !f.contains(&t) {
-                coeff.push(f.clone());
-                continue;
-            }
-            match trig_of_t(f, &t) {
-                Some((is_sin, u)) if trig.is_none() => {
-                    let poly = u.polynomial_in(&t).ok()?;
-                    if poly.degree() != 1 || !poly.coeff(0).is_zero() {
-                        return None;
-                    }
-                    trig = Some((is_sin, poly.coeff(1)));
-                }
-                _ => return None,
-            }
-        }
-        let (is_sin, freq) = trig.unwrap_or((false, Expr::zero()));
-        let index = match groups.iter().position(|(w, _, _)| *w == freq) {
-            Some(i) => i,
-            None => {
-                groups.push((freq, Vec::new(), Vec::new()));
-                groups.len() - 1
-            }
-        };
-        let group = &mut groups[index];
-        if is_sin {
-            group.2.push(Expr::mul(coeff));
-        } else {
-            group.1.push(Expr::mul(coeff));
-        }
-    }
-    Some(
-        groups
-            .into_iter()
-            .map(|(w, c, s)| (w, Expr::add(c), Expr::add(s)))
-            .collect(),
-    )
-}
-
-/// A definition `let name = value;` of the parametric body.
-struct Def {
-    sym: Symbol,
-    value: Expr,
-}
-
-/// One arm of the parametric body before its sines and cosines are hoisted.
-struct Arm {
-    /// The Rust condition (`None` for the last arm).
-    condition: Option<String>,
-    /// The case's condition as text.
-    comment: String,
-    /// `let` statements that come first in the arm.
-    lets: Vec<String>,
-    position: Expr,
-    velocity: Expr,
-}
-
-/// The symbols of the general solution that the helper paths use.
-struct GenericSymbols<'a> {
-    omega_n: &'a Symbol,
-    zeta: &'a Symbol,
-    x0: &'a Symbol,
-    v0: &'a Symbol,
-    t: &'a Symbol,
-}
-
-/// The `let` statements and the position and velocity of a helper path.
-struct HelperBody {
-    lets: Vec<String>,
-    position: Expr,
-    velocity: Expr,
-}
-
-/// The undamped response from the free vibration and the helper `forced`, smooth through
-/// resonance: `x0 cos(omega_n t) + (v0/omega_n) sin(omega_n t) + sum of a c(t) + b s(t)`.
-fn undamped_smooth(
-    groups: &[(Expr, Expr, Expr)],
-    g: &GenericSymbols,
-    names: &mut Names,
-    helper_locals: &mut Vec<Symbol>,
-    extra_symbols: &mut BTreeSet<Symbol>,
-) -> Result<HelperBody, EmitError> {
-    let wn = Expr::sym(g.omega_n.clone());
-    let x0 = Expr::sym(g.x0.clone());
-    let v0 = Expr::sym(g.v0.clone());
-    let mut lets = Vec::new();
-    let (sin_n, cos_n) = (names.fresh("sin_n"), names.fresh("cos_n"));
-    let wnt = Expr::sin(Expr::mul([wn.clone(), Expr::time()]));
-    lets.push(format!(
-        "let ({sin_n}, {cos_n}) = {}.sin_cos();",
-        receiver(&wnt)?
-    ));
-    extra_symbols.insert(g.omega_n.clone());
-    extra_symbols.insert(g.t.clone());
-    let (sn, cn) = (Expr::var(&sin_n), Expr::var(&cos_n));
-    helper_locals.extend([Symbol::new(&sin_n), Symbol::new(&cos_n)]);
-    let mut position = vec![
-        Expr::mul([x0.clone(), cn.clone()]),
-        Expr::mul([v0.clone(), sn.clone(), Expr::powi(&wn, -1)]),
-    ];
-    let mut velocity = vec![
-        Expr::mul([v0.clone(), cn.clone()]),
-        Expr::neg(&Expr::mul([wn.clone(), x0.clone(), sn.clone()])),
-    ];
-    for (j, (w, a, b)) in groups.iter().enumerate() {
-        let n = j + 1;
-        let mut bind = |base: &str, used: bool| {
-            if used {
-                let name = names.fresh(&format!("{base}_{n}"));
-                helper_locals.push(Symbol::new(&name));
-                name
-            } else {
-                "_".to_string()
-            }
-        };
-        let has_cos = !a.is_zero();
-        let has_sin = !b.is_zero();
-        let (xc, vc, xs, vs) = (
-            bind("xc", has_cos),
-            bind("vc", has_cos),
-            bind("xs", has_sin),
-            bind("vs", has_sin),
-        );
-        extra_symbols.extend(w.symbols());
-        lets.push(format!(
-            "let ({xc}, {vc}, {xs}, {vs}) = forced({}, {}, {});",
-            rust_ident(g.omega_n),
-            print::rust(w),
-            rust_ident(g.t)
-        ));
-        if has_cos {
-            position.push(Expr::mul([a.clone(), Expr::var(&xc)]));
-            velocity.push(Expr::mul([a.clone(), Expr::var(&vc)]));
-        }
-        if has_sin {
-            position.push(Expr::mul([b.clone(), Expr::var(&xs)]));
-            velocity.push(Expr::mul([b.clone(), Expr::var(&vs)]));
-        }
-    }
-    Ok(HelperBody {
-        lets,
-        position: Expr::add(position),
-        velocity: Expr::add(velocity),
-    })
-}
-
-fn undamped_method_lines(q: &str) -> Vec<String> {
-    vec![
-        format!("{q}(t) = {q}0 cos(omega_n t) + (v0/omega_n) sin(omega_n t)"),
-        "       + sum over the forcing terms a cos(w t) + b sin(w t) of a c(t) + b s(t)"
-            .to_string(),
-        "c, s: the responses from rest to cos(w t) and sin(w t), see `forced`;".to_string(),
-        "they are smooth through w = omega_n, so no case is chosen and no digits are lost."
-            .to_string(),
-    ]
-}
-
-/// The damped response from the helpers of the template: the steady state of each forcing
-/// frequency (`steady_state`) plus the free response (`transient`) that makes up the initial
-/// conditions.
-fn damped_smooth(
-    groups: &[(Expr, Expr, Expr)],
-    g: &GenericSymbols,
-    names: &mut Names,
-    helper_locals: &mut Vec<Symbol>,
-    extra_symbols: &mut BTreeSet<Symbol>,
-) -> Arm {
-    let (wn, zeta, t) = (rust_ident(g.omega_n), rust_ident(g.zeta), rust_ident(g.t));
-    extra_symbols.extend([g.omega_n.clone(), g.zeta.clone(), g.t.clone()]);
-    extra_symbols.extend([g.x0.clone(), g.v0.clone()]);
-    let mut lets = Vec::new();
-    let mut position = Vec::new();
-    let mut velocity = Vec::new();
-    let mut start_x = vec![Expr::sym(g.x0.clone())];
-    let mut start_v = vec![Expr::sym(g.v0.clone())];
-    for (j, (w, a, b)) in groups.iter().enumerate() {
-        let n = j + 1;
-        let [xp, vp, xp0, vp0] = ["xp", "vp", "xp0", "vp0"].map(|base| {
-            let name = names.fresh(&format!("{base}_{n}"));
-            helper_locals.push(Symbol::new(&name));
-            name
-        });
-        for e in [w, a, b] {
-            extra_symbols.extend(e.symbols());
-        }
-        lets.push(format!(
-            "let ({xp}, {vp}, {xp0}, {vp0}) = steady_state({wn}, {zeta}, {}, {}, {}, {t});",
-            print::rust(w),
-            print::rust(a),
-            print::rust(b),
-        ));
-        position.push(Expr::var(&xp));
-        velocity.push(Expr::var(&vp));
-        start_x.push(Expr::neg(&Expr::var(&xp0)));
-        start_v.push(Expr::neg(&Expr::var(&vp0)));
-    }
-    let (xh, vh) = (names.fresh("x_h"), names.fresh("v_h"));
-    helper_locals.extend([Symbol::new(&xh), Symbol::new(&vh)]);
-    lets.push(format!(
-        "let ({xh}, {vh}) = transient({wn}, {zeta}, {}, {}, {t});",
-        print::rust(&Expr::add(start_x)),
-        print::rust(&Expr::add(start_v)),
-    ));
-    position.insert(0, Expr::var(&xh));
-    velocity.insert(0, Expr::var(&vh));
-    Arm {
-        condition: None,
-        comment: "Damped: the free response plus the steady state.".to_string(),
-        lets,
-        position: Expr::add(position),
-        velocity: Expr::add(velocity),
-    }
-}
-
-fn damped_method_lines(q: &str, undamped_arm: bool) -> Vec<String> {
-    let mut lines = vec![
-        format!("{q}(t) = x_h(t) + sum over the forcing terms a cos(w t) + b sin(w t) of x_p(t)"),
-        "x_p: the steady state of the term, see `steady_state`; finite also at w = omega_n,"
-            .to_string(),
-        "since zeta > 0. x_h: the free response, see `transient`, from".to_string(),
-        format!("x_h(0) = {q}0 - sum of x_p(0) and x_h'(0) = v0 - sum of x_p'(0); it chooses"),
-        "the regime at run time: underdamped, critically damped (|zeta - 1| <= CRITICAL_TOLERANCE)"
-            .to_string(),
-        "or overdamped, and is accurate through zeta = 1.".to_string(),
-    ];
-    if undamped_arm {
-        lines.extend(
-            [
-                "With zeta = 0 (the damper removed) the undamped response is used instead, which is",
-                "smooth through w = omega_n (see `forced`). For 0 < zeta << 1 near resonance x_h",
-                "and x_p nearly cancel at first: about a relative 1e-16 / (zeta omega_n t) is lost.",
-            ]
-            .map(String::from),
-        );
-    }
-    lines
-}
-
-fn parametric_context(
-    d: &Derivation,
-    base: &Case,
-    fields: &Fields,
-) -> Result<ParametricContext, EmitError> {
-    let t = time();
-    let (x0_sym, v0_sym) = initial_symbols(d);
-    let omega_n_sym = Symbol::new("omega_n");
-    let amplitude_syms: Vec<Symbol> = d
-        .standard
-        .amplitudes
-        .iter()
-        .filter_map(|a| a.lhs.as_sym().cloned())
-        .collect();
-    let zeta_sym = Symbol::new("zeta");
-    let mut generic: Vec<Symbol> = vec![omega_n_sym.clone()];
-    generic.extend(amplitude_syms.iter().cloned());
-    generic.push(x0_sym.clone());
-    generic.push(v0_sym.clone());
-    if d.damping.is_some() {
-        generic.extend([zeta_sym.clone(), Symbol::new("omega_d")]);
-    }
-
-    // The locals of the model parameters: their own identifiers unless that is taken by a
-    // symbol of the general solution or an item of the generated file. A parameter named like
-    // a symbol of the general solution may only feed the definitions.
-    let generic_idents: BTreeSet<String> = generic.iter().map(rust_ident).collect();
+    // The parameter locals: their own identifiers unless an item or a name of the body has
+    // taken it.
     let mut names = Names::default();
-    names.take(&rust_ident(&t));
-    for n in generic_idents
+    for n in ITEM_NAMES
         .iter()
-        .map(String::as_str)
-        .chain(ITEM_NAMES.iter().copied())
+        .copied()
+        .chain([rust_ident(&t).as_str(), "p", "drives"])
     {
         names.take(n);
     }
-    let forcing_symbols: BTreeSet<Symbol> =
-        d.general.iter().flat_map(|c| c.forcing.symbols()).collect();
-    let mut param_locals: Vec<String> = Vec::new();
-    let mut rename_defs: BTreeMap<Symbol, Expr> = BTreeMap::new();
-    let mut rename_body: BTreeMap<Symbol, Expr> = BTreeMap::new();
+    let mut rename: BTreeMap<Symbol, Expr> = BTreeMap::new();
+    let mut locals = Vec::new();
     for p in &d.model.parameters {
         let sym = Symbol::new(&p.name);
-        if generic.contains(&sym) && forcing_symbols.contains(&sym) {
-            return Err(unsupported(format!(
-                "the parameter `{}` has the name of a symbol of the general solution and appears in its forcing; rename it",
-                p.name
-            )));
+        let local = names.fresh(&rust_ident(&sym));
+        if local != rust_ident(&sym) {
+            rename.insert(sym, Expr::var(&local));
         }
-        let ident = rust_ident(&sym);
-        let local = names.fresh(&ident);
-        if local != ident {
-            rename_defs.insert(sym.clone(), Expr::var(&local));
-            if !generic.contains(&sym) {
-                rename_body.insert(sym.clone(), Expr::var(&local));
-            }
-        }
-        param_locals.push(local);
+        locals.push(local);
     }
-    let renamed = |e: &Expr, map: &BTreeMap<Symbol, Expr>| {
-        if map.is_empty() {
+    let body = |e: &Expr| {
+        print::rust(&if rename.is_empty() {
             e.clone()
         } else {
-            e.subs(map)
-        }
+            e.subs(&rename)
+        })
     };
-    let mut defs = vec![Def {
-        sym: omega_n_sym.clone(),
-        value: renamed(&d.standard.omega_n, &rename_defs),
-    }];
-    if let Some(damping) = &d.damping {
-        defs.push(Def {
-            sym: zeta_sym.clone(),
-            value: renamed(&damping.zeta, &rename_defs),
-        });
-    }
-    for a in &d.standard.amplitudes {
-        if let Some(sym) = a.lhs.as_sym() {
-            defs.push(Def {
-                sym: sym.clone(),
-                value: renamed(&a.rhs, &rename_defs),
-            });
-        }
-    }
-    let body = |e: &Expr| renamed(e, &rename_body);
-
-    // The body.
-    let mut lets_after_defs = Vec::new();
-    let mut helper_locals: Vec<Symbol> = Vec::new();
-    let mut extra_symbols: BTreeSet<Symbol> = BTreeSet::new();
-    let groups = harmonic_groups(&body(&base.forcing));
-    let has_forcing = groups.as_ref().is_some_and(|g| !g.is_empty());
-    let damped = !d.eom.damping.is_zero();
-    let mut smooth = false;
-    let mut uses_tolerance = false;
-    let mut uses_critical = false;
-    let mut damped_helpers = false;
-    let mut method_lines = Vec::new();
-    let q = &d.model.coordinate.symbol;
-    let symbols = GenericSymbols {
-        omega_n: &omega_n_sym,
-        zeta: &zeta_sym,
-        x0: &x0_sym,
-        v0: &v0_sym,
-        t: &t,
-    };
-    let branches: Vec<Arm> = match (groups, damped) {
-        (Some(groups), false) => {
-            let free = undamped_smooth(
-                &groups,
-                &symbols,
-                &mut names,
-                &mut helper_locals,
-                &mut extra_symbols,
-            )?;
-            smooth = !groups.is_empty();
-            lets_after_defs.extend(free.lets);
-            method_lines.extend(undamped_method_lines(q));
-            vec![Arm {
-                condition: None,
-                comment: String::new(),
-                lets: Vec::new(),
-                position: free.position,
-                velocity: free.velocity,
-            }]
-        }
-        (Some(groups), true) => {
-            uses_critical = true;
-            damped_helpers = true;
-            let mut arms = Vec::new();
-            if groups.iter().any(|(w, _, _)| !w.is_zero()) {
-                // With the damper removed at run time the steady state is singular at
-                // resonance: the undamped response, smooth through it, takes over.
-                let free = undamped_smooth(
-                    &groups,
-                    &symbols,
-                    &mut names,
-                    &mut helper_locals,
-                    &mut extra_symbols,
-                )?;
-                smooth = true;
-                arms.push(Arm {
-                    condition: Some(format!("{} == 0.0", rust_ident(&zeta_sym))),
-                    comment: "No damping: the undamped response, smooth through resonance."
-                        .to_string(),
-                    lets: free.lets,
-                    position: free.position,
-                    velocity: free.velocity,
-                });
-            }
-            arms.push(damped_smooth(
-                &groups,
-                &symbols,
-                &mut names,
-                &mut helper_locals,
-                &mut extra_symbols,
-            ));
-            method_lines.extend(damped_method_lines(q, arms.len() > 1));
-            arms
-        }
-        (_, damped) => {
-            let mut arms = Vec::new();
-            for case in d.general.iter().filter(|c| !std::ptr::eq(*c, base)) {
-                if case.frequencies.len() != base.frequencies.len() {
-                    return Err(unsupported(
-                        "internal: the general cases have different forcing groups",
-                    ));
-                }
-                let mut tests = Vec::new();
-                if case.regime != base.regime {
-                    let zeta = rust_ident(&zeta_sym);
-                    extra_symbols.insert(zeta_sym.clone());
-                    tests.push(match case.regime {
-                        Regime::CriticallyDamped => {
-                            uses_critical = true;
-                            format!("f64::abs({zeta} - 1.0) <= CRITICAL_TOLERANCE")
-                        }
-                        Regime::Overdamped => format!("{zeta} > 1.0"),
-                        Regime::Underdamped => format!("{zeta} < 1.0"),
-                        Regime::Undamped => {
-                            return Err(unsupported(
-                                "internal: an undamped case among the damped ones",
-                            ))
-                        }
-                    });
-                }
-                for (f, fb) in case.frequencies.iter().zip(&base.frequencies) {
-                    if f.multiplicity != fb.multiplicity {
-                        let w = body(&fb.frequency);
-                        extra_symbols.extend(w.symbols());
-                        let detuning = Expr::sub(&w, &Expr::sym(omega_n_sym.clone()));
-                        tests.push(format!(
-                            "f64::abs({}) <= RESONANCE_TOLERANCE * {}",
-                            print::rust(&detuning),
-                            rust_ident(&omega_n_sym)
-                        ));
-                        extra_symbols.insert(omega_n_sym.clone());
-                        uses_tolerance = true;
-                    }
-                }
-                if tests.is_empty() {
-                    return Err(unsupported(
-                        "internal: a general case differs from the others in no frequency and no damping regime",
-                    ));
-                }
-                arms.push(Arm {
-                    condition: Some(tests.join(" && ")),
-                    comment: case
-                        .condition
-                        .as_ref()
-                        .map(ToString::to_string)
-                        .unwrap_or_default(),
-                    lets: Vec::new(),
-                    position: body(&case.response),
-                    velocity: body(&case.velocity),
-                });
-            }
-            arms.push(Arm {
-                condition: None,
-                comment: base
-                    .condition
-                    .as_ref()
-                    .map(ToString::to_string)
-                    .unwrap_or_default(),
-                lets: Vec::new(),
-                position: body(&base.response),
-                velocity: body(&base.velocity),
-            });
-            // The underdamped case is written with omega_d, computed in its arm.
-            let omega_d_sym = Symbol::new("omega_d");
-            for arm in &mut arms {
-                if arm.position.contains(&omega_d_sym) || arm.velocity.contains(&omega_d_sym) {
-                    let omega_d = Expr::mul([
-                        Expr::sym(omega_n_sym.clone()),
-                        Expr::sqrt(Expr::sub(
-                            &Expr::one(),
-                            &Expr::powi(&Expr::sym(zeta_sym.clone()), 2),
-                        )),
-                    ]);
-                    extra_symbols.extend(omega_d.symbols());
-                    helper_locals.push(omega_d_sym.clone());
-                    arm.lets.push(format!(
-                        "let {} = {};",
-                        rust_ident(&omega_d_sym),
-                        print::rust(&omega_d)
-                    ));
-                }
-            }
-            if damped && arms.len() > 1 {
-                method_lines.push(
-                    "The damping regime is chosen at run time from zeta: |zeta - 1| <= CRITICAL_TOLERANCE counts as critically damped.".to_string(),
-                );
-                method_lines.push(
-                    "The general formulas divide by omega_n^2 - omega^2 as the derivation leaves them: they are not finite at omega = omega_n.".to_string(),
-                );
-            } else if arms.len() > 1 {
-                method_lines.push(format!(
-                    "The case is chosen at run time: a frequency within a relative {RESONANCE_TOLERANCE} of omega_n counts as resonance."
-                ));
-                method_lines.push(
-                    "Close to (but outside) that band the general formula loses digits to cancellation, roughly a relative 1e-16 / detuning.".to_string(),
-                );
-            } else {
-                method_lines.push("The general response, with the parameters' values.".to_string());
-            }
-            arms
-        }
-    };
-
-    // Each arm evaluates its sines and cosines once.
-    let mut arms = Vec::new();
-    for arm in branches {
-        let mut arm_names = names.clone();
-        let hoisted = hoist_trig(&[&arm.position, &arm.velocity], &mut arm_names)?;
-        helper_locals.extend(hoisted.locals.iter().cloned());
-        extra_symbols.extend(hoisted.arg_symbols.iter().cloned());
-        let [x, v] = <[Expr; 2]>::try_from(hoisted.values)
-            .map_err(|_| unsupported("internal: hoisting lost an expression"))?;
-        let mut lets = arm.lets;
-        lets.extend(hoisted.lets);
-        arms.push((arm.condition, arm.comment, lets, x, v));
-    }
-    // Which definitions and fields the body uses, and a check that every name is bound.
-    let mut used: BTreeSet<Symbol> = extra_symbols;
-    for (_, _, _, x, v) in &arms {
-        used.extend(x.symbols());
-        used.extend(v.symbols());
-    }
-    let needed_defs: Vec<&Def> = defs.iter().filter(|def| used.contains(&def.sym)).collect();
-    let mut used_locals: BTreeSet<String> = used.iter().map(rust_ident).collect();
-    for def in &needed_defs {
-        used_locals.extend(def.value.symbols().iter().map(rust_ident));
-    }
-    let mut bound: BTreeSet<String> = [rust_ident(&t)].into_iter().collect();
-    bound.extend(helper_locals.iter().map(rust_ident));
-    bound.extend(needed_defs.iter().map(|def| rust_ident(&def.sym)));
-    let mut pattern = Vec::new();
-    let mut all_fields_used = true;
-    let field_locals = param_locals
+    let (x0, v0) = (names.fresh(&fields.x0), names.fresh(&fields.v0));
+    let drives: Vec<DriveContext> = plan
+        .drives
         .iter()
-        .cloned()
+        .map(|dr| DriveContext {
+            c_re: body(&dr.c.0),
+            c_im: body(&dr.c.1),
+            s_re: body(&dr.s.0),
+            s_im: body(&dr.s.1),
+            k: dr.k,
+        })
+        .collect();
+    let (a1, a0) = (body(&plan.a1), body(&plan.a0));
+    // Destructure exactly the fields that the body reads.
+    let mut read: BTreeSet<Symbol> = [&plan.a1, &plan.a0]
+        .into_iter()
+        .chain(
+            plan.drives
+                .iter()
+                .flat_map(|dr| [&dr.c.0, &dr.c.1, &dr.s.0, &dr.s.1]),
+        )
+        .flat_map(|e| e.symbols())
+        .collect();
+    read.insert(Symbol::new(&x0));
+    read.insert(Symbol::new(&v0));
+    let mut pattern = Vec::new();
+    let mut all = true;
+    let field_locals = d
+        .model
+        .parameters
+        .iter()
+        .map(|p| Symbol::new(&p.name))
+        .zip(locals.iter().cloned())
         .zip(fields.params.iter().cloned())
         .chain([
-            (rust_ident(&x0_sym), fields.x0.clone()),
-            (rust_ident(&v0_sym), fields.v0.clone()),
+            ((Symbol::new(&x0), x0.clone()), fields.x0.clone()),
+            ((Symbol::new(&v0), v0.clone()), fields.v0.clone()),
         ]);
-    for (local, field) in field_locals {
-        if used_locals.contains(&local) {
-            bound.insert(local.clone());
+    let mut bound = Vec::new();
+    for ((sym, local), field) in field_locals {
+        if read.contains(&sym) {
             pattern.push(if local == field {
-                local
+                local.clone()
             } else {
                 format!("{field}: {local}")
             });
+            bound.push(local);
         } else {
-            all_fields_used = false;
+            all = false;
         }
     }
-    if let Some(unbound) = used_locals.difference(&bound).next() {
-        return Err(unsupported(format!(
-            "the general solution uses `{unbound}`, which is neither a parameter nor defined"
-        )));
-    }
-    let mut arg_names = Names {
-        taken: bound.clone(),
-    };
-    let arg = if pattern.is_empty() {
-        arg_names.fresh("_p")
-    } else {
-        arg_names.fresh("p")
-    };
-    if !all_fields_used {
+    if !all {
         pattern.push("..".to_string());
     }
-    let destructure = (!pattern.is_empty() && pattern != [".."])
-        .then(|| format!("let Parameters {{ {} }} = *{arg};", pattern.join(", ")));
-    let mut lets: Vec<String> = needed_defs
-        .iter()
-        .map(|def| {
-            format!(
-                "let {} = {};",
-                rust_ident(&def.sym),
-                print::rust(&def.value)
-            )
-        })
-        .collect();
-    lets.extend(lets_after_defs);
     let allow_non_snake_case = bound.iter().any(|b| !is_snake_case(b));
-    let branches = arms
-        .into_iter()
-        .map(|(condition, comment, lets, x, v)| BranchContext {
-            condition,
-            comment: one_line(&comment),
-            lets,
-            position: print::rust(&x),
-            velocity: print::rust(&v),
-        })
-        .collect();
     Ok(ParametricContext {
-        arg,
-        time: time_name(used_locals.contains(&rust_ident(&t))),
+        destructure: format!("let Parameters {{ {} }} = *p;", pattern.join(", ")),
         allow_non_snake_case,
-        destructure,
-        lets,
-        branches,
-        smooth,
-        damped: damped_helpers,
-        steady: damped_helpers && has_forcing,
-        uses_tolerance,
-        tolerance: RESONANCE_TOLERANCE.to_string(),
-        uses_critical,
-        critical_tolerance: CRITICAL_TOLERANCE.to_string(),
-        method_lines,
+        a1,
+        a0,
+        x0,
+        v0,
+        drives,
+        standard_form: format!(
+            "{q}'' + a1 {q}' + a0 {q} = f(t), a1 = {}, a0 = {}",
+            one_line(&print::text(&plan.a1)),
+            one_line(&print::text(&plan.a0)),
+            q = d.model.coordinate.symbol
+        ),
+        forcing: one_line(&print::text(&d.standard.forcing)),
     })
 }
