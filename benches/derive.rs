@@ -31,6 +31,12 @@ mod alloc;
 #[allow(dead_code)]
 mod spring_mass;
 
+/// An exactly resonant file, whose `position` evaluates the response kernel.
+#[rustfmt::skip]
+#[allow(dead_code)]
+#[path = "../generated/resonance/solution.rs"]
+mod resonance;
+
 const SPRING_MASS: &str = include_str!("../derivations/spring_mass.toml");
 const SPRING_PENDULUM: &str = include_str!("../derivations/spring_pendulum.toml");
 
@@ -142,6 +148,26 @@ fn eval(c: &mut Criterion) {
             let mut acc = 0.0;
             for &t in black_box(&times) {
                 acc += position_hand(t);
+            }
+            acc
+        })
+    });
+    // The response kernel: the parametric form of the same file, and a file at resonance.
+    g.bench_function("position_with", |b| {
+        let p = spring_mass::Parameters::default();
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &t in black_box(&times) {
+                acc += spring_mass::position_with(&p, t);
+            }
+            acc
+        })
+    });
+    g.bench_function("position_kernel", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &t in black_box(&times) {
+                acc += resonance::position(t);
             }
             acc
         })

@@ -25,6 +25,12 @@ struct Cli {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum CasesArg {
+    Applying,
+    All,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum StepsFormat {
     Text,
     Markdown,
@@ -47,6 +53,11 @@ enum Command {
         /// No progress lines on stderr.
         #[arg(long)]
         quiet: bool,
+        /// Which cases of the general solution the worked example works out in full: the one
+        /// that the file's numbers select, the others summarised at the end (`applying`), or
+        /// all of them in order (`all`).
+        #[arg(long, value_enum, default_value = "applying")]
+        cases: CasesArg,
     },
     /// Print the steps of a derivation.
     Steps {
@@ -229,6 +240,7 @@ fn run(command: Command) -> Result<(), Failure> {
             out,
             json,
             quiet,
+            cases,
         } => {
             let files =
                 harmonic::emit::collect_inputs(&inputs).map_err(|e| Failure::plain("derive", e))?;
@@ -241,8 +253,12 @@ fn run(command: Command) -> Result<(), Failure> {
                 println!("{}", harmonic::emit::json(&d));
                 return Ok(());
             }
-            let templates =
-                harmonic::emit::Templates::new().map_err(|e| Failure::plain("derive", e))?;
+            let templates = harmonic::emit::Templates::new()
+                .map_err(|e| Failure::plain("derive", e))?
+                .with_cases(match cases {
+                    CasesArg::Applying => harmonic::emit::Cases::Applying,
+                    CasesArg::All => harmonic::emit::Cases::All,
+                });
             let mut failures = Vec::new();
             let total = files.len();
             for (i, file) in files.iter().enumerate() {

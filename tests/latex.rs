@@ -131,10 +131,11 @@ fn spring_mass_worked_example() {
             r"X = \frac{f_{0}}{\omega_{n}^{2} - \omega^{2}} \tag*{(6)}",
             r"\frac{v_{0}}{\omega_{n}} \sin\left(\omega_{n} t\right)",
             // the resonance case, with its condition, and the modification rule (18)
+            // (the case that the numbers select in full, the resonance case in short)
+            r"With the numbers of Table~1, $\omega = 8.16 \ne \omega_{n} = 10$, so the case $\omega \neq \omega_{n}$ applies.",
             r"\subsection*{Case $\omega \neq \omega_{n}$}",
-            r"\subsection*{Case $\omega = \omega_{n}$: resonance}",
-            r"x_{p} = X t \sin\left(\omega_{n} t\right) \tag*{(18)}",
-            r"X = \frac{f_{0}}{2 \omega_{n}} \tag*{(19)}",
+            r"\paragraph{Case $\omega = \omega_{n}$: resonance.} The particular solution is",
+            r"x_{p} = \frac{f_{0} t}{2 \omega_{n}} \sin\left(\omega_{n} t\right) \tag*{(18), (19)}",
             // with the numbers
             r"X = \frac{3125}{10442} \approx 0.299272 \tag*{(6)}",
             r"A_{2} &= -\frac{151029}{522100} \approx -0.289272",
@@ -149,6 +150,23 @@ fn spring_mass_worked_example() {
             r"\emph{Engineering Vibration}, 3rd ed.",
         ],
     );
+    // With every case in full (`--cases all`), the resonance case is derived step by step.
+    let all = worked_example_checked(
+        &example("spring_mass"),
+        &templates().with_cases(harmonic::emit::Cases::All),
+    )
+    .expect("renders");
+    assert_contains_all(
+        &all,
+        "spring_mass worked example with --cases all",
+        &[
+            r"\subsection*{Case $\omega \neq \omega_{n}$}",
+            r"\subsection*{Case $\omega = \omega_{n}$: resonance}",
+            r"x_{p} = X t \sin\left(\omega_{n} t\right) \tag*{(18)}",
+            r"X = \frac{f_{0}}{2 \omega_{n}} \tag*{(19)}",
+        ],
+    );
+    assert!(!all.contains("Other cases"));
     // The table of the plot starts at x(0) = 0.01 and has one row per sample.
     assert!(
         doc.contains("t x \\\\\n0 0.01 \\\\\n"),
@@ -313,6 +331,18 @@ fn damped_worked_examples() {
     ] {
         let d = example(name);
         let doc = tex(&d);
+        let headings = [
+            "Case $\\zeta < 1$: underdamped",
+            "Case $\\zeta = 1$: critically damped",
+            "Case $\\zeta > 1$: overdamped",
+        ]
+        .map(|h| {
+            if h == heading {
+                format!("\\subsection*{{{h}}}")
+            } else {
+                format!("\\paragraph{{{h}.}}")
+            }
+        });
         let zeta_row = format!(r"\zeta &= \frac{{c}}{{2 \sqrt{{k m}}}} = {zeta}.");
         let regime_sentence =
             format!(", so the system is {regime}, and the homogeneous solution is");
@@ -325,13 +355,13 @@ fn damped_worked_examples() {
                 &zeta_row,
                 r"m \ddot{x} + c \dot{x} + k x = F_{0} \cos\left(\omega t\right)",
                 r"Comparing it with $\ddot{x} + 2 \zeta \omega_{n} \dot{x} + \omega_{n}^{2} x = f(t)$",
-                // The three general cases, each with its homogeneous form.
-                "\\subsection*{Case $\\zeta < 1$: underdamped}",
-                "\\subsection*{Case $\\zeta = 1$: critically damped}",
-                "\\subsection*{Case $\\zeta > 1$: overdamped}",
-                heading,
-                r"x = \left(A_{1} \sin\left(\omega_{d} t\right) + A_{2} \cos\left(\omega_{d} t\right)\right) e^{-\zeta \omega_{n} t}",
-                r"x = \left(A_{1} + A_{2} t\right) e^{-\omega_{n} t}",
+                // The three general cases, each with its homogeneous form: the one that the
+                // numbers select in full, the others in short at the end.
+                &headings[0],
+                &headings[1],
+                &headings[2],
+                r"\left(A_{1} \sin\left(\omega_{d} t\right) + A_{2} \cos\left(\omega_{d} t\right)\right) e^{-\zeta \omega_{n} t}",
+                r"\left(A_{1} + A_{2} t\right) e^{-\omega_{n} t}",
                 r"x_{p} = X_{1} \cos\left(\omega t\right) + X_{2} \sin\left(\omega t\right)",
                 &regime_sentence,
                 // The split, the steady state, amplitude and phase, the magnification.

@@ -747,11 +747,7 @@ fn damped_solutions_compile_and_agree() {
         let d = derive_file(&format!("derivations/{name}.toml"));
         assert!(d.damping.is_some(), "{name}");
         let solution = render(&d);
-        for needle in [
-            "mod kernel {",
-            "kernel::response(c / ",
-            "zeta = c/(2*sqrt(",
-        ] {
+        for needle in ["mod kernel {", "kernel::response(c / ", "zeta = c/(2*sqrt("] {
             assert!(
                 solution.contains(needle),
                 "{name}: missing `{needle}` in\n{solution}"

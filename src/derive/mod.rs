@@ -245,6 +245,32 @@ impl Derivation {
     pub fn response(&self) -> Option<&Expr> {
         self.numeric.as_ref().map(|c| &c.response)
     }
+
+    /// The index of the general case that the file's numbers select: the one with the
+    /// numeric case's damping regime and, for each forcing frequency (with the file's values
+    /// substituted), the numeric case's resonance multiplicity. `None` without numbers or
+    /// when no general case matches.
+    pub fn applying_case(&self) -> Option<usize> {
+        let numeric = self.numeric.as_ref()?;
+        let mut values = self.model.values();
+        // A resonant case writes its frequency as omega_n.
+        values.insert(Symbol::new("omega_n"), self.standard.omega_n_value.clone()?);
+        let multiplicity = |w: &Expr| {
+            let w = w.subs(&values);
+            numeric
+                .frequencies
+                .iter()
+                .find(|f| Expr::sub(&f.frequency, &w).together().is_zero())
+                .map(|f| f.multiplicity)
+        };
+        self.general.iter().position(|c| {
+            c.regime == numeric.regime
+                && c.frequencies.len() == numeric.frequencies.len()
+                && c.frequencies
+                    .iter()
+                    .all(|f| multiplicity(&f.frequency) == Some(f.multiplicity))
+        })
+    }
 }
 
 /// Derives the equation of motion and its solution.

@@ -289,6 +289,8 @@ struct CaseContext {
     condition: String,
     /// `q(t) = …`, display MathML.
     response: String,
+    /// True for the case that the file's numbers select.
+    applies: bool,
 }
 
 /// The steps of one stage.
@@ -602,17 +604,22 @@ fn solution(d: &Derivation) -> SolutionContext {
         .unwrap_or_default();
     let amplitudes = d.standard.amplitudes.iter().map(equation_block).collect();
     let single = d.general.len() == 1;
-    let general = d
+    // The case that the file's numbers select comes first.
+    let applying = d.applying_case();
+    let mut general: Vec<CaseContext> = d
         .general
         .iter()
-        .map(|c| CaseContext {
+        .enumerate()
+        .map(|(i, c)| CaseContext {
             condition: match (&c.condition, single) {
                 (Some(cond), false) => condition_mathml(cond),
                 _ => String::new(),
             },
             response: response_block(q, &c.response),
+            applies: !single && applying == Some(i),
         })
         .collect();
+    general.sort_by_key(|c| !c.applies);
     let response = d
         .numeric
         .as_ref()

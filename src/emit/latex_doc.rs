@@ -12,7 +12,7 @@
 
 use super::escape::{escape_latex, prose_latex};
 use super::sentence::{Latex, Markdown};
-use super::{EmitError, Templates};
+use super::{Cases, EmitError, Templates};
 use crate::derive::Derivation;
 use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
 use crate::model::{Approximation, Motion, System, Term};
@@ -53,7 +53,7 @@ pub(crate) fn worked_example_with_check(
         Some(Err(e)) => (None, Some(e.clone())),
         None => (None, None),
     };
-    let ctx = WorkedExample::new(d, report, verify_error, memo);
+    let ctx = WorkedExample::new(d, report, verify_error, memo, templates.cases);
     templates.render(WORKED_TEMPLATE, &ctx)
 }
 
@@ -64,7 +64,7 @@ pub fn worked_example(
     templates: &Templates,
     report: Option<&Report>,
 ) -> Result<String, EmitError> {
-    let ctx = WorkedExample::new(d, report, None, &StepRows::new(d));
+    let ctx = WorkedExample::new(d, report, None, &StepRows::new(d), templates.cases);
     templates.render(WORKED_TEMPLATE, &ctx)
 }
 
@@ -1470,6 +1470,11 @@ struct WorkedExample {
     standard: StandardCtx,
     homogeneous: Option<StepCtx>,
     general: Vec<CaseCtx>,
+    /// Why the numbers select the case worked out in `general`, LaTeX (with `--cases
+    /// applying`, when there are other cases).
+    selection: Option<String>,
+    /// The cases the numbers do not select, in short (the "Other cases" section).
+    other_cases: Vec<OtherCaseCtx>,
     numeric_values: Option<StepCtx>,
     numeric: Option<NumericCtx>,
     beats: Option<BeatsCtx>,
@@ -1485,6 +1490,98 @@ struct WorkedExample {
     plot: Option<PlotCtx>,
     verification: Option<VerifyCtx>,
     verify_error: Option<String>,
+}
+
+/// A case of the general solution that the file's numbers do not select: its condition and
+/// its result (the homogeneous solution of its regime, when damped, and the particular
+/// solution).
+#[derive(Debug, Serialize)]
+struct OtherCaseCtx {
+    /// The condition, LaTeX math.
+    condition: String,
+    /// The damping regime id.
+    regime: &'static str,
+    /// True at exact resonance.
+    resonant: bool,
+    /// The result.
+    rows: Vec<Row>,
+}
+
+impl OtherCaseCtx {
+    /// The short form of a fully built case.
+    fn of(case: &CaseCtx) -> OtherCaseCtx {
+        let rows_of = |rule: &str| {
+            case.steps
+                .iter()
+                .rev()
+                .find(|s| s.step.rule == rule)
+                .map(|s| s.step.rows.clone())
+                .unwrap_or_default()
+        };
+        let mut rows = rows_of("homogeneous");
+        rows.extend(rows_of("particular-solution"));
+        OtherCaseCtx {
+            condition: case.condition.clone().unwrap_or_default(),
+            regime: case.regime,
+            resonant: case.resonant,
+            rows,
+        }
+    }
+}
+
+/// Why the file's numbers select the case `case`: the damping ratio against 1 and each
+/// forcing frequency against the natural frequency, with the numbers, as LaTeX prose.
+fn selection_latex(d: &Derivation, case: &Case) -> Option<String> {
+    let numeric = d.numeric.as_ref()?;
+    let mut facts = Vec::new();
+    if let Some(zeta) = d.damping.as_ref().and_then(|z| z.zeta_value.as_ref()) {
+        let rel = match numeric.regime {
+            Regime::Underdamped => "<",
+            Regime::CriticallyDamped => "=",
+            Regime::Overdamped => ">",
+            Regime::Undamped => return None,
+        };
+        let zeta = constant_latex(zeta);
+        facts.push(if rel == "=" && zeta == "1" {
+            "$\\zeta = 1$".to_string()
+        } else {
+            format!("$\\zeta = {zeta} {rel} 1$")
+        });
+    } else {
+        let wn = d.standard.omega_n_value.as_ref()?;
+        let values = d.model.values();
+        // The frequencies as the file writes them: those of the case without resonance (a
+        // resonant case writes its frequency as omega_n).
+        let written = d
+            .general
+            .iter()
+            .min_by_key(|c| c.frequencies.iter().filter(|f| f.multiplicity > 0).count())
+            .unwrap_or(case);
+        for (general, number) in written.frequencies.iter().zip(&numeric.frequencies) {
+            if number.frequency.is_zero() {
+                continue;
+            }
+            let symbol = &general.frequency;
+            let written = if symbol.subs(&values) == *symbol {
+                String::new()
+            } else {
+                format!("{} = ", latex(symbol))
+            };
+            facts.push(if number.multiplicity > 0 {
+                format!("${written}\\omega_{{n}} = {}$", constant_latex(wn))
+            } else {
+                format!(
+                    "${written}{} \\ne \\omega_{{n}} = {}$",
+                    constant_latex(&number.frequency),
+                    constant_latex(wn)
+                )
+            });
+        }
+    }
+    if facts.is_empty() {
+        return None;
+    }
+    Some(facts.join(" and "))
 }
 
 /// The damping ratio, the regime and the damped frequency of a damped system.
@@ -1697,6 +1794,7 @@ impl WorkedExample {
         report: Option<&Report>,
         verify_error: Option<String>,
         memo: &StepRows,
+        cases: Cases,
     ) -> WorkedExample {
         let m = &d.model;
         let q = &m.coordinate.symbol;
@@ -1801,6 +1899,20 @@ impl WorkedExample {
             vec![case_ctx(&steps, d.general.first(), general_view, memo)]
         } else {
             general
+        };
+        // The case that the numbers select is worked out; the others are summarised.
+        let applying = (cases == Cases::Applying && general.len() > 1)
+            .then(|| d.applying_case())
+            .flatten();
+        let (general, selection, other_cases) = match applying {
+            Some(i) => {
+                let selection = selection_latex(d, &d.general[i]);
+                let mut general = general;
+                let chosen = general.remove(i);
+                let others = general.iter().map(OtherCaseCtx::of).collect();
+                (vec![chosen], selection, others)
+            }
+            None => (general, None, Vec::new()),
         };
 
         let numeric_values = first_step(d, Stage::Numeric, Rule::Numeric)
@@ -1917,6 +2029,8 @@ impl WorkedExample {
             standard,
             homogeneous,
             general,
+            selection,
+            other_cases,
             numeric_values,
             numeric,
             beats,

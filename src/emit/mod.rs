@@ -18,6 +18,7 @@ mod steps_text;
 
 pub use escape::{escape_latex, escape_markdown, prose_latex};
 pub use files::{collect_inputs, write_atomic};
+pub use html::index_html;
 pub use latex_doc::{steps_fragment, worked_example, worked_example_checked, PLOT_SAMPLES};
 pub use markdown::steps_document;
 pub use plot::{frequency_response_svg, response_svg, FREQUENCY_RESPONSE_ZETAS};
@@ -54,9 +55,24 @@ pub enum EmitError {
     Verify(String),
 }
 
-/// The templates, compiled once (they are embedded in the binary, so it runs from anywhere).
+/// The templates, compiled once (they are embedded in the binary, so it runs from anywhere),
+/// and how they write the general solution's cases.
 pub struct Templates {
     tera: tera::Tera,
+    /// Which cases the worked example works out in full.
+    pub cases: Cases,
+}
+
+/// Which cases of the general solution the worked example works out in full.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Cases {
+    /// The case that the file's numbers select (its regime and, for each frequency,
+    /// resonant or not); the others are summarised, condition and result, in "Other cases"
+    /// at the end. Without numbers every case is worked out.
+    #[default]
+    Applying,
+    /// Every case, in order (`harmonic derive --cases all`).
+    All,
 }
 
 /// The embedded template files: (name, text).
@@ -90,7 +106,16 @@ impl Templates {
         tera.autoescape_on(vec![]);
         tera.add_raw_templates(TEMPLATE_FILES.iter().copied())
             .map_err(|e| template_error("(all)", &e))?;
-        Ok(Templates { tera })
+        Ok(Templates {
+            tera,
+            cases: Cases::default(),
+        })
+    }
+
+    /// The same templates, writing the general solution's cases as `cases` says.
+    pub fn with_cases(mut self, cases: Cases) -> Templates {
+        self.cases = cases;
+        self
     }
 
     /// Renders one template with a serialisable context.
