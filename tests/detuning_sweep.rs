@@ -124,3 +124,12 @@ fn the_cases_of_the_issue() {
         assert!(report.passed(), "{src}\n{}", report.table());
     }
 }
+
+#[test]
+fn near_critical_damping_at_every_detuning() {
+    // c = 12 zeta: zeta = 1 - 1e-9, 1, 1 + 1e-9 and 1 + 1e-4, where the two real roots meet
+    // or nearly meet.
+    for c in ["11.999999988", "12", "12.000000012", "12.0012"] {
+        sweep(&SHAPES[0], Some(c));
+    }
+}
