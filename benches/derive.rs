@@ -21,10 +21,7 @@ use std::time::Duration;
 /// The allocator of the `harmonic` binary (src/main.rs), so that the figures are those of
 /// the shipped program.
 #[global_allocator]
-static ALLOCATOR: alloc::Allocator = alloc::Allocator;
-
-#[path = "../src/alloc.rs"]
-mod alloc;
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 #[rustfmt::skip]
 #[path = "../generated/spring_mass/solution.rs"]

@@ -6,12 +6,10 @@ use harmonic::report::Failure;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-mod alloc;
-
 /// The symbolic core allocates many small, short-lived nodes; mimalloc serves them faster
-/// than the system allocator (about 10-15 % of a derivation; see README, Performance).
+/// than the system allocator (see docs/PERFORMANCE.md).
 #[global_allocator]
-static ALLOCATOR: alloc::Allocator = alloc::Allocator;
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 #[derive(Parser)]
 #[command(
