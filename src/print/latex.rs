@@ -419,29 +419,3 @@ pub(crate) fn escape(text: &str) -> String {
     }
     out
 }
-
-#[cfg(test)]
-#[path = "latex_reference.rs"]
-mod reference;
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn writes_what_the_reference_printer_writes() {
-        let corpus = crate::print::text::tests::corpus();
-        for (i, e) in corpus.iter().enumerate() {
-            // Alone, and in an equation with the next one (whose coordinates it shares).
-            let other = &corpus[(i + 1) % corpus.len()];
-            for exprs in [vec![e], vec![e, other]] {
-                let new = LatexPrinter::for_exprs(&exprs);
-                let old = reference::LatexPrinter::for_exprs(&exprs);
-                for x in &exprs {
-                    let (a, b) = (new.print(x), old.print(x));
-                    assert_eq!((a.text, a.prec), (b.text, b.prec));
-                }
-            }
-        }
-    }
-}

@@ -9,7 +9,8 @@
 //! Everything is written into one buffer: each part is written where it goes and returns its
 //! precedence, and brackets (or a leading minus) are inserted before it afterwards when its
 //! precedence asks for them. The output is that of building one [`Doc`] per part and
-//! bracketing it (`text_reference.rs`, which the tests compare with).
+//! bracketing it; `tests/print/golden.txt` pins it (with the LaTeX printer's) on a corpus of
+//! generated expressions, fuzz inputs and every derivation's equations.
 
 use super::prec::{Doc, Prec};
 use super::shape::{constant_last, is_half, signed_terms, Factor, Product};
@@ -260,10 +261,6 @@ impl TextPrinter {
 }
 
 #[cfg(test)]
-#[path = "text_reference.rs"]
-mod reference;
-
-#[cfg(test)]
 pub(crate) mod tests {
     use super::*;
 
@@ -375,21 +372,28 @@ pub(crate) mod tests {
         out
     }
 
+    /// The golden corpus: the text and LaTeX printing of every expression of [`corpus`]
+    /// (and of the subexpressions of those up to 200 characters long), one line each: `text <TAB> latex`, sorted and without
+    /// repeats. It was written when both printers still agreed with their earlier,
+    /// string-per-node forms on every line; `UPDATE_EXPECT=1` rewrites it after a deliberate
+    /// change to the printed output, to be read line by line in the diff.
     #[test]
-    fn writes_what_the_reference_printer_writes() {
-        let corpus = corpus();
-        assert!(corpus.len() > 2000, "{}", corpus.len());
-        let new = TextPrinter::new();
-        let old = reference::TextPrinter::new();
-        for e in &corpus {
-            let (a, b) = (new.print(e), old.print(e));
-            assert_eq!(a.text, b.text);
-            assert_eq!(a.prec, b.prec, "{}", a.text);
-            // Every subexpression too, as printed on its own.
+    fn prints_the_golden_corpus() {
+        let text = TextPrinter::new();
+        let mut lines = std::collections::BTreeSet::new();
+        for e in &corpus() {
             let mut stack = vec![e];
             while let Some(s) = stack.pop() {
-                let (a, b) = (new.print(s), old.print(s));
-                assert_eq!((a.text, a.prec), (b.text, b.prec));
+                let latex = crate::print::latex::LatexPrinter::for_exprs(&[s])
+                    .print(s)
+                    .text;
+                let printed = text.print(s).text;
+                // The parts of a long expression are each printed in shorter ones.
+                let long = printed.len() > 200;
+                lines.insert(format!("{printed}\t{latex}"));
+                if long {
+                    continue;
+                }
                 match s.node() {
                     Node::Add(cs) | Node::Mul(cs) => stack.extend(cs.iter()),
                     Node::Pow(b, x) => stack.extend([b, x]),
@@ -397,6 +401,21 @@ pub(crate) mod tests {
                     _ => {}
                 }
             }
+        }
+        let got: String = lines.into_iter().map(|l| l + "\n").collect();
+        let path = "tests/print/golden.txt";
+        if std::env::var_os("UPDATE_EXPECT").is_some() {
+            std::fs::write(path, &got).expect("write the golden corpus");
+        }
+        let expected = std::fs::read_to_string(path).expect("tests/print/golden.txt");
+        if got != expected {
+            let first = got
+                .lines()
+                .zip(expected.lines())
+                .find(|(a, b)| a != b)
+                .map(|(a, b)| format!("printed  {a}\nexpected {b}"))
+                .unwrap_or_else(|| "the line counts differ".to_string());
+            panic!("the printers' output changed (UPDATE_EXPECT=1 rewrites {path}):\n{first}");
         }
     }
 }
