@@ -8,8 +8,10 @@
 
 use super::error::{closest, from_toml, ModelError};
 use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawPrescribed, RawTerm, Text};
+use super::raw::{RawExercise, RawVary};
 use super::{Approximation, Coordinate, Model, Motion, Parameter, Prescribed, System, Term};
-use crate::expr::{EvalError, Expr, Symbol};
+use super::{Ask, Exercise, Quantity, Vary, VaryValues};
+use crate::expr::{EvalError, Expr, Rational, Symbol};
 use crate::parse::{
     self, AstKind, AstNode, ParseError, Span, FUNCTIONS, MAX_EXPANDED_TERMS, MAX_EXPRESSION_TERMS,
     MAX_SYSTEM_TERMS,
@@ -125,6 +127,11 @@ fn count_text(n: u64) -> String {
 fn span_of<T>(s: &Spanned<T>) -> Span {
     let r = s.span();
     Span::new(r.start, r.end)
+}
+
+/// An exact number for messages: `500`, `1/4`.
+fn show_rational(q: &Rational) -> String {
+    q.to_string()
 }
 
 /// Seconds, the dimension of `t`.
@@ -337,6 +344,8 @@ struct ParamInfo {
     value: Option<Expr>,
     /// The value is given but wrong (already reported).
     value_failed: bool,
+    /// `vary`, checked.
+    vary: Option<Vary>,
     /// The name or unit is wrong (already reported).
     failed: bool,
 }
@@ -768,6 +777,15 @@ impl Checker<'_> {
         for (i, (_, value)) in entries.iter().enumerate() {
             self.parameter_value(i, value, &mut params, coord_symbol.as_deref());
         }
+        for (i, (_, value)) in entries.iter().enumerate() {
+            if let Some(vary) = &value.get_ref().vary {
+                params[i].vary = self.vary(i, vary, &params);
+            }
+        }
+        let exercise = match (&raw.exercise, duration) {
+            (Some(e), Some(duration)) => self.exercise(e, duration),
+            _ => None,
+        };
 
         let base = Scope {
             params: &params,
@@ -846,6 +864,7 @@ impl Checker<'_> {
                     unit: p.unit,
                     dimension,
                     about: p.about,
+                    vary: p.vary,
                 })
             })
             .collect::<Option<Vec<_>>>()?;
@@ -868,6 +887,7 @@ impl Checker<'_> {
             rates: plain_rates(system.as_ref()?, &prescribed),
             prescribed,
             system: system?,
+            exercise,
         })
     }
 
@@ -1076,6 +1096,7 @@ impl Checker<'_> {
             written: None,
             value: None,
             value_failed: false,
+            vary: None,
             failed,
         }
     }
@@ -1274,6 +1295,443 @@ impl Checker<'_> {
             }
         }
         me.value = Some(exact);
+    }
+
+    // ----- `vary` and `[exercise]` (for `harmonic variants`) ------------------------------------
+
+    /// The `vary` of parameter `i`: a list of distinct values (numbers, pi and the parameters
+    /// above it, of the parameter's dimension) or a range of exact numbers with
+    /// `min <= max` and `step > 0`.
+    fn vary(&mut self, i: usize, vary: &Spanned<RawVary>, params: &[ParamInfo]) -> Option<Vary> {
+        let me = &params[i];
+        let name = me.name.clone();
+        let span = span_of(vary);
+        match vary.get_ref() {
+            RawVary::List(values) => {
+                if values.is_empty() {
+                    self.push(
+                        ModelError::at(
+                            span,
+                            format!("`vary` of `{name}` lists no values"),
+                            "an empty list",
+                        )
+                        .with_help("list two or more values, e.g. vary = [\"800\", \"1000\"]"),
+                    );
+                    return None;
+                }
+                let mut out: Vec<(Expr, Span)> = Vec::new();
+                let mut ok = true;
+                for value in values {
+                    match self.vary_value(value, &params[..i], me) {
+                        Some(e) => {
+                            if out.iter().any(|(o, _)| *o == e) {
+                                self.push(
+                                    ModelError::at(
+                                        span_of(value),
+                                        format!("`vary` of `{name}` lists the same value twice"),
+                                        "listed before",
+                                    )
+                                    .with_help("list each value once"),
+                                );
+                                ok = false;
+                            } else {
+                                out.push((e, span_of(value)));
+                            }
+                        }
+                        None => ok = false,
+                    }
+                }
+                ok.then_some(Vary {
+                    span,
+                    values: VaryValues::List(out),
+                })
+            }
+            RawVary::Range(range) => {
+                let (Some(min), Some(max), Some(step)) = (&range.min, &range.max, &range.step)
+                else {
+                    self.push(
+                        ModelError::at(
+                            span,
+                            format!("the range of `{name}` needs `min`, `max` and `step`"),
+                            "`min`, `max` or `step` missing",
+                        )
+                        .with_help(
+                            "write it as { min = \"500\", max = \"2000\", step = \"100\" }, \
+                             or list the values: [\"500\", \"1000\"]",
+                        ),
+                    );
+                    return None;
+                };
+                let lo = self.range_bound(min, &name, "min");
+                let hi = self.range_bound(max, &name, "max");
+                let dx = self.range_bound(step, &name, "step");
+                let (lo, hi, dx) = (lo?, hi?, dx?);
+                let mut ok = true;
+                if lo > hi {
+                    self.push(
+                        ModelError::at(
+                            span_of(max),
+                            format!("the range of `{name}` has its `min` above its `max`"),
+                            format!("below min = {}", show_rational(&lo)),
+                        )
+                        .with_help("swap `min` and `max`"),
+                    );
+                    ok = false;
+                }
+                if dx <= Rational::from_integer(0.into()) {
+                    self.push(
+                        ModelError::at(
+                            span_of(step),
+                            format!("the step of the range of `{name}` is not positive"),
+                            "zero or negative",
+                        )
+                        .with_help("give a positive step, e.g. step = \"100\""),
+                    );
+                    ok = false;
+                }
+                ok.then_some(Vary {
+                    span,
+                    values: VaryValues::Range {
+                        min: lo,
+                        max: hi,
+                        step: dx,
+                    },
+                })
+            }
+        }
+    }
+
+    /// One listed value of a `vary`: numbers, pi and the parameters above; with parameters, of
+    /// the parameter's dimension; without them, a finite real number.
+    fn vary_value(
+        &mut self,
+        value: &Spanned<Text>,
+        earlier: &[ParamInfo],
+        me: &ParamInfo,
+    ) -> Option<Expr> {
+        let name = &me.name;
+        let what = format!("a value in `vary` of `{name}`");
+        let parsed = self.parse_text(value, &what)?;
+        let mut ok = parsed.expr.is_some();
+        for (sym, span) in parsed.distinct_symbols() {
+            if translation_reports(&sym) {
+                ok = false;
+                continue;
+            }
+            let known = earlier
+                .iter()
+                .find(|p| p.name == sym.name() && sym.primes() == 0);
+            match known {
+                Some(p) if p.failed || p.value_failed || p.dim.is_none() => ok = false,
+                Some(p) if p.value.is_some() || p.vary.is_some() => {}
+                Some(p) => {
+                    self.push(
+                        ModelError::at(
+                            span,
+                            format!("{what} uses `{}`, which has no value", p.name),
+                            format!("`{}` has no value", p.name),
+                        )
+                        .with_help(format!("give `{}` a value", p.name)),
+                    );
+                    ok = false;
+                }
+                None => {
+                    let names: Vec<&str> = earlier.iter().map(|p| p.name.as_str()).collect();
+                    let mut help =
+                        "a value in `vary` may use numbers, pi and the parameters above it"
+                            .to_string();
+                    if let Some(best) = closest(sym.name(), names.iter().copied()) {
+                        help = format!("did you mean `{best}`? {help}");
+                    }
+                    self.push(
+                        ModelError::at(
+                            span,
+                            format!("unknown symbol `{sym}` in {what}"),
+                            "not a parameter above this one",
+                        )
+                        .with_help(help),
+                    );
+                    ok = false;
+                }
+            }
+        }
+        let expr = parsed.expr.clone().filter(|_| ok)?;
+        let whole = parsed.loc.whole();
+        if !expr.has_symbols() {
+            let finite = !expr.is_undefined()
+                && expr
+                    .eval_f64(&BTreeMap::new())
+                    .is_ok_and(|v: f64| v.is_finite());
+            if !finite {
+                self.push(ModelError::at(
+                    whole,
+                    format!("{what} is not a finite real number"),
+                    "not a finite real number",
+                ));
+                return None;
+            }
+            return Some(expr);
+        }
+        let declared = me.dim.clone()?;
+        let scope = Scope {
+            params: earlier,
+            coord: None,
+            coord_dim: None,
+            prescribed: &[],
+        };
+        match units::infer(&expr, &|s: &Symbol| scope.dim(s)) {
+            Ok(found) if found != declared => {
+                let unit = if me.unit == declared.to_string() {
+                    format!("`{}`", me.unit)
+                } else {
+                    format!("`{}` ({})", me.unit, show(&declared))
+                };
+                self.push(
+                    ModelError::at(
+                        whole,
+                        format!(
+                            "{what} is {}, but the unit of `{name}` is {unit}",
+                            show(&found)
+                        ),
+                        format!("{} here, {} declared", show(&found), show(&declared)),
+                    )
+                    .with_help(format!(
+                        "every value of `{name}` is in {unit}: check the parameters this value uses"
+                    )),
+                );
+                None
+            }
+            Ok(_) => Some(expr),
+            Err(e) => {
+                self.push(ModelError::at(
+                    whole,
+                    format!("in {what}: {e}"),
+                    dim_label(&e),
+                ));
+                None
+            }
+        }
+    }
+
+    /// `min`, `max` or `step` of a range: an exact number.
+    fn range_bound(&mut self, value: &Spanned<Text>, name: &str, key: &str) -> Option<Rational> {
+        let what = format!("`{key}` of the range of `{name}`");
+        let parsed = self.parse_text(value, &what)?;
+        let expr = parsed.expr.as_ref()?;
+        match expr.as_num() {
+            Some(q) => Some(q.clone()),
+            None => {
+                self.push(
+                    ModelError::at(
+                        parsed.loc.whole(),
+                        format!("{what} is not a number"),
+                        "not a plain number",
+                    )
+                    .with_help(
+                        "a range is of plain numbers such as \"500\" or \"0.25\" in the \
+                         parameter's unit; list values with pi or parameters instead: \
+                         vary = [\"2*pi\", \"3*pi\"]",
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    /// `[exercise]`: the asked quantities, the tolerance and the distance from resonance.
+    fn exercise(&mut self, e: &Spanned<RawExercise>, duration: f64) -> Option<Exercise> {
+        let raw = e.get_ref();
+        let mut ok = true;
+        let ask = match &raw.ask {
+            None => None,
+            Some(list) if list.get_ref().is_empty() => {
+                self.push(
+                    ModelError::at(span_of(list), "`ask` lists nothing", "an empty list")
+                        .with_help(format!(
+                            "ask for one or more of {}, or leave `ask` out for the defaults",
+                            Quantity::NAMES.join(", ")
+                        )),
+                );
+                ok = false;
+                None
+            }
+            Some(list) => {
+                let mut out: Vec<Ask> = Vec::new();
+                for item in list.get_ref() {
+                    let span = span_of(item);
+                    match self.quantity(item, duration) {
+                        Some(q) if out.iter().any(|a| a.quantity == q) => {
+                            self.push(
+                                ModelError::at(
+                                    span,
+                                    format!("`{}` is asked twice", q.name()),
+                                    "asked before",
+                                )
+                                .with_help("ask for each quantity once"),
+                            );
+                            ok = false;
+                        }
+                        Some(quantity) => out.push(Ask { quantity, span }),
+                        None => ok = false,
+                    }
+                }
+                Some(out)
+            }
+        };
+        let tolerance = match &raw.tolerance {
+            None => Some(Rational::new(
+                super::DEFAULT_TOLERANCE_PERCENT.into(),
+                100.into(),
+            )),
+            Some(t) => self.percentage(t, "the tolerance", false),
+        };
+        let distance = match &raw.min_distance_from_resonance {
+            None => Some(Rational::new(
+                super::DEFAULT_MIN_DISTANCE_PERCENT.into(),
+                100.into(),
+            )),
+            Some(t) => self.percentage(t, "the distance from resonance", true),
+        };
+        let (tolerance, distance) = (tolerance?, distance?);
+        ok.then_some(Exercise {
+            ask,
+            tolerance,
+            min_distance_from_resonance: distance,
+            span: span_of(e),
+        })
+    }
+
+    /// One name of `ask`.
+    fn quantity(&mut self, item: &Spanned<String>, duration: f64) -> Option<Quantity> {
+        let written: String = item
+            .get_ref()
+            .chars()
+            .filter(|c| !c.is_whitespace())
+            .collect();
+        let span = span_of(item);
+        let simple = match written.as_str() {
+            "natural_frequency" => Some(Quantity::NaturalFrequency),
+            "damping_ratio" => Some(Quantity::DampingRatio),
+            "damped_frequency" => Some(Quantity::DampedFrequency),
+            "amplitude" => Some(Quantity::Amplitude),
+            "phase" => Some(Quantity::Phase),
+            "peak" => Some(Quantity::Peak),
+            _ => None,
+        };
+        if simple.is_some() {
+            return simple;
+        }
+        let timed = ["position_at", "velocity_at"].into_iter().find_map(|f| {
+            written
+                .strip_prefix(f)
+                .and_then(|r| r.strip_prefix('('))
+                .and_then(|r| r.strip_suffix(')'))
+                .map(|arg| (f, arg.to_string()))
+        });
+        let Some((function, arg)) = timed else {
+            let head = written.split('(').next().unwrap_or("");
+            let names = Quantity::NAMES.map(|n| n.trim_end_matches("(T)"));
+            let mut help = format!("the names are {}", Quantity::NAMES.join(", "));
+            if let Some(best) = closest(head, names.iter().copied()) {
+                let best = Quantity::NAMES
+                    .iter()
+                    .find(|n| n.trim_end_matches("(T)") == best)
+                    .copied()
+                    .unwrap_or(best);
+                help = format!("did you mean `{best}`? {help}");
+            }
+            self.push(
+                ModelError::at(
+                    span,
+                    format!("unknown quantity `{}` in `ask`", item.get_ref()),
+                    "not a quantity harmonic can ask",
+                )
+                .with_help(help),
+            );
+            return None;
+        };
+        let t = crate::parse::parse_expr(&arg)
+            .ok()
+            .and_then(|e| e.as_num().cloned())
+            .filter(|t| *t >= Rational::from_integer(0.into()));
+        let Some(t) = t else {
+            self.push(
+                ModelError::at(
+                    span,
+                    format!("`{function}` needs a time in seconds, found `{arg}`"),
+                    "not a time",
+                )
+                .with_help(format!(
+                    "write a number of seconds from 0 to the duration, e.g. {function}(0.5)"
+                )),
+            );
+            return None;
+        };
+        let seconds = crate::expr::Expr::num(t.clone())
+            .eval_f64(&BTreeMap::new())
+            .unwrap_or(f64::INFINITY);
+        if seconds > duration {
+            self.push(
+                ModelError::at(
+                    span,
+                    format!(
+                        "`{written}` is after the end of the duration ({duration} s), which the verification covers"
+                    ),
+                    "after the duration",
+                )
+                .with_help("ask for a time within the duration, or raise `duration`"),
+            );
+            return None;
+        }
+        Some(if function == "position_at" {
+            Quantity::PositionAt { t, text: arg }
+        } else {
+            Quantity::VelocityAt { t, text: arg }
+        })
+    }
+
+    /// A percentage (`"1%"`, `"0.5 %"`), or `"0"` where `zero` allows it, as a fraction.
+    fn percentage(&mut self, value: &Spanned<Text>, what: &str, zero: bool) -> Option<Rational> {
+        let parsed = match value.get_ref() {
+            Text::Expr(s) if zero && s.trim() == "0" => Some(Rational::from_integer(0.into())),
+            Text::Expr(s) => s
+                .trim()
+                .strip_suffix('%')
+                .and_then(|n| crate::parse::parse_expr(n.trim()).ok())
+                .and_then(|e| e.as_num().cloned())
+                .map(|q| q / Rational::from_integer(100.into())),
+            _ => None,
+        };
+        let zero_q = Rational::from_integer(0.into());
+        match parsed {
+            Some(q) if q > zero_q || (zero && q == zero_q) => Some(q),
+            _ => {
+                let example = if zero {
+                    "\"10%\", or \"0\" to allow resonance"
+                } else {
+                    "\"1%\""
+                };
+                let found = match value.get_ref() {
+                    Text::Expr(s) => format!("\"{s}\""),
+                    Text::Number(s) => s.clone(),
+                    Text::NotFinite(v) => v.to_string(),
+                };
+                self.push(
+                    ModelError::at(
+                        span_of(value),
+                        format!(
+                            "{what} is not a {}percentage: {found}",
+                            if zero { "" } else { "positive " }
+                        ),
+                        "not a percentage",
+                    )
+                    .with_help(format!(
+                        "write it as a percentage in quotes, e.g. {example}"
+                    )),
+                );
+                None
+            }
+        }
     }
 
     /// `[coordinate]`: symbol, unit (and its dimension) and motion.

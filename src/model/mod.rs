@@ -13,7 +13,7 @@ mod raw;
 pub use error::ModelError;
 pub use load::{load, DEFAULT_DURATION};
 
-use crate::expr::{Expr, Symbol};
+use crate::expr::{Expr, Rational, Symbol};
 use crate::parse::Span;
 use crate::units::Dimension;
 use serde::Serialize;
@@ -74,6 +74,147 @@ pub struct Parameter {
     pub dimension: Dimension,
     /// The description, e.g. "spring stiffness".
     pub about: String,
+    /// How the value varies between the problem variants of `harmonic variants`, if it does
+    /// (not part of the derivation, so not in its JSON).
+    #[serde(skip)]
+    pub vary: Option<Vary>,
+}
+
+/// A parameter's `vary`: the values it takes in the problem variants of `harmonic variants`.
+#[derive(Clone, Debug)]
+pub struct Vary {
+    /// Where `vary` is in the file.
+    pub span: Span,
+    /// The values.
+    pub values: VaryValues,
+}
+
+/// The values of a [`Vary`].
+#[derive(Clone, Debug)]
+pub enum VaryValues {
+    /// `vary = ["800", "1000"]`: each an expression of numbers, `pi` and the parameters above
+    /// it (which take the variant's values), with its span; distinct as written.
+    List(Vec<(Expr, Span)>),
+    /// `vary = { min, max, step }`: `min`, `min + step`, ... up to `max`, exact rationals
+    /// with `min <= max` and `step > 0`.
+    Range {
+        /// The first value.
+        min: Rational,
+        /// No value is above it.
+        max: Rational,
+        /// The spacing.
+        step: Rational,
+    },
+}
+
+impl Vary {
+    /// How many values there are (saturating at `u64::MAX`).
+    pub fn count(&self) -> u64 {
+        match &self.values {
+            VaryValues::List(v) => v.len() as u64,
+            VaryValues::Range { min, max, step } => {
+                let steps = ((max - min) / step).floor().to_integer();
+                u64::try_from(steps).map_or(u64::MAX, |n| n.saturating_add(1))
+            }
+        }
+    }
+
+    /// Value number `i` (from 0) of a range, or `None` for a list or past the end.
+    pub fn range_value(&self, i: u64) -> Option<Rational> {
+        match &self.values {
+            VaryValues::Range { min, step, .. } if i < self.count() => {
+                Some(min + step * Rational::from_integer(i.into()))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// What the problem variants ask (`[exercise]`), and how they are kept sensible.
+#[derive(Clone, Debug)]
+pub struct Exercise {
+    /// The quantities asked, in file order; `None` when the table gives no `ask` (the
+    /// defaults then apply).
+    pub ask: Option<Vec<Ask>>,
+    /// The relative tolerance of the quiz answers (`"1%"` is 1/100).
+    pub tolerance: Rational,
+    /// Every drive's `|omega/omega_n - 1|` is at least this (0 allows resonance).
+    pub min_distance_from_resonance: Rational,
+    /// Where the table is.
+    pub span: Span,
+}
+
+/// The relative tolerance of the quiz answers when `[exercise]` gives none: 1 %.
+pub const DEFAULT_TOLERANCE_PERCENT: i64 = 1;
+/// The smallest distance from resonance when `[exercise]` gives none: 10 %.
+pub const DEFAULT_MIN_DISTANCE_PERCENT: i64 = 10;
+
+/// One asked quantity, with where it is written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ask {
+    /// The quantity.
+    pub quantity: Quantity,
+    /// Where the name is in the file.
+    pub span: Span,
+}
+
+/// A quantity a problem variant can ask for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Quantity {
+    /// `natural_frequency`: omega_n, rad/s.
+    NaturalFrequency,
+    /// `damping_ratio`: zeta (a system with damping).
+    DampingRatio,
+    /// `damped_frequency`: omega_d = omega_n sqrt(1 - zeta^2), rad/s (underdamped).
+    DampedFrequency,
+    /// `amplitude`: the steady-state amplitude X at the one driving frequency.
+    Amplitude,
+    /// `phase`: the lag phi of `X cos(omega t - phi)`, rad, in [0, 2 pi).
+    Phase,
+    /// `position_at(T)`: q(T).
+    PositionAt {
+        /// T, seconds.
+        t: Rational,
+        /// T as written.
+        text: String,
+    },
+    /// `velocity_at(T)`: q'(T).
+    VelocityAt {
+        /// T, seconds.
+        t: Rational,
+        /// T as written.
+        text: String,
+    },
+    /// `peak`: the largest |q(t)| for t in [0, duration].
+    Peak,
+}
+
+impl Quantity {
+    /// The names `ask` accepts (`T` a time in seconds).
+    pub const NAMES: [&'static str; 8] = [
+        "natural_frequency",
+        "damping_ratio",
+        "damped_frequency",
+        "amplitude",
+        "phase",
+        "position_at(T)",
+        "velocity_at(T)",
+        "peak",
+    ];
+
+    /// The name, as `ask` writes it (`position_at(0.5)`): the key of the answer.
+    pub fn name(&self) -> String {
+        match self {
+            Quantity::NaturalFrequency => "natural_frequency".into(),
+            Quantity::DampingRatio => "damping_ratio".into(),
+            Quantity::DampedFrequency => "damped_frequency".into(),
+            Quantity::Amplitude => "amplitude".into(),
+            Quantity::Phase => "phase".into(),
+            Quantity::PositionAt { text, .. } => format!("position_at({text})"),
+            Quantity::VelocityAt { text, .. } => format!("velocity_at({text})"),
+            Quantity::Peak => "peak".into(),
+        }
+    }
 }
 
 /// A labelled expression from the file (a balance term or a generalised force).
@@ -194,6 +335,9 @@ pub struct Model {
     pub rates: Vec<Expr>,
     /// The balance or the energies.
     pub system: System,
+    /// `[exercise]`, for `harmonic variants` (not part of the derivation, so not in its JSON).
+    #[serde(skip)]
+    pub exercise: Option<Exercise>,
 }
 
 impl Model {

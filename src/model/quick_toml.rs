@@ -54,6 +54,8 @@ pub(super) fn read(source: &str) -> Option<RawFile> {
         prescribed: None,
         balance: None,
         energy: None,
+        // `[exercise]` is outside the subset too.
+        exercise: None,
     };
     let mut section = Section::Root;
     loop {
@@ -574,6 +576,8 @@ fn parameter(table: Spanned<Table>) -> Option<Spanned<RawParameter>> {
         value: None,
         unit: None,
         about: None,
+        // `vary` (an array or a table inside the inline table) is outside the subset.
+        vary: None,
     };
     for (key, value) in table.into_inner() {
         match key {

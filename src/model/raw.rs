@@ -24,6 +24,76 @@ pub(super) struct RawFile {
     pub prescribed: Option<IndexMap<Spanned<String>, Spanned<RawPrescribed>>>,
     pub balance: Option<Spanned<RawBalance>>,
     pub energy: Option<Spanned<RawEnergy>>,
+    /// What `harmonic variants` asks and how it keeps the variants sensible.
+    pub exercise: Option<Spanned<RawExercise>>,
+}
+
+/// `[exercise]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawExercise {
+    pub ask: Option<Spanned<Vec<Spanned<String>>>>,
+    pub tolerance: Option<Spanned<Text>>,
+    pub min_distance_from_resonance: Option<Spanned<Text>>,
+}
+
+/// A parameter's `vary`: a list of values, or a range `{ min, max, step }`.
+#[derive(Debug)]
+pub(super) enum RawVary {
+    /// `vary = ["800", "1000", "1200"]`.
+    List(Vec<Spanned<Text>>),
+    /// `vary = { min = "500", max = "2000", step = "100" }`.
+    Range(RawRange),
+}
+
+/// The table form of `vary`.
+#[derive(Debug, Default)]
+pub(super) struct RawRange {
+    pub min: Option<Spanned<Text>>,
+    pub max: Option<Spanned<Text>>,
+    pub step: Option<Spanned<Text>>,
+}
+
+impl<'de> Deserialize<'de> for RawVary {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<RawVary, D::Error> {
+        struct VaryVisitor;
+        impl<'de> Visitor<'de> for VaryVisitor {
+            type Value = RawVary;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(
+                    f,
+                    "a list of values such as [\"800\", \"1000\"] or a range such as \
+                     {{ min = \"500\", max = \"2000\", step = \"100\" }}"
+                )
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<RawVary, A::Error> {
+                let mut values = Vec::new();
+                while let Some(v) = seq.next_element::<Spanned<Text>>()? {
+                    values.push(v);
+                }
+                Ok(RawVary::List(values))
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<RawVary, A::Error> {
+                let mut range = RawRange::default();
+                while let Some(key) = map.next_key::<String>()? {
+                    let slot = match key.as_str() {
+                        "min" => &mut range.min,
+                        "max" => &mut range.max,
+                        "step" => &mut range.step,
+                        other => {
+                            return Err(de::Error::unknown_field(other, &["min", "max", "step"]))
+                        }
+                    };
+                    if slot.is_some() {
+                        return Err(de::Error::duplicate_field("min, max or step"));
+                    }
+                    *slot = Some(map.next_value::<Spanned<Text>>()?);
+                }
+                Ok(RawVary::Range(range))
+            }
+        }
+        d.deserialize_any(VaryVisitor)
+    }
 }
 
 /// `[coordinate]`.
@@ -45,6 +115,8 @@ pub(super) struct RawParameter {
     pub value: Option<Spanned<Text>>,
     pub unit: Option<Spanned<String>>,
     pub about: Option<String>,
+    /// How the value varies between problem variants (`harmonic variants`).
+    pub vary: Option<Spanned<RawVary>>,
 }
 
 /// One entry of `[prescribed]`: `y = { expr = "Y*sin(omega_b*t)", unit = "m" }`.
