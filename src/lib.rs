@@ -20,6 +20,7 @@ pub mod emit;
 #[doc(hidden)]
 pub mod fuzzing;
 pub mod report;
+pub mod variants;
 pub mod verify;
 
 /// Evaluates the numeric response and its velocity at `times`: rows `(t, q(t), q'(t))`.

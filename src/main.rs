@@ -87,6 +87,22 @@ enum Command {
         /// The derivation file.
         file: PathBuf,
     },
+    /// Problem variants for a class: COUNT parameter sets drawn from the `vary` of the file's
+    /// parameters, each derived and verified, written to DIR/NAME/variants/ as variants.json,
+    /// problems.tex (the student sheet), answers.tex (the key) and quiz.xml (Moodle XML).
+    Variants {
+        /// The derivation file.
+        file: PathBuf,
+        /// How many variants (1 to 10000).
+        #[arg(long, allow_hyphen_values = true)]
+        count: String,
+        /// The seed of the order in which parameter sets are drawn.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output directory.
+        #[arg(long, default_value = "generated")]
+        out: PathBuf,
+    },
     /// Simplify an expression, and optionally differentiate, expand in series, or substitute.
     Expr {
         /// The expression, e.g. "sqrt(553/25)".
@@ -127,6 +143,96 @@ fn read(path: &Path) -> Result<(String, String), Failure> {
         },
         Err(e) => Err(Failure::plain(&name, format!("cannot read the file: {e}"))),
     }
+}
+
+/// The command line as one line, and the span of the value of `--count` in it, for a report
+/// with a caret under a count that is refused.
+fn command_line_with_count() -> (String, Option<harmonic::parse::Span>) {
+    let mut line = String::from("harmonic");
+    let mut span = None;
+    let mut after_count = false;
+    for arg in std::env::args().skip(1) {
+        line.push(' ');
+        let start = line.len();
+        line.push_str(&arg);
+        if after_count {
+            span = Some(harmonic::parse::Span::new(start, line.len()));
+        } else if let Some(v) = arg.strip_prefix("--count=") {
+            span = Some(harmonic::parse::Span::new(line.len() - v.len(), line.len()));
+        }
+        after_count = arg == "--count";
+    }
+    (line, span)
+}
+
+/// `harmonic variants`.
+fn variants(file: &Path, count: &str, seed: u64, out: &Path) -> Result<(), Failure> {
+    use std::io::IsTerminal;
+    let max = harmonic::variants::MAX_COUNT;
+    let parsed = count.trim().parse::<u64>().ok();
+    let Some(n) = parsed.filter(|n| (1..=max as u64).contains(n)) else {
+        let (line, span) = command_line_with_count();
+        let message = match parsed {
+            Some(0) => "a count of 0 variants writes nothing".to_string(),
+            Some(n) => format!("{n} variants are more than the limit of {max}"),
+            None => format!("`{count}` is not a number of variants"),
+        };
+        let label = if parsed.is_some() {
+            "out of range"
+        } else {
+            "not a whole number"
+        };
+        let help = format!("give --count a whole number from 1 to {max}, e.g. --count 30");
+        return Err(Failure {
+            messages: vec![harmonic::parse::render_diagnostic(
+                "command line",
+                &line,
+                span,
+                &message,
+                span.map(|_| label),
+                Some(&help),
+            )],
+        });
+    };
+    let (name, src) = read(file)?;
+    let started = std::time::Instant::now();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let options = harmonic::variants::Options {
+        count: n as usize,
+        seed,
+        threads,
+    };
+    let terminal = std::io::stderr().is_terminal();
+    let last = std::sync::Mutex::new(std::time::Instant::now());
+    let progress = |done: usize, wanted: usize| {
+        if !terminal {
+            return;
+        }
+        let Ok(mut last) = last.lock() else {
+            return;
+        };
+        if last.elapsed().as_millis() >= 100 {
+            *last = std::time::Instant::now();
+            eprint!("\r{name}: {done} parameter sets derived and verified for {wanted} variants");
+        }
+    };
+    let result = harmonic::variants::generate(&name, &src, &options, &progress);
+    if terminal {
+        eprint!("\r\x1b[2K");
+    }
+    let set = result?;
+    let files = harmonic::variants::output::render(&set).map_err(|e| Failure::plain(&name, e))?;
+    let dir = harmonic::variants::write(&set, &files, out).map_err(|e| Failure::plain(&name, e))?;
+    println!(
+        "{name}: {} variants written to {} ({} derived and verified, {} parameter sets tried, {} questions) in {:.2} s",
+        set.variants.len(),
+        dir.display(),
+        set.variants.len(),
+        set.tried,
+        set.variants.len() * set.asked.len(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 fn main() -> ExitCode {
@@ -283,6 +389,12 @@ fn run(command: Command) -> Result<(), Failure> {
                 })
             }
         }
+        Command::Variants {
+            file,
+            count,
+            seed,
+            out,
+        } => variants(&file, &count, seed, &out),
         Command::Expr {
             expression,
             latex,

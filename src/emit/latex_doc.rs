@@ -342,7 +342,7 @@ fn is_constant(e: &Expr) -> bool {
 // ----- units ---------------------------------------------------------------------------------
 
 /// A unit string as LaTeX text: `m/s^2` is `m/s$^{2}$`, `N*m` is `N\,m`, `1` is `1`.
-pub(super) fn unit_latex(unit: &str) -> String {
+pub fn unit_latex(unit: &str) -> String {
     let mut out = String::new();
     let mut chars = unit.chars().peekable();
     while let Some(c) = chars.next() {

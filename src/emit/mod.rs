@@ -18,10 +18,13 @@ mod steps_text;
 
 pub use escape::{escape_latex, escape_markdown, prose_latex};
 pub use files::{collect_inputs, write_atomic};
-pub use latex_doc::{steps_fragment, worked_example, worked_example_checked, PLOT_SAMPLES};
+pub use latex_doc::{
+    steps_fragment, unit_latex, worked_example, worked_example_checked, PLOT_SAMPLES,
+};
 pub use markdown::steps_document;
 pub use plot::{frequency_response_svg, response_svg, FREQUENCY_RESPONSE_ZETAS};
 pub use rust_code::solution_rs;
+pub use sentence::Latex as LatexMarkup;
 pub use steps_text::steps_text;
 
 use crate::derive::Derivation;
