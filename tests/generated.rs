@@ -57,12 +57,19 @@ fn generated_is_up_to_date() {
         .map(|p| p.strip_prefix(tmp.path()).expect("prefix").to_path_buf())
         .collect();
     let committed_root = Path::new(ROOT).join("generated");
+    // `harmonic variants` writes `generated/NAME/variants/` beside the derived files; those
+    // folders are not what `derive` writes, so they are left out of the comparison.
     let committed: Vec<PathBuf> = files_under(&committed_root)
         .into_iter()
         .map(|p| {
             p.strip_prefix(&committed_root)
                 .expect("prefix")
                 .to_path_buf()
+        })
+        .filter(|p| {
+            p.components()
+                .nth(1)
+                .is_none_or(|c| c.as_os_str() != "variants")
         })
         .collect();
     let hint = "generated/ is stale: run `cargo run --release -- derive derivations` and commit the result";

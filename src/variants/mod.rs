@@ -690,7 +690,8 @@ pub fn generate(
         if needed == 0 {
             break;
         }
-        let batch_size = needed + needed / 4 + threads;
+        // Independent of the number of threads, like everything else that is reported.
+        let batch_size = needed + needed / 4 + 2;
         let batch: Vec<Vec<u64>> = std::iter::from_fn(|| sampler.next_choice())
             .take(batch_size)
             .collect();
