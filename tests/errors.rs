@@ -91,3 +91,88 @@ fn error_reports_are_pinned() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
+
+/// The refusals of `harmonic variants` (issue 21): `tests/errors/variants/*.toml`, each run as
+/// `harmonic variants FILE --count N` with `N` from its first line (`# count: N`), must exit 1
+/// with exactly the report in the `.stderr` file beside it. A fault the loader finds (`vary`,
+/// `[exercise]`) is refused by `check` with the same report.
+#[test]
+fn variants_error_reports_are_pinned() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = root.join("tests/errors/variants");
+    let mut inputs: Vec<_> = std::fs::read_dir(&dir)
+        .expect("tests/errors/variants")
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    inputs.sort();
+    assert!(inputs.len() >= 10, "the bad inputs of issue 21");
+    let update = std::env::var_os("UPDATE_EXPECT").is_some();
+    let mut failures = Vec::new();
+    for input in &inputs {
+        let rel = input.strip_prefix(root).expect("inside the crate");
+        let name = rel.display();
+        let text = std::fs::read_to_string(input).expect("readable");
+        let count = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# count: "))
+            .expect("a first line `# count: N`")
+            .trim()
+            .to_string();
+        let out = Command::new(env!("CARGO_BIN_EXE_harmonic"))
+            .args(["variants"])
+            .arg(rel)
+            .args(["--count", &count])
+            .current_dir(root)
+            .output()
+            .expect("run harmonic");
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        if out.status.code() != Some(1) {
+            failures.push(format!(
+                "{name}: exit {:?}, expected 1\n{stderr}",
+                out.status.code()
+            ));
+            continue;
+        }
+        if !out.stdout.is_empty() || stderr.contains("panicked") {
+            failures.push(format!("{name}: wrote to stdout or panicked\n{stderr}"));
+        }
+        if !stderr.contains(" ^") || !stderr.contains("= help: ") {
+            failures.push(format!("{name}: no caret or no help line\n{stderr}"));
+        }
+        let loader = ["vary_", "ask_unknown", "tolerance_"].iter().any(|p| {
+            rel.file_name()
+                .is_some_and(|f| f.to_string_lossy().starts_with(p))
+        });
+        if loader {
+            let checked = Command::new(env!("CARGO_BIN_EXE_harmonic"))
+                .arg("check")
+                .arg(rel)
+                .current_dir(root)
+                .output()
+                .expect("run harmonic check");
+            if checked.status.code() != Some(1) || checked.stderr != out.stderr {
+                failures.push(format!(
+                    "{name}: `check` exits {:?} with a different report\n{}",
+                    checked.status.code(),
+                    String::from_utf8_lossy(&checked.stderr)
+                ));
+            }
+        }
+        let expected_path = input.with_extension("stderr");
+        if update {
+            std::fs::write(&expected_path, &stderr).expect("write the expected report");
+            continue;
+        }
+        let expected = std::fs::read_to_string(&expected_path).unwrap_or_default();
+        if stderr != expected {
+            failures.push(format!(
+                "{name}: the report differs from {}\n--- expected\n{expected}\n--- actual\n{stderr}",
+                expected_path.display()
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
