@@ -12,6 +12,10 @@
 //!   with `eval/position_hand` the hand-written closed form it is compared with.
 //! - `eval/sample`: the generated batch `sample` over the same grid, per sample.
 //!
+//! - `variants/spring_mass/100`: `harmonic variants` of `examples/variants/spring_mass.toml`
+//!   with `--count 100`, every variant derived and verified on every core, and the four
+//!   files rendered (not written).
+//!
 //! Measurement times are kept short so that `cargo bench` over every id takes a few minutes.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -156,5 +160,32 @@ fn eval(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, derive, emit, scale, eval);
+const SPRING_MASS_CLASS: &str = include_str!("../examples/variants/spring_mass.toml");
+
+fn variants(c: &mut Criterion) {
+    let mut g = c.benchmark_group("variants/spring_mass");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(9));
+    let options = harmonic::variants::Options {
+        count: 100,
+        seed: 0,
+        threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    g.bench_function("100", |b| {
+        b.iter(|| {
+            let set = harmonic::variants::generate(
+                "examples/variants/spring_mass.toml",
+                black_box(SPRING_MASS_CLASS),
+                &options,
+                &|_, _| {},
+            )
+            .expect("the variants derive");
+            harmonic::variants::output::render(&set).expect("the files render")
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, derive, emit, scale, eval, variants);
 criterion_main!(benches);

@@ -357,7 +357,10 @@ fn pendulum_answers_match_the_formula_and_eval() {
 
 /// Text and attributes of the quiz, read with an XML parser: per question its type and, for a
 /// numerical one, the answer, the tolerance and the question text.
-fn read_quiz(xml: &str) -> Vec<(String, Option<(f64, f64, String)>)> {
+/// One question of the quiz: its type, and for a numerical one (answer, tolerance, text).
+type Question = (String, Option<(f64, f64, String)>);
+
+fn read_quiz(xml: &str) -> Vec<Question> {
     let mut reader = Reader::from_str(xml);
     let mut out = Vec::new();
     let mut path: Vec<String> = Vec::new();
@@ -404,10 +407,10 @@ fn read_quiz(xml: &str) -> Vec<(String, Option<(f64, f64, String)>)> {
                     _ => {}
                 }
             }
-            Event::CData(t) => {
-                if path.iter().rev().nth(1).map(String::as_str) == Some("questiontext") {
-                    text.push_str(&t.into_inner());
-                }
+            Event::CData(t)
+                if path.iter().rev().nth(1).map(String::as_str) == Some("questiontext") =>
+            {
+                text.push_str(&t.into_inner());
             }
             Event::Eof => break,
             _ => {}

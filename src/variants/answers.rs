@@ -139,52 +139,26 @@ pub fn answer(q: &Quantity, d: &Derivation) -> Result<f64, NotApplicable> {
     }
 }
 
-/// The largest `|q(t)|` for `t` in `[0, duration]`: the largest grid value, refined where
-/// the velocity changes sign next to it (bisection on the velocity of the closed form).
+/// The largest `|q(t)|` for `t` in `[0, duration]`: the largest value on a grid, refined
+/// three times on a grid of 64 intervals around the best point so far (the closed form
+/// evaluated as `harmonic eval` does, in four batches).
 pub fn peak(d: &Derivation) -> Option<f64> {
     let duration = d.model.duration;
-    let times: Vec<f64> = (0..=PEAK_GRID)
-        .map(|i| duration * i as f64 / PEAK_GRID as f64)
-        .collect();
-    let rows = crate::evaluate(d, &times).ok()?;
-    let (best, _) = rows
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1 .1.abs().total_cmp(&b.1 .1.abs()))?;
-    let mut value = rows[best].1.abs();
-    let at = |t: f64| {
-        crate::evaluate(d, &[t])
-            .ok()
-            .and_then(|r| r.first().copied())
+    let grid = |lo: f64, hi: f64, n: usize| -> Vec<f64> {
+        (0..=n)
+            .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+            .collect()
     };
-    for (lo, hi) in [
-        (best.checked_sub(1), Some(best)),
-        (Some(best), Some(best + 1)),
-    ] {
-        let (Some(lo), Some(hi)) = (lo, hi) else {
-            continue;
-        };
-        let (Some(a), Some(b)) = (rows.get(lo), rows.get(hi)) else {
-            continue;
-        };
-        if a.2.signum() == b.2.signum() {
-            continue;
-        }
-        let (mut t0, mut t1, v0) = (a.0, b.0, a.2);
-        for _ in 0..60 {
-            let mid = 0.5 * (t0 + t1);
-            let Some((_, _, v)) = at(mid) else {
-                break;
-            };
-            if v.signum() == v0.signum() {
-                t0 = mid;
-            } else {
-                t1 = mid;
-            }
-        }
-        if let Some((_, x, _)) = at(0.5 * (t0 + t1)) {
-            value = value.max(x.abs());
-        }
+    let mut times = grid(0.0, duration, PEAK_GRID);
+    let mut step = duration / PEAK_GRID as f64;
+    let mut value = 0.0f64;
+    for _ in 0..4 {
+        let rows = crate::evaluate(d, &times).ok()?;
+        let best = rows.iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+        value = value.max(best.1.abs());
+        let (lo, hi) = ((best.0 - step).max(0.0), (best.0 + step).min(duration));
+        times = grid(lo, hi, 64);
+        step = (hi - lo) / 64.0;
     }
     value.is_finite().then_some(value)
 }

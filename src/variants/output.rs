@@ -27,9 +27,17 @@ fn latex_number(v: f64) -> String {
     }
 }
 
-/// How a quantity is asked, in LaTeX prose (with the coordinate `q`, `\dot{q}`).
-fn ask_sentence(a: &Asked, q: &str, q_dot: &str, duration: f64, rotation: bool) -> String {
-    let unit = if a.unit.is_empty() || duration < 0.0 {
+/// How a quantity is asked, in LaTeX prose (with the coordinate `q`, `\dot{q}`), ending in
+/// `(in UNIT)` when `with_unit`.
+fn ask_sentence(
+    a: &Asked,
+    q: &str,
+    q_dot: &str,
+    duration: f64,
+    rotation: bool,
+    with_unit: bool,
+) -> String {
+    let unit = if a.unit.is_empty() || !with_unit {
         String::new()
     } else {
         format!(" (in {})", unit_latex(&a.unit))
@@ -39,9 +47,7 @@ fn ask_sentence(a: &Asked, q: &str, q_dot: &str, duration: f64, rotation: bool) 
         Quantity::DampingRatio => "the damping ratio $\\zeta$".to_string(),
         Quantity::DampedFrequency => "the damped natural frequency $\\omega_{d}$".to_string(),
         Quantity::Amplitude => "the amplitude $X$ of the steady-state response".to_string(),
-        Quantity::Phase => format!(
-            "the phase $\\phi$ of the steady-state response $X \\cos(\\omega t - \\phi)$, with $0 \\le \\phi < 2\\pi$"
-        ),
+        Quantity::Phase => "the phase $\\phi$ of the steady-state response $X \\cos(\\omega t - \\phi)$, with $0 \\le \\phi < 2\\pi$".to_string(),
         Quantity::PositionAt { text, .. } => format!(
             "the {} ${q}$ at $t = {}$~s",
             if rotation { "angle" } else { "position" },
@@ -58,7 +64,7 @@ fn ask_sentence(a: &Asked, q: &str, q_dot: &str, duration: f64, rotation: bool) 
         ),
         Quantity::Peak => format!(
             "the largest $|{q}(t)|$ for $0 \\le t \\le {}$~s",
-            crate::print::sentence::plain_decimal(duration.abs())
+            crate::print::sentence::plain_decimal(duration)
         ),
     };
     format!("{what}{unit}")
@@ -252,7 +258,7 @@ fn tex_context(set: &VariantSet) -> Tex {
     let asks: Vec<String> = set
         .asked
         .iter()
-        .map(|a| ask_sentence(a, &st.q, &st.q_dot, set.duration, rotation))
+        .map(|a| ask_sentence(a, &st.q, &st.q_dot, set.duration, rotation, true))
         .collect();
     let variants = set
         .variants
@@ -290,7 +296,7 @@ fn tex_context(set: &VariantSet) -> Tex {
                 .zip(&asks)
                 .map(|((a, x), _)| AnswerRow {
                     // Without "(in unit)": the unit follows the value.
-                    what: ask_sentence(a, &st.q, &st.q_dot, -set.duration, rotation),
+                    what: ask_sentence(a, &st.q, &st.q_dot, set.duration, rotation, false),
                     value: format!("${}$", latex_number(*x)),
                     unit: if a.unit.is_empty() {
                         String::new()
@@ -447,7 +453,7 @@ pub fn quiz(set: &VariantSet) -> Result<String, EmitError> {
                     })?;
                 let table = html_table(set, v);
                 for (a, x) in set.asked.iter().zip(&v.answers) {
-                    let what = ask_sentence(a, &st.q, &st.q_dot, set.duration, rotation);
+                    let what = ask_sentence(a, &st.q, &st.q_dot, set.duration, rotation, false);
                     let html = format!(
                         "<p>{}</p>{table}<p>Find {}. Give the number in {}.</p>",
                         html_escape(&format!("{}, variant {}.", set.title, v.id)),
@@ -550,8 +556,8 @@ fn html_table(set: &VariantSet, v: &super::Variant) -> String {
         rows.push_str(&format!(
             "<tr><td>\\({symbol}\\)</td><td>\\({}\\)</td><td>{}</td><td>{}</td></tr>",
             p.value.latex,
-            html_escape(&unit),
-            html_escape(&about)
+            html_escape(unit),
+            html_escape(about)
         ));
     }
     for (i, (name, unit)) in [("(0)", st.unit.clone()), ("(0)", format!("{}/s", st.unit))]
