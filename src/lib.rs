@@ -21,6 +21,7 @@ pub mod emit;
 pub mod fuzzing;
 pub mod report;
 pub mod response;
+pub mod variants;
 pub mod verify;
 
 pub use response::evaluate;
