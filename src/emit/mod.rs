@@ -130,7 +130,8 @@ impl Templates {
     }
 }
 
-fn template_error(name: &str, e: &tera::Error) -> EmitError {
+/// A tera error with its chain of causes, for the template `name`.
+pub(crate) fn template_error(name: &str, e: &tera::Error) -> EmitError {
     let mut message = e.to_string();
     let mut source = std::error::Error::source(e);
     while let Some(s) = source {

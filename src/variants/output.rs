@@ -402,19 +402,8 @@ pub fn latex(set: &VariantSet) -> Result<(String, String), EmitError> {
         message: e.to_string(),
     })?;
     let render = |name: &str| {
-        tera.render(name, &ctx).map_err(|e| {
-            let mut message = e.to_string();
-            let mut source = std::error::Error::source(&e);
-            while let Some(s) = source {
-                message.push_str(": ");
-                message.push_str(&s.to_string());
-                source = s.source();
-            }
-            EmitError::Template {
-                name: name.to_string(),
-                message,
-            }
-        })
+        tera.render(name, &ctx)
+            .map_err(|e| crate::emit::template_error(name, &e))
     };
     Ok((render(PROBLEMS_TEMPLATE)?, render(ANSWERS_TEMPLATE)?))
 }
