@@ -141,3 +141,22 @@ fn the_page_marks_the_case_that_applies() {
         );
     }
 }
+
+/// `steps.md` names the case that the numbers select, as the worked example does.
+#[test]
+fn the_step_log_names_the_case_that_applies() {
+    let templates = Templates::new().expect("templates");
+    for (name, d) in derivations() {
+        if d.numeric.is_none() || d.general.len() < 2 {
+            continue;
+        }
+        let tex = worked_example(&d, &templates, None).expect("renders");
+        let from = tex.find(", so the case $").expect("the selection") + ", so the case $".len();
+        let condition = &tex[from..from + tex[from..].find('$').expect("its end")];
+        let md = harmonic::emit::steps_markdown(&d);
+        assert!(
+            md.contains(&format!("with the file's numbers the case ${condition}$")),
+            "{name}: steps.md does not name ${condition}$"
+        );
+    }
+}

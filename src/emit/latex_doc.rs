@@ -1032,6 +1032,9 @@ pub(super) struct StepLogCtx {
     pub stages: Vec<StageCtx>,
     /// True for a damped system: the module's equation numbers are not cited.
     pub damped: bool,
+    /// The condition of the general case that the file's numbers select, LaTeX math (when
+    /// there are several cases).
+    pub applying: Option<String>,
 }
 
 impl StepLogCtx {
@@ -1069,6 +1072,11 @@ impl StepLogCtx {
             file: esc(&d.model.file),
             stages,
             damped: !cite,
+            applying: d
+                .applying_case()
+                .filter(|_| d.general.len() > 1)
+                .and_then(|i| d.general[i].condition.as_ref())
+                .map(condition_latex),
         }
     }
 }
