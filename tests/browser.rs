@@ -745,3 +745,40 @@ fn page_keeps_every_digit_at_every_detuning() {
         }
     }
 }
+
+/// The link key is the driving parameter's name: `?omega_b=` where the file calls it
+/// `omega_b` (issue #19), and `?omega=` is then not read.
+#[test]
+fn the_link_key_is_the_parameters_name() {
+    let Some(browser) = skip() else {
+        return;
+    };
+    let (path, text) = source("spring_mass");
+    let renamed = text
+        .replace("omega = {", "omega_b = {")
+        .replace("F0*cos(omega*t)", "F0*cos(omega_b*t)")
+        .replace("name = \"spring_mass\"", "name = \"spring_mass_b\"");
+    let root = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser-key");
+    let _ = std::fs::remove_dir_all(&root);
+    let templates = harmonic::emit::Templates::new().expect("templates");
+    let dir = harmonic::emit::write_all(&derive(&path, &renamed), &templates, &root)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let page = dir.join("index.html");
+    let html = std::fs::read_to_string(&page).expect("the page");
+    assert!(
+        html.contains("<code>?omega_b=VALUE</code>"),
+        "the help names the key"
+    );
+    let doms = dump_pages(
+        browser,
+        &[
+            file_url(&page, "?omega_b=9.5"),
+            file_url(&page, "?omega=9.5"),
+        ],
+        None,
+    );
+    check_ran(&doms[0], "?omega_b=9.5");
+    assert_eq!(number(&doms[0], "omega", "?omega_b=9.5"), 9.5);
+    check_ran(&doms[1], "?omega=9.5");
+    assert_eq!(number(&doms[1], "omega", "?omega=9.5"), 8.16);
+}

@@ -19,8 +19,8 @@
 //! forcing frequency: that frequency must contain exactly one parameter with a value (`omega`,
 //! or `2*omega`, where the slider still sets `omega`). Without such a parameter (no forcing
 //! frequency, a number, or a frequency of several parameters) there is no slider, and the
-//! page shows the file's response. The query `?omega=VALUE` sets the slider at load (clamped to
-//! its range), whatever the parameter's name.
+//! page shows the file's response. The query `?NAME=VALUE`, with the driving parameter's name
+//! (`?omega=`, `?omega_b=`), sets the slider at load (clamped to its range).
 //!
 //! **The readouts.** `#peak` is the largest `|q|` over the uniform grid of [`PAGE_SAMPLES`]
 //! points `t_i = duration * i / (PAGE_SAMPLES - 1)`. `#regime` compares the nonzero forcing
@@ -773,6 +773,8 @@ struct ExploreContext {
 struct SliderContext {
     /// The parameter, inline MathML.
     symbol: String,
+    /// The parameter's name, escaped: the key of the page's link (`?omega_b=VALUE`).
+    key: String,
     /// Its unit, escaped.
     unit: String,
     /// The range and step, as numbers.
@@ -956,6 +958,7 @@ fn slider(d: &Derivation, plan: &Plan, wn: &Expr) -> Option<SliderContext> {
     let step = max / 1000.0;
     Some(SliderContext {
         symbol: inline(&print::mathml(&Expr::var(&p.name))),
+        key: escape_html(&p.name),
         unit: unit_text(&p.unit),
         min: "0".to_string(),
         max: number(max),
