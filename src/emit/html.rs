@@ -756,6 +756,8 @@ struct ExploreContext {
     motion: &'static str,
     /// The coordinate, inline MathML.
     q: String,
+    /// The coordinate as plain text, escaped (for SVG text, which shows no MathML).
+    q_text: String,
     /// The coordinate's unit, escaped (may be empty).
     unit: String,
     /// The driving-frequency slider, if there is a driving parameter.
@@ -766,6 +768,8 @@ struct ExploreContext {
     samples: usize,
     /// The duration, as a number.
     duration: String,
+    /// True when the equation has a damping term: the animation draws a damper.
+    damped: bool,
 }
 
 /// The driving-frequency slider.
@@ -906,11 +910,13 @@ fn explore(d: &Derivation) -> Result<ExploreContext, String> {
     Ok(ExploreContext {
         motion: motion_word(m.coordinate.motion),
         q: inline(&q_mathml(&m.coordinate.symbol, 0)),
+        q_text: escape_html(&plain_name(&m.coordinate.symbol)),
         unit,
         slider,
         script,
         samples: PAGE_SAMPLES,
         duration: number(duration),
+        damped: !d.eom.damping.is_zero(),
     })
 }
 
@@ -1194,5 +1200,13 @@ terms = [
         let html = page_of(&src);
         assert!(html.contains("id=\"omega-slider\""), "{html}");
         assert!(html.contains("return { a1: c / m, a0: k / m, x0: $q0, v0: $v0,"));
+        // The animation draws the damper, and an undamped page has none.
+        assert!(html.contains("id=\"damper-rod\""));
+        assert!(!page_of(SPRING_MASS).contains("id=\"damper-rod\""));
+        // The coordinate in the scene's SVG text is plain text, not MathML.
+        assert!(
+            html.contains("text-anchor=\"middle\">x = 0</text>"),
+            "{html}"
+        );
     }
 }
