@@ -111,7 +111,10 @@ fn check_claims(m: &Model) -> Result<(), TestCaseError> {
         let zeta = c / (2.0 * (k * mass).sqrt());
         let stated = num(damping.zeta_value.as_ref().expect("zeta"));
         prop_assert!(close(stated, zeta, zeta), "{src}\nzeta {stated} vs {zeta}");
-        let want = if zeta < 1.0 {
+        // A damper term with c = 0 leaves the system undamped.
+        let want = if zeta == 0.0 {
+            harmonic::solve::Regime::Undamped
+        } else if zeta < 1.0 {
             harmonic::solve::Regime::Underdamped
         } else if zeta > 1.0 {
             harmonic::solve::Regime::Overdamped
