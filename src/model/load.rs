@@ -31,16 +31,7 @@ pub const DEFAULT_DURATION: f64 = 10.0;
 /// ones without a position, such as a missing table, last). A file that is not TOML, or whose
 /// values have the wrong TOML types, gives one error: the one `toml` reports.
 pub fn load(file: &str, source: &str) -> Result<Model, Vec<ModelError>> {
-    // The fast reader covers the files as usually written; anything else (errors included) is
-    // read by `toml`. Debug builds check that the fast reader agrees with `toml`.
-    let raw: RawFile = match super::quick_toml::read(source) {
-        Some(raw) => {
-            #[cfg(debug_assertions)]
-            super::quick_toml::assert_same_as_toml(source, &raw);
-            raw
-        }
-        None => toml::from_str(source).map_err(|e| vec![from_toml(&e)])?,
-    };
+    let raw: RawFile = toml::from_str(source).map_err(|e| vec![from_toml(&e)])?;
     let mut checker = Checker {
         source,
         errors: Vec::new(),

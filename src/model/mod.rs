@@ -7,7 +7,6 @@
 
 mod error;
 mod load;
-mod quick_toml;
 mod raw;
 
 pub use error::ModelError;
