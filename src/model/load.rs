@@ -9,14 +9,15 @@
 use super::error::{closest, from_toml, ModelError};
 use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawPrescribed, RawTerm, Text};
 use super::raw::{RawExercise, RawVary};
-use super::{Approximation, Coordinate, Model, Motion, Parameter, Prescribed, System, Term};
+use super::raw::RawInitialValue;
+use super::{Approximation, Coordinate, Given, Model, Motion, Parameter, Prescribed, System, Term};
 use super::{Ask, Exercise, Quantity, Vary, VaryValues};
 use crate::expr::{EvalError, Expr, Rational, Symbol};
 use crate::parse::{
     self, AstKind, AstNode, ParseError, Span, FUNCTIONS, MAX_EXPANDED_TERMS, MAX_EXPRESSION_TERMS,
     MAX_SYSTEM_TERMS,
 };
-use crate::units::{self, DimError, Dimension};
+use crate::units::{self, DimError, Dimension, Unit};
 use indexmap::IndexMap;
 use std::collections::{BTreeMap, BTreeSet};
 use toml::Spanned;
@@ -142,6 +143,26 @@ fn show(d: &Dimension) -> String {
     } else {
         d.to_string()
     }
+}
+
+/// What a quantity of dimension `d` is, for messages: `a length (m)`, `an angle`.
+fn kind_of(d: &Dimension) -> String {
+    let kind = if *d == Dimension::new(0, 1, 0) {
+        "a length"
+    } else if d.is_dimensionless() {
+        return "an angle (or a pure number)".to_string();
+    } else if *d == Dimension::new(0, 1, -1) {
+        "a velocity"
+    } else if *d == Dimension::new(0, 0, -1) {
+        "an angular velocity (or a frequency)"
+    } else if *d == Dimension::new(1, 0, 0) {
+        "a mass"
+    } else if *d == Dimension::new(0, 0, 1) {
+        "a time"
+    } else {
+        return format!("a quantity in {d}");
+    };
+    format!("{kind} ({d})")
 }
 
 /// The label of a dimension error, under the expression it was found in.
@@ -329,6 +350,10 @@ impl Parsed {
 struct ParamInfo {
     name: String,
     dim: Option<Dimension>,
+    /// The unit with its factor to SI.
+    parsed_unit: Option<Unit>,
+    /// The value as given, when the unit is not SI.
+    given: Option<Given>,
     unit: String,
     about: String,
     written: Option<Expr>,
@@ -855,6 +880,7 @@ impl Checker<'_> {
                     unit: p.unit,
                     dimension,
                     about: p.about,
+                    given: p.given,
                     vary: p.vary,
                 })
             })
@@ -873,8 +899,10 @@ impl Checker<'_> {
             approximation: approximation?,
             coordinate,
             parameters,
-            initial_position: position?,
-            initial_velocity: velocity?,
+            initial_position_given: position.as_ref()?.1.clone(),
+            initial_velocity_given: velocity.as_ref()?.1.clone(),
+            initial_position: position?.0,
+            initial_velocity: velocity?.0,
             rates: plain_rates(system.as_ref()?, &prescribed),
             prescribed,
             system: system?,
@@ -932,7 +960,11 @@ impl Checker<'_> {
                 );
                 continue;
             };
-            let Some(dimension) = self.unit(unit) else {
+            let Some(dimension) = self.si_unit(
+                unit,
+                &what,
+                "write the parameters its expression uses in any unit",
+            ) else {
                 continue;
             };
             known.push((name.clone(), dimension.clone()));
@@ -1062,7 +1094,7 @@ impl Checker<'_> {
             failed = true;
         }
         let p = raw.get_ref();
-        let (unit, dim) = match &p.unit {
+        let (unit, parsed_unit) = match &p.unit {
             Some(unit) => (unit.get_ref().clone(), self.unit(unit)),
             None => {
                 self.push(
@@ -1081,7 +1113,9 @@ impl Checker<'_> {
         };
         ParamInfo {
             name,
-            dim,
+            dim: parsed_unit.as_ref().map(|u| u.dimension.clone()),
+            parsed_unit,
+            given: None,
             unit,
             about: p.about.clone().unwrap_or_default(),
             written: None,
@@ -1093,21 +1127,47 @@ impl Checker<'_> {
     }
 
     /// Parses a unit string, reporting an error inside it.
-    fn unit(&mut self, unit: &Spanned<String>) -> Option<Dimension> {
+    fn unit(&mut self, unit: &Spanned<String>) -> Option<Unit> {
         let loc = Loc::string(self.source, span_of(unit), unit.get_ref());
-        match units::parse_unit(unit.get_ref()) {
-            Ok(d) => Some(d),
+        match Unit::parse(unit.get_ref()) {
+            Ok(u) => Some(u),
             Err(e) => {
                 let span = loc.map(Span::new(e.span.0, e.span.1));
+                let help = e.help.unwrap_or_else(|| {
+                    "write units such as N/m, kg*m^2 or m/s^2, and 1 for a pure number".to_string()
+                });
                 self.push(
                     ModelError::at(span, format!("invalid unit: {}", e.message), e.label)
-                        .with_help(
-                            "write units such as N/m, kg*m^2 or m/s^2, and 1 for a pure number",
-                        ),
+                        .with_help(help),
                 );
                 None
             }
         }
+    }
+
+    /// Parses a unit string that must be SI (the coordinate's, a prescribed motion's): a scaled
+    /// or non-SI unit is refused, since those quantities are computed in SI. `what` names the
+    /// quantity, `help` says what to write instead.
+    fn si_unit(&mut self, unit: &Spanned<String>, what: &str, help: &str) -> Option<Dimension> {
+        let u = self.unit(unit)?;
+        if u.is_si() {
+            return Some(u.dimension);
+        }
+        let written = unit.get_ref().trim();
+        self.push(
+            ModelError::at(
+                span_of(unit),
+                format!(
+                    "{what} is computed in SI units, so its unit cannot be `{written}` \
+                     (1 {written} = {} {})",
+                    crate::print::text(&u.scale),
+                    u.si
+                ),
+                format!("not an SI unit: use `{}`", u.si),
+            )
+            .with_help(format!("write unit = \"{}\"; {help}", u.si)),
+        );
+        None
     }
 
     /// The value of parameter `i`: numbers, pi and earlier parameters that have values.
@@ -1285,6 +1345,16 @@ impl Checker<'_> {
                 }
             }
         }
+        // A number is in the parameter's unit; a value using parameters is a quantity
+        // already (the parameters are SI values), so only its dimension met the unit's.
+        let exact = match &me.parsed_unit {
+            Some(u) if !u.is_si() && !expr.has_symbols() => Expr::mul([exact, u.scale.clone()]),
+            _ => exact,
+        };
+        me.given = me
+            .parsed_unit
+            .as_ref()
+            .and_then(|u| Given::of(&exact, &me.unit, u));
         me.value = Some(exact);
     }
 
@@ -1807,7 +1877,15 @@ impl Checker<'_> {
                 self.push(missing("unit", "\"m\" (or \"rad\" for an angle)"));
                 (None, None)
             }
-            Some(u) => (Some(u.get_ref().clone()), self.unit(u)),
+            Some(u) => (
+                Some(u.get_ref().clone()),
+                self.si_unit(
+                    u,
+                    "the coordinate",
+                    "the parameters and the initial conditions may be given in other units, \
+                     e.g. position = { value = \"5\", unit = \"mm\" }",
+                ),
+            ),
         };
         // A displacement is a length and an angle is dimensionless, so that the balance is a
         // force balance or a moment balance.
@@ -1845,17 +1923,20 @@ impl Checker<'_> {
         (symbol, unit, dim, motion)
     }
 
-    /// `initial.position` or `initial.velocity`.
+    /// `initial.position` or `initial.velocity`: an expression in the coordinate's unit, or a
+    /// table `{ value, unit }` of a number in a unit of the coordinate's dimension (per second
+    /// for the velocity), converted to SI. The term, and the value as given when its unit is
+    /// not SI.
     fn initial(
         &mut self,
-        value: Option<&Spanned<Text>>,
+        value: Option<&Spanned<RawInitialValue>>,
         key: &str,
         table: Span,
         scope: &Scope,
         expected: Option<Dimension>,
-    ) -> Option<Term> {
+    ) -> Option<(Term, Option<Given>)> {
         let what = format!("the initial {key}");
-        let Some(value) = value else {
+        let Some(raw) = value else {
             self.push(
                 ModelError::at(
                     table,
@@ -1866,6 +1947,99 @@ impl Checker<'_> {
             );
             return None;
         };
+        let (text, unit) = match raw.get_ref() {
+            RawInitialValue::Plain(text) => {
+                let text = Spanned::new(span_of(raw).start..span_of(raw).end, text.clone());
+                return self
+                    .initial_plain(&text, key, scope, expected)
+                    .map(|t| (t, None));
+            }
+            RawInitialValue::Table { value, unit } => (value, unit),
+        };
+        let example = if key == "velocity" {
+            "{ value = \"10\", unit = \"mm/s\" }"
+        } else {
+            "{ value = \"5\", unit = \"mm\" }"
+        };
+        let (Some(text), Some(unit)) = (text, unit) else {
+            self.push(
+                ModelError::at(
+                    span_of(raw),
+                    format!("{what} as a table needs `value` and `unit`"),
+                    "`value` or `unit` missing in this table",
+                )
+                .with_help(format!(
+                    "write it as {example}, or as a plain expression in the coordinate's unit"
+                )),
+            );
+            return None;
+        };
+        let parsed_unit = self.unit(unit);
+        let parsed = self.parse_text(text, &what)?;
+        let expr = parsed.expr.clone()?;
+        let span = parsed.loc.whole();
+        if let Some((sym, at)) = parsed.distinct_symbols().into_iter().next() {
+            self.push(
+                ModelError::at(
+                    at,
+                    format!("{what} in a table with a unit is a number, but it uses `{sym}`"),
+                    "not a number",
+                )
+                .with_help(format!(
+                    "write a number (and pi) with its unit, as {example}; an expression of \
+                     parameters is written plain, {key} = \"{}\", in the coordinate's unit",
+                    parsed.text.trim()
+                )),
+            );
+            return None;
+        }
+        let u = parsed_unit?;
+        let expected = expected?;
+        if u.dimension != expected {
+            let coord = scope.coord.unwrap_or("the coordinate");
+            let written = unit.get_ref().trim();
+            self.push(
+                ModelError::at(
+                    span_of(unit),
+                    format!(
+                        "{what} is given in `{written}`, {}, but the {key} of `{coord}` is {}",
+                        kind_of(&u.dimension),
+                        kind_of(&expected),
+                    ),
+                    format!(
+                        "{} here, {} expected",
+                        show(&u.dimension),
+                        show(&expected)
+                    ),
+                )
+                .with_help(format!(
+                    "give the {key} in a unit of {}, as {example}",
+                    kind_of(&expected)
+                )),
+            );
+            return None;
+        }
+        let exact = Expr::mul([expr, u.scale.clone()]);
+        let given = Given::of(&exact, unit.get_ref(), &u);
+        Some((
+            Term {
+                label: format!("initial {key}"),
+                expr: exact,
+                span,
+            },
+            given,
+        ))
+    }
+
+    /// `initial.position` or `initial.velocity` written plain, in the coordinate's unit.
+    fn initial_plain(
+        &mut self,
+        value: &Spanned<Text>,
+        key: &str,
+        scope: &Scope,
+        expected: Option<Dimension>,
+    ) -> Option<Term> {
+        let what = format!("the initial {key}");
         let parsed = self.parse_text(value, &what)?;
         let ok = self.symbols(&parsed, scope, Allow::CONSTANT, &what);
         let expr = parsed.expr.clone()?;

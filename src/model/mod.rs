@@ -73,10 +73,51 @@ pub struct Parameter {
     pub dimension: Dimension,
     /// The description, e.g. "spring stiffness".
     pub about: String,
+    /// The value as given and the factor to SI, when the unit is not SI (`200` in `GPa`);
+    /// `value` is then the SI value. Absent (and not in the JSON) for an SI unit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub given: Option<Given>,
     /// How the value varies between the problem variants of `harmonic variants`, if it does
     /// (not part of the derivation, so not in its JSON).
     #[serde(skip)]
     pub vary: Option<Vary>,
+}
+
+impl Parameter {
+    /// The SI unit of [`Parameter::value`]: the unit as written when it is SI, otherwise the
+    /// SI unit it converts to (`N/m` for `kN/mm`).
+    pub fn si_unit(&self) -> &str {
+        self.given.as_ref().map_or(&self.unit, |g| &g.si_unit)
+    }
+}
+
+/// A value given in a unit that is not SI (`200 GPa`, `5 deg`), kept for display beside the
+/// SI value that everything downstream uses.
+#[derive(Clone, Debug, Serialize)]
+pub struct Given {
+    /// The value in the given unit, exact (numbers and pi only).
+    pub value: Expr,
+    /// The unit as written, e.g. `GPa`.
+    pub unit: String,
+    /// The exact factor to SI: the SI value is `value * scale`.
+    pub scale: Expr,
+    /// The SI unit the value converts to, e.g. `Pa`.
+    pub si_unit: String,
+}
+
+impl Given {
+    /// The given value and unit for `unit` (a value in it is `value`, an exact number in SI),
+    /// or `None` for an SI unit. A value written as a number is `given * scale`; one written
+    /// with parameters is a quantity already (its parameters are SI values), so its given value
+    /// is `value / scale`.
+    pub fn of(si_value: &Expr, unit: &str, parsed: &crate::units::Unit) -> Option<Given> {
+        (!parsed.is_si()).then(|| Given {
+            value: Expr::div(si_value, &parsed.scale),
+            unit: unit.trim().to_string(),
+            scale: parsed.scale.clone(),
+            si_unit: parsed.si.clone(),
+        })
+    }
 }
 
 /// A parameter's `vary`: the values it takes in the problem variants of `harmonic variants`.
@@ -327,6 +368,13 @@ pub struct Model {
     pub initial_position: Term,
     /// `q'(0)`.
     pub initial_velocity: Term,
+    /// `q(0)` as given, when `[initial]` gives it in a unit that is not SI
+    /// (`{ value = "5", unit = "deg" }`); `initial_position` is the SI value.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_position_given: Option<Given>,
+    /// `q'(0)` as given, when in a unit that is not SI.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_velocity_given: Option<Given>,
     /// The prescribed motions, in file order.
     pub prescribed: Vec<Prescribed>,
     /// The plain multiples of `t` in arguments of `sin`, `cos`, `tan` and `exp` (`3*t`), each

@@ -135,8 +135,65 @@ pub(super) struct RawPrescribed {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawInitial {
-    pub position: Option<Spanned<Text>>,
-    pub velocity: Option<Spanned<Text>>,
+    pub position: Option<Spanned<RawInitialValue>>,
+    pub velocity: Option<Spanned<RawInitialValue>>,
+}
+
+/// An initial condition: an expression in the coordinate's unit, or a table
+/// `{ value = "5", unit = "deg" }` with a unit of its own.
+#[derive(Debug)]
+pub(super) enum RawInitialValue {
+    /// `position = "0.01"` or `position = 0.01`.
+    Plain(Text),
+    /// `position = { value = "5", unit = "deg" }`.
+    Table {
+        value: Option<Spanned<Text>>,
+        unit: Option<Spanned<String>>,
+    },
+}
+
+impl<'de> Deserialize<'de> for RawInitialValue {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<RawInitialValue, D::Error> {
+        struct InitialVisitor;
+        impl<'de> Visitor<'de> for InitialVisitor {
+            type Value = RawInitialValue;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(
+                    f,
+                    "an expression in quotes, a number, or a table such as \
+                     {{ value = \"5\", unit = \"deg\" }}"
+                )
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RawInitialValue, E> {
+                Ok(RawInitialValue::Plain(Text::Expr(v.to_string())))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawInitialValue, E> {
+                Ok(RawInitialValue::Plain(Text::Number(v.to_string())))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawInitialValue, E> {
+                Ok(RawInitialValue::Plain(Text::Number(v.to_string())))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawInitialValue, E> {
+                Ok(RawInitialValue::Plain(Text::from_f64(v)))
+            }
+            fn visit_map<A: de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<RawInitialValue, A::Error> {
+                let (mut value, mut unit) = (None, None);
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "value" if value.is_none() => value = Some(map.next_value()?),
+                        "unit" if unit.is_none() => unit = Some(map.next_value()?),
+                        "value" | "unit" => return Err(de::Error::duplicate_field("value or unit")),
+                        other => return Err(de::Error::unknown_field(other, &["value", "unit"])),
+                    }
+                }
+                Ok(RawInitialValue::Table { value, unit })
+            }
+        }
+        d.deserialize_any(InitialVisitor)
+    }
 }
 
 /// `[balance]`.
@@ -169,7 +226,7 @@ pub(super) struct RawTerm {
 }
 
 /// A value written as a string expression or as a TOML number.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub(super) enum Text {
     /// A string, to be parsed as an expression.
     Expr(String),
@@ -177,6 +234,18 @@ pub(super) enum Text {
     Number(String),
     /// `nan`, `inf` or `-inf`.
     NotFinite(f64),
+}
+
+impl Text {
+    /// A TOML float: `Display` for f64 is the shortest text that reads back to the same
+    /// float, and never uses an exponent, so the expression parser reads it exactly.
+    fn from_f64(v: f64) -> Text {
+        if v.is_finite() {
+            Text::Number(format!("{v}"))
+        } else {
+            Text::NotFinite(v)
+        }
+    }
 }
 
 impl<'de> Deserialize<'de> for Text {
@@ -197,13 +266,7 @@ impl<'de> Deserialize<'de> for Text {
                 Ok(Text::Number(v.to_string()))
             }
             fn visit_f64<E: de::Error>(self, v: f64) -> Result<Text, E> {
-                // `Display` for f64 is the shortest text that reads back to the same float, and
-                // never uses an exponent, so the expression parser reads it exactly.
-                Ok(if v.is_finite() {
-                    Text::Number(format!("{v}"))
-                } else {
-                    Text::NotFinite(v)
-                })
+                Ok(Text::from_f64(v))
             }
         }
         d.deserialize_any(TextVisitor)

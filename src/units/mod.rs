@@ -10,7 +10,7 @@
 
 mod parse;
 
-pub use parse::{parse_unit, UnitError, KNOWN_UNITS};
+pub use parse::{parse_unit, suggest, Unit, UnitError, UnitName, KNOWN_UNITS};
 
 use crate::expr::{rat_add, rat_mul, rat_sub, Expr, Func, Node, Rational, Symbol};
 use num_bigint::BigInt;

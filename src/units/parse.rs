@@ -9,24 +9,204 @@
 //! integer  := '-'? digit+
 //! ```
 //!
-//! Spaces may surround any token but never stand for multiplication.
+//! Spaces may surround any token but never stand for multiplication. Each name carries an exact
+//! factor to SI (see [`KNOWN_UNITS`]); the factors multiply and take powers along with the
+//! dimensions, and the SI unit is written out in the same shape as the string.
 
 use super::Dimension;
-use crate::expr::Rational;
+use crate::expr::{Expr, Rational};
 use num_bigint::BigInt;
 use num_traits::Zero;
 
-/// The unit names [`parse_unit`] knows, with their exponents of mass, length and time.
-pub const KNOWN_UNITS: &[(&str, [i64; 3])] = &[
-    ("N", [1, 1, -2]),
-    ("kg", [1, 0, 0]),
-    ("m", [0, 1, 0]),
-    ("s", [0, 0, 1]),
-    ("rad", [0, 0, 0]),
-    ("Hz", [0, 0, -1]),
-    ("J", [1, 2, -2]),
-    ("W", [1, 2, -3]),
+/// One unit name [`Unit::parse`] knows: its dimension, its exact factor to SI
+/// (`numer/denom * pi^pi_power`) and the SI unit its values convert to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct UnitName {
+    /// The name, as written in a unit string (`mm`, `GPa`, `deg`).
+    pub name: &'static str,
+    /// Exponents of mass, length and time.
+    pub dimension: [i64; 3],
+    /// The numerator of the factor to SI.
+    pub numer: i64,
+    /// The denominator of the factor to SI.
+    pub denom: i64,
+    /// The power of pi in the factor to SI (`deg` is pi/180, `rpm` is 2 pi/60).
+    pub pi_power: i64,
+    /// The SI unit a value in this unit converts to (`mm` gives `m`, `rpm` gives `rad/s`);
+    /// the name itself for an SI unit.
+    pub si: &'static str,
+}
+
+const fn si(name: &'static str, dimension: [i64; 3]) -> UnitName {
+    UnitName {
+        name,
+        dimension,
+        numer: 1,
+        denom: 1,
+        pi_power: 0,
+        si: name,
+    }
+}
+
+const fn scaled(
+    name: &'static str,
+    dimension: [i64; 3],
+    (numer, denom): (i64, i64),
+    si: &'static str,
+) -> UnitName {
+    UnitName {
+        name,
+        dimension,
+        numer,
+        denom,
+        pi_power: 0,
+        si,
+    }
+}
+
+const FORCE: [i64; 3] = [1, 1, -2];
+const PRESSURE: [i64; 3] = [1, -1, -2];
+const LENGTH: [i64; 3] = [0, 1, 0];
+const MASS: [i64; 3] = [1, 0, 0];
+
+/// The unit names [`Unit::parse`] knows: the SI ones, then the scaled and non-SI ones, each
+/// with its exact factor to SI. Prefixes exist only as listed here (`mm`, `kN`, `GPa`, ...):
+/// no prefix is applied to any other name.
+pub const KNOWN_UNITS: &[UnitName] = &[
+    si("N", FORCE),
+    si("kg", MASS),
+    si("m", LENGTH),
+    si("s", [0, 0, 1]),
+    si("rad", [0, 0, 0]),
+    si("Hz", [0, 0, -1]),
+    si("J", [1, 2, -2]),
+    si("W", [1, 2, -3]),
+    si("Pa", PRESSURE),
+    scaled("mm", LENGTH, (1, 1000), "m"),
+    scaled("cm", LENGTH, (1, 100), "m"),
+    scaled("km", LENGTH, (1000, 1), "m"),
+    scaled("g", MASS, (1, 1000), "kg"),
+    scaled("kN", FORCE, (1000, 1), "N"),
+    scaled("MN", FORCE, (1_000_000, 1), "N"),
+    scaled("kPa", PRESSURE, (1000, 1), "Pa"),
+    scaled("MPa", PRESSURE, (1_000_000, 1), "Pa"),
+    scaled("GPa", PRESSURE, (1_000_000_000, 1), "Pa"),
+    UnitName {
+        name: "deg",
+        dimension: [0, 0, 0],
+        numer: 1,
+        denom: 180,
+        pi_power: 1,
+        si: "rad",
+    },
+    // One revolution (2 pi rad) per minute (60 s).
+    UnitName {
+        name: "rpm",
+        dimension: [0, 0, -1],
+        numer: 1,
+        denom: 30,
+        pi_power: 1,
+        si: "rad/s",
+    },
 ];
+
+impl UnitName {
+    /// The exact factor to SI.
+    pub fn scale(&self) -> Expr {
+        Expr::mul([
+            Expr::num(Rational::new(self.numer.into(), self.denom.into())),
+            Expr::pow(Expr::pi(), Expr::int(self.pi_power)),
+        ])
+    }
+
+    /// Its dimension.
+    pub fn dim(&self) -> Dimension {
+        let [m, l, t] = self.dimension;
+        Dimension::new(m, l, t)
+    }
+}
+
+/// A parsed unit: its dimension, its exact factor to SI and the SI unit it converts to.
+///
+/// A value `v` in this unit is `v * scale` in SI. The scale is a rational times a power of pi
+/// (`deg` is pi/180), raised to the unit string's powers (`mm^4` is 10^-12).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unit {
+    /// The dimension (of the SI unit too).
+    pub dimension: Dimension,
+    /// The exact factor to SI, a number (with pi): 1 for an SI unit.
+    pub scale: Expr,
+    /// The SI unit written the way the unit string is (`kN/mm` gives `N/m`, `g*cm^2` gives
+    /// `kg*m^2`, `deg/s` gives `rad/s`); the string as written (trimmed) when every name in
+    /// it is SI.
+    pub si: String,
+}
+
+impl Unit {
+    /// True when the unit is SI (its scale is 1).
+    pub fn is_si(&self) -> bool {
+        self.scale.is_one()
+    }
+
+    /// Parses a unit string such as `N/m`, `kN/mm`, `g*cm^2`, `deg/s` or `1`.
+    pub fn parse(s: &str) -> Result<Unit, UnitError> {
+        let mut p = Parser {
+            s,
+            pos: 0,
+            depth: 0,
+        };
+        p.skip_ws();
+        if p.pos == s.len() {
+            return Err(UnitError {
+                message: "empty unit: write `1` for a dimensionless quantity".to_string(),
+                span: (0, s.len()),
+                label: "an empty unit".to_string(),
+                help: None,
+            });
+        }
+        let u = p.product()?;
+        p.skip_ws();
+        if p.pos < s.len() {
+            return Err(p.error(
+                "expected `*`, `/` or the end of the unit",
+                "`*` or `/` expected before this",
+            ));
+        }
+        let si = if u.scale.is_one() && !u.renamed {
+            s.trim().to_string()
+        } else {
+            u.text
+        };
+        Ok(Unit {
+            dimension: u.dim,
+            scale: u.scale,
+            si,
+        })
+    }
+}
+
+/// A unit as far as it has been parsed: the SI text is built as it goes.
+struct Partial {
+    dim: Dimension,
+    scale: Expr,
+    /// The SI unit.
+    text: String,
+    /// True when the text is one name (or a parenthesised group) that binds tighter than
+    /// `^` and `/` (`rad/s` does not: it needs brackets under a power or after `/`).
+    atomic: bool,
+    /// Some name in it was replaced by its SI unit.
+    renamed: bool,
+}
+
+impl Partial {
+    fn bracketed(&self) -> String {
+        if self.atomic {
+            self.text.clone()
+        } else {
+            format!("({})", self.text)
+        }
+    }
+}
 
 /// How deeply parentheses may nest in a unit string.
 const MAX_DEPTH: usize = 32;
@@ -42,35 +222,32 @@ pub struct UnitError {
     pub span: (usize, usize),
     /// A few words on the offending text, shown after the carets of an error report.
     pub label: String,
+    /// How to fix it, when that is known (the nearest known unit for an unknown one).
+    pub help: Option<String>,
 }
 
-/// Parses a unit string such as `N/m`, `kg*m^2`, `N*m*s/rad` or `1` into its dimension.
+/// Parses an SI unit string such as `N/m`, `kg*m^2`, `N*m*s/rad` or `1` into its dimension.
 ///
-/// Known units are listed in [`KNOWN_UNITS`]; `1` is dimensionless. Prefixed or scaled units
-/// (`mm`, `g`) are rejected.
+/// Known units are listed in [`KNOWN_UNITS`]; `1` is dimensionless. A scaled or non-SI unit
+/// (`mm`, `g`, `deg`) is refused here, since a dimension alone would lose its factor: read
+/// it with [`Unit::parse`].
 pub fn parse_unit(s: &str) -> Result<Dimension, UnitError> {
-    let mut p = Parser {
-        s,
-        pos: 0,
-        depth: 0,
-    };
-    p.skip_ws();
-    if p.pos == s.len() {
-        return Err(UnitError {
-            message: "empty unit: write `1` for a dimensionless quantity".to_string(),
+    let u = Unit::parse(s)?;
+    if u.is_si() {
+        Ok(u.dimension)
+    } else {
+        Err(UnitError {
+            message: format!(
+                "`{}` is not an SI unit (a value in it is {} in {})",
+                s.trim(),
+                crate::print::text(&u.scale),
+                u.si
+            ),
             span: (0, s.len()),
-            label: "an empty unit".to_string(),
-        });
+            label: "not an SI unit".to_string(),
+            help: None,
+        })
     }
-    let d = p.product()?;
-    p.skip_ws();
-    if p.pos < s.len() {
-        return Err(p.error(
-            "expected `*`, `/` or the end of the unit",
-            "`*` or `/` expected before this",
-        ));
-    }
-    Ok(d)
 }
 
 struct Parser<'a> {
@@ -134,32 +311,66 @@ impl<'a> Parser<'a> {
             message: format!("{what}, found {found}"),
             span: (self.pos, self.pos + len),
             label: label.to_string(),
+            help: None,
         }
     }
 
-    fn product(&mut self) -> Result<Dimension, UnitError> {
-        let mut d = self.power()?;
+    fn product(&mut self) -> Result<Partial, UnitError> {
+        let mut u = self.power()?;
         loop {
-            if self.eat('*') || self.eat('·') {
-                d = d * self.power()?;
+            let op = if self.eat('*') || self.eat('·') {
+                '*'
             } else if self.eat('/') {
-                d = d / self.power()?;
+                '/'
             } else {
-                return Ok(d);
-            }
+                return Ok(u);
+            };
+            let rhs = self.power()?;
+            let (dim, scale, text) = if op == '*' {
+                (
+                    &u.dim * &rhs.dim,
+                    Expr::mul([u.scale, rhs.scale]),
+                    format!("{}*{}", u.text, rhs.text),
+                )
+            } else {
+                (
+                    &u.dim / &rhs.dim,
+                    Expr::div(&u.scale, &rhs.scale),
+                    format!("{}/{}", u.text, rhs.bracketed()),
+                )
+            };
+            u = Partial {
+                dim,
+                scale,
+                text,
+                atomic: false,
+                renamed: u.renamed || rhs.renamed,
+            };
         }
     }
 
-    fn power(&mut self) -> Result<Dimension, UnitError> {
+    fn power(&mut self) -> Result<Partial, UnitError> {
         let base = self.atom()?;
-        if self.eat('^') {
-            Ok(base.pow(&self.exponent()?))
-        } else {
-            Ok(base)
+        if !self.eat('^') {
+            return Ok(base);
         }
+        self.skip_ws();
+        let start = self.pos;
+        let e = self.exponent()?;
+        let written: String = self.s[start..self.pos]
+            .chars()
+            .filter(|c| !c.is_whitespace())
+            .collect();
+        Ok(Partial {
+            dim: base.dim.pow(&e),
+            scale: Expr::pow(base.scale.clone(), Expr::num(e)),
+            text: format!("{}^{written}", base.bracketed()),
+            atomic: false,
+            renamed: base.renamed,
+        })
     }
 
-    fn atom(&mut self) -> Result<Dimension, UnitError> {
+    fn atom(&mut self) -> Result<Partial, UnitError> {
         self.skip_ws();
         let start = self.pos;
         match self.peek() {
@@ -169,11 +380,12 @@ impl<'a> Parser<'a> {
                         message: format!("parentheses nest more than {MAX_DEPTH} deep"),
                         span: (start, start + 1),
                         label: format!("level {} of nesting opens here", MAX_DEPTH + 1),
+                        help: None,
                     });
                 }
                 self.bump();
                 self.depth += 1;
-                let d = self.product()?;
+                let inner = self.product()?;
                 self.depth -= 1;
                 if !self.eat(')') {
                     return Err(self.error(
@@ -181,12 +393,22 @@ impl<'a> Parser<'a> {
                         "`)` expected here",
                     ));
                 }
-                Ok(d)
+                Ok(Partial {
+                    text: inner.bracketed(),
+                    atomic: true,
+                    ..inner
+                })
             }
             Some(c) if c.is_ascii_digit() => {
                 let digits = self.take_while(|c| c.is_ascii_digit());
                 if digits == "1" {
-                    Ok(Dimension::dimensionless())
+                    Ok(Partial {
+                        dim: Dimension::dimensionless(),
+                        scale: Expr::one(),
+                        text: "1".to_string(),
+                        atomic: true,
+                        renamed: false,
+                    })
                 } else {
                     Err(UnitError {
                         message: format!(
@@ -194,15 +416,24 @@ impl<'a> Parser<'a> {
                         ),
                         span: (start, self.pos),
                         label: "a number other than `1`".to_string(),
+                        help: None,
                     })
                 }
             }
             Some(c) if c.is_alphabetic() => {
                 let name = self.take_while(|c| c.is_alphanumeric() || c == '_');
-                lookup(name).ok_or_else(|| UnitError {
-                    message: unknown_unit(name),
+                let known = lookup(name).ok_or_else(|| UnitError {
+                    message: format!("unknown unit `{name}`"),
                     span: (start, self.pos),
                     label: "unknown unit".to_string(),
+                    help: Some(unknown_unit_help(name)),
+                })?;
+                Ok(Partial {
+                    dim: known.dim(),
+                    scale: known.scale(),
+                    text: known.si.to_string(),
+                    atomic: !known.si.contains(['/', '*']),
+                    renamed: known.si != known.name,
                 })
             }
             _ => Err(self.error("expected a unit", "a unit expected here")),
@@ -224,6 +455,7 @@ impl<'a> Parser<'a> {
                     message: "exponent has a zero denominator".to_string(),
                     span: (start, self.pos),
                     label: "a zero denominator".to_string(),
+                    help: None,
                 });
             }
         }
@@ -252,27 +484,75 @@ impl<'a> Parser<'a> {
     }
 }
 
-fn lookup(name: &str) -> Option<Dimension> {
-    KNOWN_UNITS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, [m, l, t])| Dimension::new(*m, *l, *t))
+fn lookup(name: &str) -> Option<&'static UnitName> {
+    KNOWN_UNITS.iter().find(|u| u.name == name)
 }
 
-fn unknown_unit(name: &str) -> String {
-    let known: Vec<&str> = KNOWN_UNITS.iter().map(|(n, _)| *n).collect();
-    let mut message = format!(
-        "unknown unit `{name}` (known units: {}, and 1 for dimensionless",
-        known.join(", ")
-    );
-    if name.ends_with(|c: char| c.is_ascii_digit()) {
-        message.push_str("; write powers with `^`, as in `m^2`");
-    } else if known
-        .iter()
-        .any(|k| name.len() > k.len() && name.ends_with(k))
-    {
-        message.push_str("; prefixes such as `mm` or `km` are not supported");
+/// `name` as known units joined by `*` (`Nm` is `N*m`, `kNm` is `kN*m`), preferring the
+/// longest name at each point; `None` unless there are at least two.
+fn split_into_units(name: &str) -> Option<String> {
+    fn walk(rest: &str) -> Option<Vec<&'static str>> {
+        if rest.is_empty() {
+            return Some(Vec::new());
+        }
+        let mut names: Vec<&'static str> = KNOWN_UNITS
+            .iter()
+            .map(|u| u.name)
+            .filter(|n| rest.starts_with(n))
+            .collect();
+        names.sort_by_key(|n| std::cmp::Reverse(n.len()));
+        names.into_iter().find_map(|n| {
+            let mut tail = walk(&rest[n.len()..])?;
+            tail.insert(0, n);
+            Some(tail)
+        })
     }
-    message.push(')');
-    message
+    walk(name).filter(|parts| parts.len() >= 2).map(|p| p.join("*"))
+}
+
+/// The known unit nearest to an unknown name, if one is near: the same name in other
+/// letter case (`RPM`), a product of known names written without `*` (`Nm`), a known name
+/// that starts the word (`degree`, `kgs`: the longest), or one within a small edit distance
+/// (`Gpa`, `mn`, `kN` for `KN`).
+pub fn suggest(name: &str) -> Option<String> {
+    let lower = name.to_lowercase();
+    let names = || KNOWN_UNITS.iter().map(|u| u.name);
+    let same_case: Vec<&str> = names().filter(|n| n.to_lowercase() == lower).collect();
+    if let [only] = same_case.as_slice() {
+        return Some(only.to_string());
+    }
+    if let Some(product) = split_into_units(name) {
+        return Some(product);
+    }
+    // A known name that begins the word, at least two letters of it (`s` would begin
+    // too much).
+    if let Some(prefix) = names()
+        .filter(|n| n.len() >= 2 && lower.starts_with(&n.to_lowercase()))
+        .max_by_key(|n| n.len())
+    {
+        return Some(prefix.to_string());
+    }
+    let limit = (name.chars().count() / 3).max(1);
+    names()
+        .map(|n| (strsim::levenshtein(&lower, &n.to_lowercase()), n))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, n)| n.to_string())
+}
+
+/// The help for an unknown unit: the nearest known one, and every known one.
+fn unknown_unit_help(name: &str) -> String {
+    let known: Vec<&str> = KNOWN_UNITS.iter().map(|u| u.name).collect();
+    let mut help = String::new();
+    if let Some(best) = suggest(name) {
+        help.push_str(&format!("did you mean `{best}`? "));
+    }
+    if name.ends_with(|c: char| c.is_ascii_digit()) {
+        help.push_str("write powers with `^`, as in `m^2`; ");
+    }
+    help.push_str(&format!(
+        "the known units are {}, and 1 for a pure number; combine them with `*`, `/` and `^`",
+        known.join(", ")
+    ));
+    help
 }
