@@ -278,6 +278,55 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     derive_model(model.clone())
 }
 
+/// The sentence of the `unit-conversion` step: each value the file gives in a unit other than
+/// SI, as given and in SI (`E = 200 GPa = 2e11 Pa`), with a decimal where the SI value is not
+/// one; `None` when every value is SI.
+fn conversions(model: &Model) -> Option<Sentence> {
+    use crate::model::Given;
+    use crate::steps::{Formula, Op, Operand};
+    let q = &model.coordinate.symbol;
+    let given = model
+        .parameters
+        .iter()
+        .filter_map(|p| Some((Expr::var(&p.name), p.given.as_ref()?, p.value.as_ref()?)))
+        .chain(
+            [
+                (format!("{q}0"), &model.initial_position_given, &model.initial_position),
+                ("v0".to_string(), &model.initial_velocity_given, &model.initial_velocity),
+            ]
+            .into_iter()
+            .filter_map(|(name, g, t)| Some((Expr::var(&name), g.as_ref()?, &t.expr))),
+        )
+        .collect::<Vec<(Expr, &Given, &Expr)>>();
+    if given.is_empty() {
+        return None;
+    }
+    let quantity = |o: Operand, unit: &str| Operand::Quantity(Box::new(o), unit.to_string());
+    let mut text = sentence!["The values given in units other than SI are converted exactly to SI, in which every result below is: "];
+    for (i, (lhs, g, si)) in given.iter().enumerate() {
+        if i > 0 {
+            text = text.and(if i + 1 == given.len() { " and " } else { ", " });
+        }
+        let mut f = Formula::rel(
+            lhs.clone(),
+            Op::Eq,
+            quantity(Operand::Expr(g.value.clone()), &g.unit),
+        )
+        .then(Op::Eq, quantity(Operand::Expr((*si).clone()), &g.si_unit));
+        let exact_decimal = si
+            .as_num()
+            .and_then(crate::print::sentence::exact_decimal)
+            .is_some();
+        if !exact_decimal {
+            if let Ok(v) = si.eval_f64(&std::collections::BTreeMap::new()) {
+                f = f.then(Op::Approx, quantity(Operand::Decimal(v), &g.si_unit));
+            }
+        }
+        text = text.and(f);
+    }
+    Some(text.and("."))
+}
+
 /// [`derive`], taking the model (which the derivation keeps) rather than copying it.
 pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     let model = &owned;
@@ -291,7 +340,11 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     ];
     let qe: Vec<Expr> = qs.iter().cloned().map(Expr::sym).collect();
 
-    // 0. The assumption the file's plain frequencies rest on, stated before anything uses it.
+    // 0. The values given in units other than SI, converted (everything below is SI), and the
+    // assumption the file's plain frequencies rest on, stated before anything uses them.
+    if let Some(text) = conversions(model) {
+        log.push(Rule::UnitConversion, text, Vec::new());
+    }
     if !model.rates.is_empty() {
         let mut text = sentence!["The time in "];
         for (i, r) in model.rates.iter().enumerate() {

@@ -111,7 +111,7 @@ fn equation_block(e: &Equation) -> String {
 }
 
 /// A unit as text: `m/s^2` reads `m/s²`, `N*m` reads `N·m`.
-fn unit_text(unit: &str) -> String {
+pub(super) fn unit_text(unit: &str) -> String {
     let mut out = escape_html(unit.trim());
     for (from, to) in [
         ("^-1", "⁻¹"),
@@ -467,10 +467,10 @@ fn problem(d: &Derivation) -> ProblemContext {
             value: p
                 .value
                 .as_ref()
-                .map(|v| value_mathml(p.written.as_ref(), v))
+                .map(|v| value_mathml_given(p.written.as_ref(), p.given.as_ref(), v))
                 .unwrap_or_default(),
             decimal: p.value.as_ref().map(decimal_reading).unwrap_or_default(),
-            unit: unit_text(&p.unit),
+            unit: unit_text(p.si_unit()),
             about: escape_html(&p.about),
         })
         .collect();
@@ -482,12 +482,13 @@ fn problem(d: &Derivation) -> ProblemContext {
         Motion::Translation => ("initial position", "initial velocity"),
         Motion::Rotation => ("initial angle", "initial angular velocity"),
     };
-    for (primes, sym, exact, written, about, unit) in [
+    for (primes, sym, exact, written, given, about, unit) in [
         (
             0,
             format!("{q}0"),
             x0,
             &m.initial_position.expr,
+            &m.initial_position_given,
             position,
             unit_text(&m.coordinate.unit),
         ),
@@ -496,6 +497,7 @@ fn problem(d: &Derivation) -> ProblemContext {
             "v0".to_string(),
             v0,
             &m.initial_velocity.expr,
+            &m.initial_velocity_given,
             velocity,
             unit_text(&rate_unit(&m.coordinate.unit)),
         ),
@@ -507,7 +509,7 @@ fn problem(d: &Derivation) -> ProblemContext {
                 print::mathml(&Expr::var(&sym)),
                 applied(&q_mathml(q, primes), "<mn>0</mn>")
             )),
-            value: value_mathml(None, shown),
+            value: value_mathml_given(None, given.as_ref(), shown),
             decimal: decimal_reading(shown),
             unit,
             about: about.to_string(),
@@ -543,6 +545,38 @@ fn exact_decimal(e: &Expr) -> Option<String> {
 /// A value as inline MathML: as written when that is an expression (`l/2`, `4*pi`), then
 /// the exact value as a decimal where one shows it exactly (`10^-8` and `2 × 10^11` with an
 /// exponent), else as printed.
+/// [`value_mathml`], with the value as given in a unit other than SI first when there is one:
+/// `b h³/12 = 625/3 mm⁴ = 2.08333×10⁻¹⁰`.
+fn value_mathml_given(
+    written: Option<&Expr>,
+    given: Option<&crate::model::Given>,
+    exact: &Expr,
+) -> String {
+    let Some(g) = given else {
+        return value_mathml(written, exact);
+    };
+    let number = |e: &Expr| match exact_decimal(e) {
+        Some(dec) => format!("<mn>{}</mn>", dec.replace('-', "−")),
+        None => print::mathml(e),
+    };
+    let si = value_mathml(None, exact);
+    let si = si
+        .strip_prefix("<math>")
+        .and_then(|s| s.strip_suffix("</math>"))
+        .unwrap_or(&si);
+    let mut parts = Vec::new();
+    if let Some(w) = written.filter(|w| w.has_symbols()) {
+        parts.push(print::mathml(w));
+    }
+    parts.push(format!(
+        "{}<mtext>&#xA0;{}</mtext>",
+        number(&g.value),
+        unit_text(&g.unit)
+    ));
+    parts.push(si.to_string());
+    inline(&format!("<mrow>{}</mrow>", parts.join("<mo>=</mo>")))
+}
+
 fn value_mathml(written: Option<&Expr>, exact: &Expr) -> String {
     let scientific = exact.as_num().and_then(|q| {
         let v = value(exact)?;
@@ -965,7 +999,7 @@ fn slider(d: &Derivation, plan: &Plan, wn: &Expr) -> Option<SliderContext> {
     Some(SliderContext {
         symbol: inline(&print::mathml(&Expr::var(&p.name))),
         key: escape_html(&p.name),
-        unit: unit_text(&p.unit),
+        unit: unit_text(p.si_unit()),
         min: "0".to_string(),
         max: number(max),
         step: number(step),

@@ -15,7 +15,7 @@ use super::sentence::{Latex, Markdown};
 use super::{Cases, EmitError, Templates};
 use crate::derive::Derivation;
 use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
-use crate::model::{Approximation, Motion, System, Term};
+use crate::model::{Approximation, Given, Motion, System, Term};
 use crate::print::sentence::{formula_body, sentence};
 use crate::print::{latex, latex_equation};
 use crate::solve::{Case, FrequencyCase, Regime};
@@ -377,6 +377,46 @@ pub fn unit_latex(unit: &str) -> String {
         }
     }
     out
+}
+
+/// A unit string as LaTeX math (upright): `N/m^2` is `\mathrm{N/m^{2}}`, `kg*m^2` is
+/// `\mathrm{kg\,m^{2}}`, `s^(-1/2)` is `\mathrm{s^{-1/2}}`.
+pub fn unit_math(unit: &str) -> String {
+    let mut out = String::new();
+    let mut chars = unit.trim().chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '*' | '·' => out.push_str("\\,"),
+            ' ' => {}
+            '^' => {
+                let mut exp = String::new();
+                let bracketed = chars.peek() == Some(&'(');
+                if bracketed {
+                    chars.next();
+                }
+                while let Some(&n) = chars.peek() {
+                    let ok = if bracketed {
+                        n != ')'
+                    } else {
+                        n.is_ascii_digit() || (n == '-' && exp.is_empty())
+                    };
+                    if !ok {
+                        break;
+                    }
+                    if !n.is_whitespace() {
+                        exp.push(n);
+                    }
+                    chars.next();
+                }
+                if bracketed && chars.peek() == Some(&')') {
+                    chars.next();
+                }
+                out.push_str(&format!("^{{{}}}", escape_latex(&exp)));
+            }
+            c => out.push_str(&escape_latex(&c.to_string())),
+        }
+    }
+    format!("\\mathrm{{{out}}}")
 }
 
 /// The unit of the coordinate's rate: `m` gives `m/s`.
@@ -1153,6 +1193,16 @@ fn value_latex(written: &str, exact: Option<&Expr>) -> String {
     parts.join(" ")
 }
 
+/// A value as given in a unit other than SI, LaTeX math: `200\,\mathrm{GPa}`.
+fn given_latex(g: &Given) -> String {
+    let number = g
+        .value
+        .as_num()
+        .and_then(exact_decimal)
+        .unwrap_or_else(|| latex(&g.value));
+    format!("{number}\\,{}", unit_math(&g.unit))
+}
+
 /// The written form of a parameter's value: a number as a decimal where one shows it
 /// exactly, an expression printed.
 fn written_latex(written: &Expr) -> String {
@@ -1474,6 +1524,8 @@ struct WorkedExample {
     duration: String,
     data: Vec<DataRow>,
     initial: Vec<DataRow>,
+    /// Some value is given in a unit other than SI (the table then says it is converted).
+    converted: bool,
     eom: EomCtx,
     standard: StandardCtx,
     homogeneous: Option<StepCtx>,
@@ -1816,11 +1868,20 @@ impl WorkedExample {
             .iter()
             .map(|p| DataRow {
                 symbol: latex(&Expr::var(&p.name)),
-                value: match &p.written {
-                    Some(written) => value_latex(&written_latex(written), p.value.as_ref()),
-                    None => String::new(),
+                value: match (&p.written, &p.given) {
+                    (Some(written), Some(g)) => {
+                        let mut given = given_latex(g);
+                        if written.has_symbols() {
+                            given = format!("{} = {given}", latex(written));
+                        }
+                        value_latex(&given, p.value.as_ref())
+                    }
+                    (Some(written), None) => {
+                        value_latex(&written_latex(written), p.value.as_ref())
+                    }
+                    (None, _) => String::new(),
                 },
-                unit: unit_latex(&p.unit),
+                unit: unit_latex(p.si_unit()),
                 about: escape_latex(&p.about),
             })
             .collect();
@@ -1828,20 +1889,26 @@ impl WorkedExample {
             Some((a, b)) => (Some(a), Some(b)),
             None => (None, None),
         };
-        let init_value = |t: &Term, exact: Option<&Expr>| {
-            let written = t
-                .expr
-                .as_num()
-                .and_then(exact_decimal)
-                .unwrap_or_else(|| latex(&t.expr));
+        let init_value = |t: &Term, given: &Option<Given>, exact: Option<&Expr>| {
+            let written = match given {
+                Some(g) => given_latex(g),
+                None => t
+                    .expr
+                    .as_num()
+                    .and_then(exact_decimal)
+                    .unwrap_or_else(|| latex(&t.expr)),
+            };
             value_latex(&written, exact)
         };
+        let converted = m.parameters.iter().any(|p| p.given.is_some())
+            || m.initial_position_given.is_some()
+            || m.initial_velocity_given.is_some();
         let x0_sym = latex(&Expr::var(&format!("{q}0")));
         let v0_sym = latex(&Expr::var("v0"));
         let initial = vec![
             DataRow {
                 symbol: format!("{x0_sym} = {}(0)", sym_latex(q, 0)),
-                value: init_value(&m.initial_position, x0),
+                value: init_value(&m.initial_position, &m.initial_position_given, x0),
                 unit: unit_latex(&m.coordinate.unit),
                 about: "initial ".to_string()
                     + match m.coordinate.motion {
@@ -1851,7 +1918,7 @@ impl WorkedExample {
             },
             DataRow {
                 symbol: format!("{v0_sym} = {}(0)", sym_latex(q, 1)),
-                value: init_value(&m.initial_velocity, v0),
+                value: init_value(&m.initial_velocity, &m.initial_velocity_given, v0),
                 unit: unit_latex(&rate_unit(&m.coordinate.unit)),
                 about: "initial ".to_string()
                     + match m.coordinate.motion {
@@ -2033,6 +2100,7 @@ impl WorkedExample {
             duration: decimal(m.duration),
             data,
             initial,
+            converted,
             eom,
             standard,
             homogeneous,

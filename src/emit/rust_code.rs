@@ -216,7 +216,7 @@ fn context(d: &Derivation) -> Result<SolutionContext, EmitError> {
         };
         field_contexts.push(FieldContext {
             name: name.clone(),
-            doc: format!("{what}, {}.", unit_phrase(&p.unit)),
+            doc: format!("{what}, {}.", unit_phrase(p.si_unit())),
             default: p.value.as_ref().map(print::rust),
         });
     }

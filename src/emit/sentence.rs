@@ -48,6 +48,9 @@ impl Markup for Latex {
     fn inline(&self, body: String) -> String {
         format!("${body}$")
     }
+    fn unit(&self, unit: &str) -> String {
+        format!("\\,{}", super::latex_doc::unit_math(unit))
+    }
 }
 
 /// Markdown text with GitHub's `$…$` math (LaTeX inside).
@@ -77,6 +80,9 @@ impl Markup for Markdown {
     }
     fn inline(&self, body: String) -> String {
         format!("${body}$")
+    }
+    fn unit(&self, unit: &str) -> String {
+        Latex.unit(unit)
     }
 }
 
@@ -126,6 +132,9 @@ impl Markup for Html {
     }
     fn inline(&self, body: String) -> String {
         format!("<math><mrow>{body}</mrow></math>")
+    }
+    fn unit(&self, unit: &str) -> String {
+        format!("<mtext>&#xA0;{}</mtext>", super::html::unit_text(unit))
     }
 }
 

@@ -25,6 +25,22 @@ pub trait Markup {
     fn sign(&self, negative: bool) -> String;
     /// A formula's body set inside a line of prose.
     fn inline(&self, body: String) -> String;
+    /// A unit (as written in a file, `N/m^2`) after a value, with the space before it.
+    fn unit(&self, unit: &str) -> String;
+}
+
+/// The decimal of an exact number when [`plain_decimal`] shows it exactly (`0.002`, `2e11`).
+pub fn exact_decimal(q: &crate::expr::Rational) -> Option<f64> {
+    let v = num_traits::ToPrimitive::to_f64(q)?;
+    let text = plain_decimal(v);
+    let (mantissa, exp) = match text.split_once('e') {
+        Some((m, e)) => (m, e.parse::<i32>().ok()?),
+        None => (text.as_str(), 0),
+    };
+    let back = crate::expr::parse_decimal(mantissa.trim_start_matches('-')).ok()?
+        * crate::expr::Rational::from_integer(10.into()).pow(exp);
+    let back = if v < 0.0 { -back } else { back };
+    (&back == q).then_some(v)
 }
 
 /// The body of one operand.
@@ -60,6 +76,16 @@ fn operand(m: &impl Markup, o: &Operand) -> String {
                 out = m.expr(&Expr::zero());
             }
             out
+        }
+        Operand::Quantity(value, unit) => {
+            let body = match value.as_ref() {
+                Operand::Expr(e) => match e.as_num().and_then(exact_decimal) {
+                    Some(v) => m.decimal(v),
+                    None => m.expr(e),
+                },
+                other => operand(m, other),
+            };
+            format!("{body}{}", m.unit(unit))
         }
     }
 }
@@ -147,6 +173,9 @@ impl Markup for Plain {
     }
     fn plus_minus(&self, unary: bool) -> String {
         if unary { "±" } else { " ± " }.to_string()
+    }
+    fn unit(&self, unit: &str) -> String {
+        format!(" {}", unit.trim())
     }
     fn sign(&self, negative: bool) -> String {
         if negative { " - " } else { " + " }.to_string()

@@ -22,6 +22,8 @@ pub enum Rule {
     Lagrange,
     /// The prescribed motions (and their derivatives) substituted.
     PrescribedMotion,
+    /// Values given in units other than SI converted exactly to SI.
+    UnitConversion,
     /// A plain number times `t` in a sinusoid's argument read as a rate in rad/s.
     PlainRate,
     /// First-order Taylor expansion about the equilibrium.
@@ -80,6 +82,7 @@ impl Rule {
             Rule::MomentBalance => "moment-balance",
             Rule::Lagrange => "lagrange",
             Rule::PrescribedMotion => "prescribed-motion",
+            Rule::UnitConversion => "unit-conversion",
             Rule::PlainRate => "plain-rate",
             Rule::SmallAngle => "small-angle",
             Rule::ProductToSum => "product-to-sum",
@@ -184,6 +187,9 @@ pub enum Operand {
     /// A sum written in the order given (a polynomial by descending powers), where printers
     /// would otherwise order the terms their own way; zero terms are left out.
     Sum(Vec<Expr>),
+    /// A value with its unit (`200 GPa`, `2 × 10^11 Pa`): the value (an exact number is shown
+    /// as a decimal where one shows it exactly) and the unit as written in a file.
+    Quantity(Box<Operand>, String),
 }
 
 impl From<Expr> for Operand {

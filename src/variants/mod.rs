@@ -483,7 +483,7 @@ fn statement(d: &crate::derive::Derivation) -> Statement {
                 (
                     p.name.clone(),
                     crate::print::latex(&Expr::var(&p.name)),
-                    p.unit.clone(),
+                    p.si_unit().to_string(),
                     p.about.clone(),
                 )
             })
