@@ -97,7 +97,7 @@ pub struct Parameters {
     pub b: f64,
     /// Height of the section, in m.
     pub h: f64,
-    /// Second moment of area of the section, in m^4.
+    /// Second moment of area, in m^4.
     pub I: f64,
     /// Stiffness of the beam at its tip, in N/m.
     pub k: f64,
@@ -105,7 +105,7 @@ pub struct Parameters {
     pub m: f64,
     /// Amplitude of the force at the tip, in N.
     pub F0: f64,
-    /// Speed of the motor (driving frequency), in rad/s.
+    /// Driving frequency (motor speed), in rad/s.
     pub omega: f64,
     /// The initial position x(0), in m.
     pub x0: f64,

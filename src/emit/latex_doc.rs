@@ -1203,6 +1203,19 @@ fn given_latex(g: &Given) -> String {
     format!("{number}\\,{}", unit_math(&g.unit))
 }
 
+/// A value given in a unit other than SI, then in SI: exactly where a decimal shows it or the
+/// value has pi in it (`20 \pi`), otherwise by its decimal (the table stays narrow; the step
+/// `unit-conversion` has every exact value).
+fn converted_latex(given: &str, exact: Option<&Expr>) -> String {
+    match exact {
+        Some(e) if e.as_num().is_some_and(|q| exact_decimal(q).is_none()) => match value(e) {
+            Some(v) => format!("{given} \\approx {}", decimal(v)),
+            None => given.to_string(),
+        },
+        _ => value_latex(given, exact),
+    }
+}
+
 /// The written form of a parameter's value: a number as a decimal where one shows it
 /// exactly, an expression printed.
 fn written_latex(written: &Expr) -> String {
@@ -1874,7 +1887,7 @@ impl WorkedExample {
                         if written.has_symbols() {
                             given = format!("{} = {given}", latex(written));
                         }
-                        value_latex(&given, p.value.as_ref())
+                        converted_latex(&given, p.value.as_ref())
                     }
                     (Some(written), None) => {
                         value_latex(&written_latex(written), p.value.as_ref())
@@ -1891,7 +1904,7 @@ impl WorkedExample {
         };
         let init_value = |t: &Term, given: &Option<Given>, exact: Option<&Expr>| {
             let written = match given {
-                Some(g) => given_latex(g),
+                Some(g) => return converted_latex(&given_latex(g), exact),
                 None => t
                     .expr
                     .as_num()

@@ -488,6 +488,25 @@ fn lookup(name: &str) -> Option<&'static UnitName> {
     KNOWN_UNITS.iter().find(|u| u.name == name)
 }
 
+/// Units written out as words (lower case, singular), and their names.
+const SPELLED_OUT: &[(&str, &str)] = &[
+    ("second", "s"),
+    ("sec", "s"),
+    ("meter", "m"),
+    ("metre", "m"),
+    ("millimeter", "mm"),
+    ("millimetre", "mm"),
+    ("gram", "g"),
+    ("kilogram", "kg"),
+    ("newton", "N"),
+    ("pascal", "Pa"),
+    ("radian", "rad"),
+    ("degree", "deg"),
+    ("hertz", "Hz"),
+    ("joule", "J"),
+    ("watt", "W"),
+];
+
 /// `name` as known units joined by `*` (`Nm` is `N*m`, `kNm` is `kN*m`), preferring the
 /// longest name at each point; `None` unless there are at least two.
 fn split_into_units(name: &str) -> Option<String> {
@@ -511,15 +530,28 @@ fn split_into_units(name: &str) -> Option<String> {
 }
 
 /// The known unit nearest to an unknown name, if one is near: the same name in other
-/// letter case (`RPM`), a product of known names written without `*` (`Nm`), a known name
+/// letter case (`RPM`), a plural (`kgs`), a product of known names written without `*` (`Nm`), a known name
 /// that starts the word (`degree`, `kgs`: the longest), or one within a small edit distance
 /// (`Gpa`, `mn`, `kN` for `KN`).
 pub fn suggest(name: &str) -> Option<String> {
     let lower = name.to_lowercase();
+    let singular = lower.strip_suffix('s').unwrap_or(&lower);
+    if let Some((_, unit)) = SPELLED_OUT
+        .iter()
+        .find(|(word, _)| *word == lower || *word == singular)
+    {
+        return Some(unit.to_string());
+    }
     let names = || KNOWN_UNITS.iter().map(|u| u.name);
     let same_case: Vec<&str> = names().filter(|n| n.to_lowercase() == lower).collect();
     if let [only] = same_case.as_slice() {
         return Some(only.to_string());
+    }
+    // A plural (`kgs`, `degs`); one-letter names are left to the products (`Ns` is `N*s`).
+    if let Some(stem) = name.strip_suffix('s').filter(|stem| stem.len() >= 2) {
+        if lookup(stem).is_some() {
+            return Some(stem.to_string());
+        }
     }
     if let Some(product) = split_into_units(name) {
         return Some(product);
@@ -532,7 +564,12 @@ pub fn suggest(name: &str) -> Option<String> {
     {
         return Some(prefix.to_string());
     }
-    let limit = (name.chars().count() / 3).max(1);
+    // Any one-letter name is one edit from any other: only longer words are compared.
+    let len = name.chars().count();
+    if len < 3 {
+        return None;
+    }
+    let limit = (len / 3).max(1);
     names()
         .map(|n| (strsim::levenshtein(&lower, &n.to_lowercase()), n))
         .filter(|(d, _)| *d <= limit)
@@ -555,4 +592,138 @@ fn unknown_unit_help(name: &str) -> String {
         known.join(", ")
     ));
     help
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(n: i64, d: i64) -> Expr {
+        Expr::num(Rational::new(n.into(), d.into()))
+    }
+
+    fn pi_times(n: i64, d: i64) -> Expr {
+        Expr::mul([q(n, d), Expr::pi()])
+    }
+
+    /// `value unit` in SI: the value times the unit's exact scale.
+    fn si_value(value: i64, unit: &str) -> Expr {
+        let u = Unit::parse(unit).unwrap_or_else(|e| panic!("`{unit}`: {e}"));
+        Expr::mul([Expr::int(value), u.scale])
+    }
+
+    fn dim(unit: &str) -> Dimension {
+        Unit::parse(unit).expect(unit).dimension
+    }
+
+    #[test]
+    fn each_unit_converts_exactly() {
+        let ten = |k: u32| Expr::int(10_i64.pow(k));
+        let cases: Vec<(i64, &str, Expr, [i64; 3])> = vec![
+            // 5 deg = 5 pi/180 rad = pi/36 rad.
+            (5, "deg", pi_times(1, 36), [0, 0, 0]),
+            // 1200 rev/min = 1200 * 2 pi / 60 rad/s = 40 pi rad/s.
+            (1200, "rpm", pi_times(40, 1), [0, 0, -1]),
+            (200, "GPa", Expr::mul([Expr::int(2), ten(11)]), [1, -1, -2]),
+            (3, "kN/mm", Expr::mul([Expr::int(3), ten(6)]), [1, 0, -2]),
+            (2, "g", q(1, 500), [1, 0, 0]),
+            (10, "mm^4", q(1, 10_i64.pow(11)), [0, 4, 0]),
+            (7, "N*s/m", Expr::int(7), [1, 0, -1]),
+            (7, "N*m/rad", Expr::int(7), [1, 2, -2]),
+            (7, "kg*m^2", Expr::int(7), [1, 2, 0]),
+            (50, "Hz", Expr::int(50), [0, 0, -1]),
+            (3, "cm", q(3, 100), [0, 1, 0]),
+            (3, "km", Expr::int(3000), [0, 1, 0]),
+            (3, "kPa", Expr::int(3000), [1, -1, -2]),
+            (3, "MPa", Expr::int(3_000_000), [1, -1, -2]),
+            (3, "MN", Expr::int(3_000_000), [1, 1, -2]),
+            (3, "Pa", Expr::int(3), [1, -1, -2]),
+            (3, "kN", Expr::int(3000), [1, 1, -2]),
+            (3, "mm", q(3, 1000), [0, 1, 0]),
+            // 1 g cm^2 = 10^-3 kg * 10^-4 m^2.
+            (1, "g*cm^2", q(1, 10_000_000), [1, 2, 0]),
+            (10, "deg/s", pi_times(1, 18), [0, 0, -1]),
+            (5, "mm/s", q(1, 200), [0, 1, -1]),
+            (2, "N/mm", Expr::int(2000), [1, 0, -2]),
+            (1, "1/rpm", Expr::div(&Expr::int(30), &Expr::pi()), [0, 0, 1]),
+        ];
+        for (value, unit, want, [m, l, t]) in cases {
+            assert_eq!(si_value(value, unit), want, "{value} {unit}");
+            assert_eq!(dim(unit), Dimension::new(m, l, t), "dimension of {unit}");
+        }
+    }
+
+    #[test]
+    fn pa_is_newton_per_square_metre() {
+        assert_eq!(dim("Pa"), dim("N/m^2"));
+        assert_eq!(dim("GPa"), dim("kN/mm^2"));
+        // 1 kN/mm^2 = 10^3 N / 10^-6 m^2 = 10^9 Pa = 1 GPa.
+        assert_eq!(si_value(1, "kN/mm^2"), si_value(1, "GPa"));
+        assert!(Unit::parse("Pa").expect("Pa").is_si());
+    }
+
+    #[test]
+    fn the_si_unit_keeps_the_shape_of_the_string() {
+        for (unit, si) in [
+            ("GPa", "Pa"),
+            ("kN/mm", "N/m"),
+            ("g*cm^2", "kg*m^2"),
+            ("mm^4", "m^4"),
+            ("deg/s", "rad/s"),
+            ("rpm", "rad/s"),
+            ("rpm^2", "(rad/s)^2"),
+            ("N*m/rpm", "N*m/(rad/s)"),
+            ("kN · m / deg", "N*m/rad"),
+            ("(kN*mm)^2", "(N*m)^2"),
+            (" N*m/rad ", "N*m/rad"),
+            ("kg/(m*s^2)", "kg/(m*s^2)"),
+        ] {
+            assert_eq!(Unit::parse(unit).expect(unit).si, si, "{unit}");
+        }
+    }
+
+    #[test]
+    fn a_dimension_alone_needs_an_si_unit() {
+        assert_eq!(parse_unit("N/m"), Ok(Dimension::new(1, 0, -2)));
+        let e = parse_unit("mm").expect_err("mm is scaled");
+        assert!(e.message.contains("not an SI unit"), "{e}");
+    }
+
+    #[test]
+    fn unknown_units_suggest_the_nearest_known_one() {
+        for (written, want) in [
+            ("kgs", "kg"),
+            ("degree", "deg"),
+            ("degrees", "deg"),
+            ("RPM", "rpm"),
+            ("Rpm", "rpm"),
+            ("Nm", "N*m"),
+            ("kNm", "kN*m"),
+            ("Gpa", "GPa"),
+            ("gpa", "GPa"),
+            ("KN", "kN"),
+            ("hz", "Hz"),
+            ("sec", "s"),
+            ("seconds", "s"),
+            ("metre", "m"),
+            ("grams", "g"),
+            ("radians", "rad"),
+            ("Mpa", "MPa"),
+            ("kpa", "kPa"),
+            ("Rad", "rad"),
+            ("Ns", "N*s"),
+            ("degs", "deg"),
+        ] {
+            assert_eq!(suggest(written).as_deref(), Some(want), "{written}");
+            let e = Unit::parse(written).expect_err(written);
+            let help = e.help.unwrap_or_default();
+            assert!(
+                help.starts_with(&format!("did you mean `{want}`?")),
+                "{written}: {help}"
+            );
+        }
+        assert_eq!(suggest("xyz"), None);
+        assert_eq!(suggest("t"), None, "`t` is not a unit, and nothing is near it");
+        assert!(Unit::parse("t").is_err(), "`t` (tonne) is not a unit");
+    }
 }
