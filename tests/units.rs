@@ -74,9 +74,9 @@ fn equivalent_units() {
 #[test]
 fn unit_errors_have_spans() {
     let cases = [
-        ("mm", (0, 2), "unknown unit `mm`"),
-        ("kg*mm", (3, 5), "unknown unit `mm`"),
-        ("g", (0, 1), "unknown unit `g`"),
+        ("mm", (0, 2), "`mm` is not an SI unit"),
+        ("kg*lb", (3, 5), "unknown unit `lb`"),
+        ("t", (0, 1), "unknown unit `t`"),
         ("m2", (0, 2), "write powers with `^`"),
         ("N/", (2, 2), "expected a unit, found the end of the unit"),
         ("N**m", (2, 3), "expected a unit, found `*`"),
@@ -102,17 +102,18 @@ fn unit_errors_have_spans() {
     for (s, span, msg) in cases {
         let e = parse_unit(s).expect_err(s);
         assert_eq!(e.span, span, "span for `{s}`: {e}");
-        assert!(e.to_string().contains(msg), "message for `{s}`: {e}");
+        let report = format!("{e}; {}", e.help.clone().unwrap_or_default());
+        assert!(report.contains(msg), "message for `{s}`: {report}");
     }
 }
 
 #[test]
 fn unknown_unit_lists_known_ones() {
-    let e = parse_unit("mm").expect_err("mm");
-    for known in ["N", "kg", "m", "s", "rad", "Hz"] {
-        assert!(e.message.contains(known), "{e}");
+    let e = parse_unit("lb").expect_err("lb");
+    let help = e.help.expect("a help line");
+    for known in ["N", "kg", "m", "s", "rad", "Hz", "mm", "GPa", "deg", "rpm"] {
+        assert!(help.contains(&format!(" {known},")), "{help}");
     }
-    assert!(e.message.contains("prefixes"), "{e}");
 }
 
 #[test]

@@ -145,6 +145,15 @@ fn show(d: &Dimension) -> String {
     }
 }
 
+/// [`kind_of`] without the unit: `a length`, `an angle`, `N/m`.
+fn short_kind(d: &Dimension) -> String {
+    let kind = kind_of(d);
+    match kind.split_once(" (") {
+        Some((k, _)) if !k.starts_with("a quantity") => k.to_string(),
+        _ => show(d),
+    }
+}
+
 /// What a quantity of dimension `d` is, for messages: `a length (m)`, `an angle`.
 fn kind_of(d: &Dimension) -> String {
     let kind = if *d == Dimension::new(0, 1, 0) {
@@ -428,6 +437,27 @@ impl Scope<'_> {
             return self.param(s.name()).and_then(|p| p.dim.clone());
         }
         None
+    }
+
+    /// For a dimension error: the parameters of `parsed` declared in a unit other than SI, with
+    /// what that unit measures (`` `m` is in `mm`, a length (m) ``), since a unit such as `mm`
+    /// or `deg` on the wrong quantity shows up only where the parameter is used.
+    fn scaled_units(&self, parsed: &Parsed) -> Option<String> {
+        let notes: Vec<String> = parsed
+            .distinct_symbols()
+            .iter()
+            .filter_map(|(s, _)| {
+                let p = self.param(s.name()).filter(|_| s.primes() == 0)?;
+                let u = p.parsed_unit.as_ref().filter(|u| !u.is_si())?;
+                Some(format!(
+                    "`{}` is in `{}`, {}",
+                    p.name,
+                    p.unit.trim(),
+                    kind_of(&u.dimension)
+                ))
+            })
+            .collect();
+        (!notes.is_empty()).then(|| format!("{}: check its unit", notes.join("; ")))
     }
 
     /// The help for an unknown symbol: what the expression may use.
@@ -732,7 +762,9 @@ impl Checker<'_> {
                         format!("{what} is {}, expected {}", show(&found), show(expected)),
                         format!("{} here, {} expected", show(&found), show(expected)),
                     );
-                    if let (Some(coord), Some(cd)) = (scope.coord, &scope.coord_dim) {
+                    if let Some(note) = scope.scaled_units(&parsed) {
+                        error = error.with_help(note);
+                    } else if let (Some(coord), Some(cd)) = (scope.coord, &scope.coord_dim) {
                         if !cd.is_dimensionless() && &found * cd == *expected {
                             // `k` is N/m, so the term `-k` is N/m where N is needed: …
                             let why = match parsed.distinct_symbols().as_slice() {
@@ -2002,14 +2034,14 @@ impl Checker<'_> {
                 ModelError::at(
                     span_of(unit),
                     format!(
-                        "{what} is given in `{written}`, {}, but the {key} of `{coord}` is {}",
-                        kind_of(&u.dimension),
+                        "{what} of `{coord}` must be {}, but `{written}` is {}",
                         kind_of(&expected),
+                        kind_of(&u.dimension),
                     ),
                     format!(
-                        "{} here, {} expected",
-                        show(&u.dimension),
-                        show(&expected)
+                        "`{written}` is {}, {} expected",
+                        short_kind(&u.dimension),
+                        short_kind(&expected)
                     ),
                 )
                 .with_help(format!(
@@ -2227,10 +2259,13 @@ impl Checker<'_> {
                             ),
                             format!("{} here, {} expected", show(&found), show(expected)),
                         )
-                        .with_help(format!(
-                            "use a parameter with unit {}, e.g. inertia = \"m\"",
-                            show(expected)
-                        )),
+                        .with_help(match scope.scaled_units(&parsed) {
+                            Some(note) => note,
+                            None => format!(
+                                "use a parameter with unit {}, e.g. inertia = \"m\"",
+                                show(expected)
+                            ),
+                        }),
                     );
                     return None;
                 }
