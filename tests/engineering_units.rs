@@ -28,8 +28,10 @@ fn eval(text: &str, at: &str) -> String {
 }
 
 fn cantilever() -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/cantilever.toml"))
-        .expect("derivations/cantilever.toml")
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations/cantilever.toml"),
+    )
+    .expect("derivations/cantilever.toml")
 }
 
 /// The cantilever with every value converted to SI by hand: 200 GPa = 2*10^11 Pa, 300 mm =
@@ -81,7 +83,11 @@ fn engineering_units_give_the_numbers_of_si() {
 #[test]
 fn the_natural_frequency_is_the_beams() {
     let out = harmonic(&["derive", "derivations/cantilever.toml", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let d: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     // k = 3 E I / l^3 with I = b h^3 / 12: 3 * 2e11 * (0.02 * 0.005^3 / 12) / 0.3^3
     // = 125000/27 N/m, and omega_n = sqrt(k/m) = sqrt(250000/27) = 500 sqrt(3)/9 rad/s.
@@ -141,7 +147,11 @@ fn an_initial_angle_in_degrees_is_the_angle_in_radians() {
         .split(' ')
         .map(|x| x.parse().expect("a number"))
         .collect();
-    let want = [0.0, std::f64::consts::PI / 36.0, std::f64::consts::PI / 18.0];
+    let want = [
+        0.0,
+        std::f64::consts::PI / 36.0,
+        std::f64::consts::PI / 18.0,
+    ];
     for (got, want) in first.iter().zip(want) {
         assert!((got - want).abs() <= 1e-15 * want.abs(), "{got} vs {want}");
     }
@@ -176,7 +186,11 @@ fn every_artifact_shows_the_given_and_the_converted_value() {
         dir.path().to_str().expect("utf-8"),
         "--quiet",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let read = |f: &str| {
         std::fs::read_to_string(dir.path().join("cantilever").join(f))
             .unwrap_or_else(|e| panic!("{f}: {e}"))
@@ -198,7 +212,10 @@ fn every_artifact_shows_the_given_and_the_converted_value() {
     assert_eq!(json["steps"][0]["rule"], "unit-conversion");
     let conversion = json["steps"][0]["text"].to_string();
     assert!(conversion.contains("E = 200 GPa = 2e11 Pa"), "{conversion}");
-    assert!(conversion.contains("omega = 600 rpm = 20*pi rad/s"), "{conversion}");
+    assert!(
+        conversion.contains("omega = 600 rpm = 20*pi rad/s"),
+        "{conversion}"
+    );
 
     let steps = read("steps.md");
     for needle in [

@@ -291,8 +291,16 @@ fn conversions(model: &Model) -> Option<Sentence> {
         .filter_map(|p| Some((Expr::var(&p.name), p.given.as_ref()?, p.value.as_ref()?)))
         .chain(
             [
-                (format!("{q}0"), &model.initial_position_given, &model.initial_position),
-                ("v0".to_string(), &model.initial_velocity_given, &model.initial_velocity),
+                (
+                    format!("{q}0"),
+                    &model.initial_position_given,
+                    &model.initial_position,
+                ),
+                (
+                    "v0".to_string(),
+                    &model.initial_velocity_given,
+                    &model.initial_velocity,
+                ),
             ]
             .into_iter()
             .filter_map(|(name, g, t)| Some((Expr::var(&name), g.as_ref()?, &t.expr))),

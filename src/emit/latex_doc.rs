@@ -1889,9 +1889,7 @@ impl WorkedExample {
                         }
                         converted_latex(&given, p.value.as_ref())
                     }
-                    (Some(written), None) => {
-                        value_latex(&written_latex(written), p.value.as_ref())
-                    }
+                    (Some(written), None) => value_latex(&written_latex(written), p.value.as_ref()),
                     (None, _) => String::new(),
                 },
                 unit: unit_latex(p.si_unit()),

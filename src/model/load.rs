@@ -7,9 +7,9 @@
 //! value (no escapes, single-line quotes), and otherwise point at the whole value.
 
 use super::error::{closest, from_toml, ModelError};
+use super::raw::RawInitialValue;
 use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawPrescribed, RawTerm, Text};
 use super::raw::{RawExercise, RawVary};
-use super::raw::RawInitialValue;
 use super::{Approximation, Coordinate, Given, Model, Motion, Parameter, Prescribed, System, Term};
 use super::{Ask, Exercise, Quantity, Vary, VaryValues};
 use crate::expr::{EvalError, Expr, Rational, Symbol};

@@ -185,7 +185,9 @@ impl<'de> Deserialize<'de> for RawInitialValue {
                     match key.as_str() {
                         "value" if value.is_none() => value = Some(map.next_value()?),
                         "unit" if unit.is_none() => unit = Some(map.next_value()?),
-                        "value" | "unit" => return Err(de::Error::duplicate_field("value or unit")),
+                        "value" | "unit" => {
+                            return Err(de::Error::duplicate_field("value or unit"))
+                        }
                         other => return Err(de::Error::unknown_field(other, &["value", "unit"])),
                     }
                 }

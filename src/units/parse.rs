@@ -526,7 +526,9 @@ fn split_into_units(name: &str) -> Option<String> {
             Some(tail)
         })
     }
-    walk(name).filter(|parts| parts.len() >= 2).map(|p| p.join("*"))
+    walk(name)
+        .filter(|parts| parts.len() >= 2)
+        .map(|p| p.join("*"))
 }
 
 /// The known unit nearest to an unknown name, if one is near: the same name in other
@@ -645,7 +647,12 @@ mod tests {
             (10, "deg/s", pi_times(1, 18), [0, 0, -1]),
             (5, "mm/s", q(1, 200), [0, 1, -1]),
             (2, "N/mm", Expr::int(2000), [1, 0, -2]),
-            (1, "1/rpm", Expr::div(&Expr::int(30), &Expr::pi()), [0, 0, 1]),
+            (
+                1,
+                "1/rpm",
+                Expr::div(&Expr::int(30), &Expr::pi()),
+                [0, 0, 1],
+            ),
         ];
         for (value, unit, want, [m, l, t]) in cases {
             assert_eq!(si_value(value, unit), want, "{value} {unit}");
@@ -723,7 +730,11 @@ mod tests {
             );
         }
         assert_eq!(suggest("xyz"), None);
-        assert_eq!(suggest("t"), None, "`t` is not a unit, and nothing is near it");
+        assert_eq!(
+            suggest("t"),
+            None,
+            "`t` is not a unit, and nothing is near it"
+        );
         assert!(Unit::parse("t").is_err(), "`t` (tonne) is not a unit");
     }
 }

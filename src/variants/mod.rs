@@ -296,11 +296,19 @@ fn variant_model(base: &Model, choice: &[u64]) -> Option<Model> {
             p.written = Some(written);
         }
         if let Some(w) = &p.written {
-            let v = w.subs(&values);
+            // A number is in the parameter's unit, a value with parameters a quantity already
+            // (as the loader reads them).
+            let v = match &p.given {
+                Some(g) if !w.has_symbols() => Expr::mul([w.clone(), g.scale.clone()]),
+                _ => w.subs(&values),
+            };
             if v.is_undefined() || number(&v).is_none() {
                 return None;
             }
             values.insert(Symbol::new(&p.name), v.clone());
+            if let Some(g) = &mut p.given {
+                g.value = Expr::div(&v, &g.scale);
+            }
             p.value = Some(v);
         }
     }
