@@ -1,12 +1,14 @@
 //! Physical dimensions (mass, length, time) and dimension checking of expressions.
 //!
 //! A [`Dimension`] holds exact rational exponents of M, L and T; radians are dimensionless.
-//! [`parse_unit`] reads SI unit strings such as `N*m/rad` or `m/s^2`, and [`infer`] works out the
-//! dimension of an [`Expr`] from the dimensions of its symbols, rejecting sums of unlike terms and
-//! dimensioned arguments to `sin`, `cos`, `tan` and `exp`.
+//! [`Unit::parse`] reads unit strings such as `N*m/rad`, `m/s^2`, `kN/mm` or `deg/s` into a
+//! dimension, an exact factor to SI (a rational times a power of pi) and the SI unit;
+//! [`parse_unit`] reads SI unit strings only, into their dimension. [`infer`] works out the
+//! dimension of an [`Expr`] from the dimensions of its symbols, rejecting sums of unlike terms
+//! and dimensioned arguments to `sin`, `cos`, `tan` and `exp`.
 //!
-//! Only dimensions are tracked, never scale: units with a factor other than one (`g`, `mm`, `km`)
-//! are rejected rather than silently treated as their base unit.
+//! [`infer`] tracks dimensions only: the model converts every value to SI first, so a scaled
+//! unit (`g`, `mm`, `km`) never reaches it as anything but its dimension.
 
 mod parse;
 
