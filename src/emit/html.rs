@@ -117,8 +117,10 @@ pub(super) fn unit_text(unit: &str) -> String {
         ("^-1", "⁻¹"),
         ("^-2", "⁻²"),
         ("^-3", "⁻³"),
+        ("^-4", "⁻⁴"),
         ("^2", "²"),
         ("^3", "³"),
+        ("^4", "⁴"),
         ("*", "·"),
     ] {
         out = out.replace(from, to);
@@ -573,7 +575,11 @@ fn value_mathml_given(
         number(&g.value),
         unit_text(&g.unit)
     ));
-    parts.push(si.to_string());
+    // A rational SI value that no decimal shows exactly is read by its decimal beside the
+    // value (`decimal_reading`), as in the worked example.
+    if !exact.as_num().is_some_and(|q| exact_decimal(exact).is_none() && !q.is_integer()) {
+        parts.push(si.to_string());
+    }
     inline(&format!("<mrow>{}</mrow>", parts.join("<mo>=</mo>")))
 }
 
