@@ -179,7 +179,9 @@ fn derive(path: &str, text: &str) -> Derivation {
     harmonic::report::derive_source(path, text).unwrap_or_else(|f| panic!("{f}"))
 }
 
-/// The derivation file with the value of the parameter `omega` replaced by `v`.
+/// The derivation file with the value of the parameter `omega` replaced by `v`, in rad/s (the
+/// page's slider is SI, like every number downstream, also where the file gives `omega` in
+/// another unit such as rpm).
 fn with_omega(text: &str, v: &str) -> String {
     let mut replaced = 0;
     let lines: Vec<String> = text
@@ -196,7 +198,15 @@ fn with_omega(text: &str, v: &str) -> String {
                 .find("value = \"")
                 .map_or(0, |i| i + "value = \"".len());
             let end = start + line[start..].find('"').unwrap_or(0);
-            format!("{}{v}{}", &line[..start], &line[end..])
+            let line = format!("{}{v}{}", &line[..start], &line[end..]);
+            match line.find("unit = \"") {
+                Some(at) => {
+                    let from = at + "unit = \"".len();
+                    let to = from + line[from..].find('"').unwrap_or(0);
+                    format!("{}rad/s{}", &line[..from], &line[to..])
+                }
+                None => line,
+            }
         })
         .collect();
     assert_eq!(

@@ -405,7 +405,7 @@ fn bad_inputs_are_reported_where_they_are() {
         ("division by zero (parser)", "value = \"1000\"", "value = \"1000/(10 - 10)\"", &[("division by zero", "13:25")]),
         ("division by zero (value)", "value = \"10\"", "value = \"k/(k - 1000)\"", &[("division by zero in the value of `m`", "14:20")]),
         ("unknown key", "inertia = \"m\"", "intertia = \"m\"", &[("unknown field `intertia`, expected `inertia` or `terms`", "23:1")]),
-        ("bad unit", "unit = \"N/m\"", "unit = \"N/mm\"", &[("invalid unit: unknown unit `mm`…", "13:37")]),
+        ("bad unit", "unit = \"N/m\"", "unit = \"N/lb\"", &[("invalid unit: unknown unit `lb`…", "13:37")]),
         ("unknown symbol in a call", "omega*t", "w*t", &[("unknown symbol `w`", "26:45")]),
         ("later parameter", "value = \"10\"", "value = \"F0/10\"", &[("parameter `m` uses `F0`, which is defined after it", "14:20")]),
         ("time in a value", "value = \"10\"", "value = \"10*t\"", &[("parameter `m` uses time `t`", "14:23")]),
@@ -524,13 +524,13 @@ fn independent_errors_are_reported_together() {
     let src = contract_with("\"-k*x\"", "\"-q*x\"")
         .replacen("omega*t", "w*t", 1)
         .replacen("\"spring_mass\"", "\"Spring\"", 1)
-        .replacen("unit = \"N/m\"", "unit = \"N/mm\"", 1);
+        .replacen("unit = \"N/m\"", "unit = \"N/lb\"", 1);
     check(
         "four errors",
         &src,
         &[
             ("invalid name `Spring`: …", "1:8"),
-            ("invalid unit: unknown unit `mm`…", "13:37"),
+            ("invalid unit: unknown unit `lb`…", "13:37"),
             ("unknown symbol `q`", "25:32"),
             ("unknown symbol `w`", "26:45"),
         ],
