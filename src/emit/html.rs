@@ -577,7 +577,10 @@ fn value_mathml_given(
     ));
     // A rational SI value that no decimal shows exactly is read by its decimal beside the
     // value (`decimal_reading`), as in the worked example.
-    if !exact.as_num().is_some_and(|q| exact_decimal(exact).is_none() && !q.is_integer()) {
+    if !exact
+        .as_num()
+        .is_some_and(|q| exact_decimal(exact).is_none() && !q.is_integer())
+    {
         parts.push(si.to_string());
     }
     inline(&format!("<mrow>{}</mrow>", parts.join("<mo>=</mo>")))
