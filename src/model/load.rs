@@ -457,7 +457,12 @@ impl Scope<'_> {
                 ))
             })
             .collect();
-        (!notes.is_empty()).then(|| format!("{}: check its unit", notes.join("; ")))
+        let check = if notes.len() == 1 {
+            "check its unit"
+        } else {
+            "check their units"
+        };
+        (!notes.is_empty()).then(|| format!("{}: {check}", notes.join("; ")))
     }
 
     /// The help for an unknown symbol: what the expression may use.
@@ -1359,7 +1364,13 @@ impl Checker<'_> {
                                 format!("{what} is {}, but its unit is {unit}", show(&found)),
                                 format!("{} here, {} declared", show(&found), show(&declared)),
                             )
-                            .with_help("check the unit, or the parameters the value uses"),
+                            .with_help(
+                                match scope.scaled_units(&parsed) {
+                                    Some(note) => format!("{note}, or the unit of `{name}`"),
+                                    None => "check the unit, or the parameters the value uses"
+                                        .to_string(),
+                                },
+                            ),
                         );
                         me.value_failed = true;
                         return;
