@@ -7,10 +7,12 @@
 
 mod beats;
 mod damping;
+mod ratios;
 mod sweep;
 
 pub use beats::{Beats, Growth, BEATS_RELATIVE_DETUNING};
 pub use damping::{Damping, SteadyState};
+pub use ratios::{FrequencyRatio, FrequencyRatios, RatioKind};
 pub use sweep::{sweep, Sweep, SweepPoint};
 
 use crate::expr::{Expr, Symbol};
@@ -236,6 +238,9 @@ pub struct Derivation {
     pub damping: Option<Damping>,
     /// The steady state as amplitude and phase per forcing frequency (damped systems).
     pub steady: Vec<SteadyState>,
+    /// The transmissibilities of a base-excited system or the normalised amplitude of an
+    /// unbalance-driven one, as functions of the frequency ratio.
+    pub ratios: Option<FrequencyRatios>,
     /// Every step, in order.
     pub steps: StepLog,
 }
@@ -720,6 +725,33 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         }
         initial = Some((x0, v0));
     }
+    let numbers = match (&omega_n_value, &damping_info) {
+        (Some(wn), _) if all_values => {
+            let zeta = damping_info
+                .as_ref()
+                .and_then(|z| z.zeta_value.as_ref())
+                .map_or(Some(0.0), |z| z.eval_f64(&BTreeMap::new()).ok());
+            wn.eval_f64(&BTreeMap::new())
+                .ok()
+                .zip(zeta)
+                .map(|(wn, z)| (&values, wn, z))
+        }
+        _ => None,
+    };
+    let steady_phase = match steady.as_slice() {
+        [s] => Some(s.phase),
+        _ => None,
+    };
+    let ratios = ratios::frequency_ratios(
+        model,
+        &ratios::Equation3 {
+            abc: [a.clone(), b.clone(), c.clone()],
+            forcing: &forcing,
+        },
+        numbers,
+        steady_phase,
+        &mut log,
+    );
     log.set_stage(Stage::Model);
     Ok(Derivation {
         model: owned,
@@ -748,6 +780,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         growth,
         damping: damping_info,
         steady,
+        ratios,
         steps: log,
     })
 }

@@ -1495,6 +1495,8 @@ struct WorkedExample {
     damping_zeta: String,
     /// Transient, steady state, amplitude and phase (damped systems with numbers).
     steady: Option<SteadyCtx>,
+    /// The transmissibilities or the normalised amplitude (base excitation, unbalance).
+    ratios: Option<RatiosCtx>,
     plot: Option<PlotCtx>,
     verification: Option<VerifyCtx>,
     verify_error: Option<String>,
@@ -1779,6 +1781,133 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
     })
 }
 
+/// The `frequency-ratio` step for the worked example: its sentence, its formulas and, per
+/// quantity, a pgfplots table of the formula against `r` for the damping ratios of the
+/// frequency-response figure and the system's own.
+#[derive(Debug, Serialize)]
+struct RatiosCtx {
+    /// The step's sentence, LaTeX.
+    text: String,
+    /// The formulas.
+    rows: Vec<Row>,
+    /// One plot per quantity.
+    plots: Vec<RatioPlotCtx>,
+    /// The upper end of the `r` axis.
+    r_max: String,
+}
+
+/// One quantity against `r`.
+#[derive(Debug, Serialize)]
+struct RatioPlotCtx {
+    /// The quantity's name, LaTeX math.
+    name: String,
+    /// `r` then one column per damping ratio, rows separated by `\\`.
+    table: String,
+    /// The columns after `r`: `(column name, legend entry, true for the system's own)`.
+    columns: Vec<(String, String, bool)>,
+    /// The problem's point `(r, value)`, when it has numbers.
+    point: Option<[String; 2]>,
+    /// The upper end of the value axis.
+    y_max: String,
+}
+
+fn ratios_ctx(d: &Derivation) -> Option<RatiosCtx> {
+    let ratios = d.ratios.as_ref()?;
+    let (_, step) = d
+        .steps
+        .steps()
+        .iter()
+        .enumerate()
+        .find(|(_, s)| s.rule == Rule::FrequencyRatio)?;
+    let zeta_system = d
+        .damping
+        .as_ref()
+        .and_then(|z| z.zeta_value.as_ref())
+        .and_then(|z| value(z))
+        .unwrap_or(0.0);
+    let r_max = match ratios.ratio {
+        Some(r) if r > 2.4 => (1.25 * r).ceil(),
+        _ => 3.0,
+    };
+    let mut zetas: Vec<(f64, bool)> = if d.damping.is_some() {
+        super::plot::FREQUENCY_RESPONSE_ZETAS
+            .iter()
+            .filter(|z| (**z - zeta_system).abs() > 1e-12)
+            .map(|&z| (z, false))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    zetas.push((zeta_system, true));
+    let mut env: BTreeMap<Symbol, f64> = d
+        .model
+        .values()
+        .iter()
+        .filter_map(|(s, v)| Some((s.clone(), value(v)?)))
+        .collect();
+    let mut plots = Vec::new();
+    for q in &ratios.quantities {
+        let mut table = String::from("r");
+        let columns: Vec<(String, String, bool)> = zetas
+            .iter()
+            .enumerate()
+            .map(|(i, &(z, own))| {
+                let legend = if own && d.damping.is_some() {
+                    format!("$\\zeta = {}$ (this system)", decimal(z))
+                } else if own {
+                    "undamped".to_string()
+                } else {
+                    format!("$\\zeta = {}$", decimal(z))
+                };
+                (format!("q{i}"), legend, own)
+            })
+            .collect();
+        for (c, _, _) in &columns {
+            table.push(' ');
+            table.push_str(c);
+        }
+        table.push_str(" \\\\\n");
+        let mut top: f64 = 1.0;
+        for i in 0..CURVE_POINTS {
+            let r = r_max * i as f64 / (CURVE_POINTS - 1) as f64;
+            table.push_str(&plot_number(r));
+            env.insert(Symbol::new("r"), r);
+            for &(z, _) in &zetas {
+                env.insert(Symbol::new("zeta"), z);
+                let v = q.formula.eval_f64(&env).ok().filter(|v| v.is_finite());
+                table.push(' ');
+                match v {
+                    Some(v) => {
+                        top = top.max(v.min(RATIO_CAP));
+                        table.push_str(&plot_number(v));
+                    }
+                    None => table.push_str("nan"),
+                }
+            }
+            table.push_str(" \\\\\n");
+        }
+        plots.push(RatioPlotCtx {
+            name: latex(&q.name),
+            table,
+            columns,
+            point: ratios
+                .ratio
+                .zip(q.value)
+                .map(|(r, v)| [plot_number(r), plot_number(v)]),
+            y_max: plot_number((1.06 * top).min(RATIO_CAP)),
+        });
+    }
+    Some(RatiosCtx {
+        text: sentence(&Latex, &step.text),
+        rows: rows(&step.equations, None),
+        plots,
+        r_max: plot_number(r_max),
+    })
+}
+
+/// The largest value a ratio plot shows (lightly damped curves peak far higher).
+const RATIO_CAP: f64 = 6.0;
+
 /// The power of ten that brings tick labels of an axis whose values reach `largest` in
 /// magnitude to between 1 and 10 (`4e-4` gives 4), when plain decimals would not read well
 /// (below 0.05 or from 10^4); `None` otherwise.
@@ -2052,6 +2181,7 @@ impl WorkedExample {
                 .unwrap_or_default(),
             numeric_regime: regime_id(d.numeric.as_ref().map_or(Regime::Undamped, |c| c.regime)),
             steady: steady_ctx(d),
+            ratios: ratios_ctx(d),
             plot,
             verification,
             verify_error: verify_error.map(|e| prose_latex(&e)),

@@ -42,6 +42,9 @@ pub enum Rule {
     DampedFrequency,
     /// The damped response split into transient and steady state (amplitude and phase).
     SteadyState,
+    /// Base excitation or unbalance: the transmissibilities or the normalised amplitude as
+    /// functions of the frequency ratio.
+    FrequencyRatio,
     /// The homogeneous solution from the characteristic roots.
     Homogeneous,
     /// Is a forcing frequency equal to the natural frequency?
@@ -90,6 +93,7 @@ impl Rule {
             Rule::DampingRatio => "damping-ratio",
             Rule::DampedFrequency => "damped-frequency",
             Rule::SteadyState => "steady-state",
+            Rule::FrequencyRatio => "frequency-ratio",
             Rule::Homogeneous => "homogeneous",
             Rule::ResonanceTest => "resonance-test",
             Rule::GuessParticular => "guess-particular",
