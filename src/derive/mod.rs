@@ -239,7 +239,9 @@ pub struct Derivation {
     /// The steady state as amplitude and phase per forcing frequency (damped systems).
     pub steady: Vec<SteadyState>,
     /// The transmissibilities of a base-excited system or the normalised amplitude of an
-    /// unbalance-driven one, as functions of the frequency ratio.
+    /// unbalance-driven one, as functions of the frequency ratio (left out of the JSON for
+    /// any other forcing).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub ratios: Option<FrequencyRatios>,
     /// Every step, in order.
     pub steps: StepLog,

@@ -466,6 +466,8 @@ pub const FREQUENCY_RESPONSE_ZETAS: [f64; 5] = [0.05, 0.1, 0.25, 0.5, 1.0];
 const FR_SIZE: (u32, u32) = (960, 860);
 /// The height of the upper panel (below the title).
 const FR_UPPER: u32 = 470;
+/// The largest value a transmissibility panel shows (lightly damped curves peak far higher).
+const FR_RATIO_CAP: f64 = 6.0;
 /// Points of each curve (uniform in r; the resonance peak of each damping ratio is added).
 const FR_GRID: usize = 1201;
 /// The magnification axis ends at most at this many times the highest peak of the standard
@@ -552,6 +554,16 @@ fn zeta_curves(
     let Some(sweep) = sweep else {
         return Vec::new();
     };
+    curves_of(system, r_max, &|r, zeta| sweep.magnification(r, zeta))
+}
+
+/// The curves of `f(r, zeta) = (value, lag in degrees)` for the system's damping ratio and
+/// [`FREQUENCY_RESPONSE_ZETAS`], as [`zeta_curves`] draws them.
+fn curves_of(
+    system: Option<f64>,
+    r_max: f64,
+    f: &dyn Fn(f64, f64) -> Option<(f64, f64)>,
+) -> Vec<ZetaCurve> {
     let mut zetas: Vec<(f64, bool)> = FREQUENCY_RESPONSE_ZETAS
         .iter()
         .filter(|z| system.is_none_or(|s| (s - **z).abs() > 1e-12 * z.abs()))
@@ -574,7 +586,7 @@ fn zeta_curves(
                 standard += 1;
                 c
             };
-            let at = |r: f64| sweep.magnification(r, zeta).map(|(m, lag)| (r, m, lag));
+            let at = |r: f64| f(r, zeta).map(|(m, lag)| (r, m, lag));
             let mut points: Vec<(f64, f64, f64)> = grid.iter().filter_map(|&r| at(r)).collect();
             if let Some(peak) = refined_peak(&points, |r| at(r).map(|p| p.1)) {
                 if let Some(p) = at(peak) {
@@ -665,7 +677,46 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
         3.0
     };
     let sweep = crate::derive::sweep(d);
-    let curves = zeta_curves(zeta, r_max, sweep.as_ref());
+    // Base excitation and unbalance: the derivation's own dimensionless quantities, the
+    // first above, the second (the force transmissibility) in place of the lag below.
+    let quantities: Vec<&crate::derive::FrequencyRatio> =
+        d.ratios.iter().flat_map(|r| &r.quantities).collect();
+    let ratio_curves = |q: &crate::derive::FrequencyRatio| {
+        let env: std::collections::BTreeMap<crate::expr::Symbol, f64> = d
+            .model
+            .values()
+            .iter()
+            .filter_map(|(s, v)| Some((s.clone(), v.eval_f64(&Default::default()).ok()?)))
+            .collect();
+        let formula = q.formula.clone();
+        let lag = |r: f64, z: f64| {
+            sweep
+                .as_ref()
+                .and_then(|s| s.magnification(r, z))
+                .map_or(f64::NAN, |p| p.1)
+        };
+        curves_of(zeta, r_max, &move |r, z| {
+            let mut env = env.clone();
+            env.insert(crate::expr::Symbol::new("r"), r);
+            env.insert(crate::expr::Symbol::new("zeta"), z);
+            let v = formula.eval_f64(&env).ok().filter(|v| v.is_finite())?;
+            Some((v, lag(r, z)))
+        })
+    };
+    let curves = match quantities.first() {
+        Some(q) => ratio_curves(q),
+        None => zeta_curves(zeta, r_max, sweep.as_ref()),
+    };
+    let lower_curves = quantities.get(1).map(|q| ratio_curves(q));
+    let ratios = match (&d.ratios, quantities.first()) {
+        (Some(fr), Some(q)) => fr
+            .ratio
+            .zip(q.value)
+            .map(|(r, v)| (r, v, ratios.first().map_or(f64::NAN, |p| p.2)))
+            .into_iter()
+            .collect(),
+        _ => ratios,
+    };
     let varies = match (&sweep, zeta) {
         (Some(s), Some(z)) => s.amplitude_varies(z),
         _ => false,
@@ -710,10 +761,10 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
         chart
             .configure_mesh()
             .x_desc("r = ω/ωₙ")
-            .y_desc(if varies {
-                "X ωₙ²/f, f the drive at the file's ω"
-            } else {
-                "magnification X ωₙ²/f"
+            .y_desc(match quantities.first() {
+                Some(q) => ratio_label(&q.name),
+                None if varies => "X ωₙ²/f, f the drive at the file's ω".to_string(),
+                None => "magnification X ωₙ²/f".to_string(),
             })
             .x_labels(X_LABELS)
             .y_labels(Y_LABELS)
@@ -759,48 +810,121 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
             .draw()
             .map_err(plot_error)?;
 
-        // The phase.
-        let mut chart = ChartBuilder::on(&lower)
-            .margin_left(10)
-            .margin_right(30)
-            .margin_top(20)
-            .margin_bottom(10)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(0.0..r_max, 0.0..180.0)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("r = ω/ωₙ")
-            .y_desc("lag φ − ψ (°)")
-            .x_labels(X_LABELS)
-            .y_labels(10)
-            .x_label_formatter(&|v| tick_label(*v, r_decimals))
-            .y_label_formatter(&|v| tick_label(*v, 0))
-            .label_style((FONT, 17).into_font())
-            .axis_desc_style((FONT, 19).into_font())
-            .light_line_style(TRANSPARENT)
-            .bold_line_style(RGBColor(220, 220, 220))
-            .draw()
-            .map_err(plot_error)?;
-        for c in &curves {
+        if let (Some(lower_curves), Some(q)) = (&lower_curves, quantities.get(1)) {
+            let top = lower_curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.1))
+                .fold(1.0, f64::max)
+                .min(FR_RATIO_CAP);
+            let y_max = 1.06 * top;
+            let y_decimals = decimals(&RangedCoordf64::from(0.0..y_max).key_points(Y_LABELS));
+            let mut chart = ChartBuilder::on(&lower)
+                .margin_left(10)
+                .margin_right(30)
+                .margin_top(20)
+                .margin_bottom(10)
+                .x_label_area_size(50)
+                .y_label_area_size(80)
+                .build_cartesian_2d(0.0..r_max, 0.0..y_max)
+                .map_err(plot_error)?;
             chart
-                .draw_series(LineSeries::new(
-                    c.points.iter().map(|p| (p.0, p.2)),
-                    c.color.stroke_width(c.width),
-                ))
+                .configure_mesh()
+                .x_desc("r = ω/ωₙ")
+                .y_desc(ratio_label(&q.name))
+                .x_labels(X_LABELS)
+                .y_labels(Y_LABELS)
+                .x_label_formatter(&|v| tick_label(*v, r_decimals))
+                .y_label_formatter(&|v| tick_label(*v, y_decimals))
+                .label_style((FONT, 17).into_font())
+                .axis_desc_style((FONT, 19).into_font())
+                .light_line_style(TRANSPARENT)
+                .bold_line_style(RGBColor(220, 220, 220))
+                .draw()
+                .map_err(plot_error)?;
+            for c in lower_curves {
+                let style = c.color.stroke_width(c.width);
+                let xy: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.1)).collect();
+                chart
+                    .draw_series(
+                        clip_above(&xy, y_max)
+                            .into_iter()
+                            .map(move |run| PathElement::new(run, style)),
+                    )
+                    .map_err(plot_error)?;
+            }
+            if let (Some(r), Some(v)) = (d.ratios.as_ref().and_then(|x| x.ratio), q.value) {
+                chart
+                    .draw_series(std::iter::once(Circle::new((r, v), 6, BLACK.filled())))
+                    .map_err(plot_error)?;
+            }
+        }
+
+        // The phase.
+        if lower_curves.is_none() {
+            let mut chart = ChartBuilder::on(&lower)
+                .margin_left(10)
+                .margin_right(30)
+                .margin_top(20)
+                .margin_bottom(10)
+                .x_label_area_size(50)
+                .y_label_area_size(80)
+                .build_cartesian_2d(0.0..r_max, 0.0..180.0)
+                .map_err(plot_error)?;
+            chart
+                .configure_mesh()
+                .x_desc("r = ω/ωₙ")
+                .y_desc("lag φ − ψ (°)")
+                .x_labels(X_LABELS)
+                .y_labels(10)
+                .x_label_formatter(&|v| tick_label(*v, r_decimals))
+                .y_label_formatter(&|v| tick_label(*v, 0))
+                .label_style((FONT, 17).into_font())
+                .axis_desc_style((FONT, 19).into_font())
+                .light_line_style(TRANSPARENT)
+                .bold_line_style(RGBColor(220, 220, 220))
+                .draw()
+                .map_err(plot_error)?;
+            for c in &curves {
+                chart
+                    .draw_series(LineSeries::new(
+                        c.points.iter().map(|p| (p.0, p.2)),
+                        c.color.stroke_width(c.width),
+                    ))
+                    .map_err(plot_error)?;
+            }
+            chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|p| Circle::new((p.0, p.2), 6, BLACK.filled())),
+                )
                 .map_err(plot_error)?;
         }
-        chart
-            .draw_series(
-                points
-                    .iter()
-                    .map(|p| Circle::new((p.0, p.2), 6, BLACK.filled())),
-            )
-            .map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
+}
+
+/// A quantity's name as plain text for an axis: `F_T/(Y*k)` → `F_T/(Y k)`, Greek names and
+/// subscripts as [`display_symbol`] writes them.
+fn ratio_label(e: &Expr) -> String {
+    let text = crate::print::text(e).replace('*', " ");
+    let mut out = String::new();
+    let mut word = String::new();
+    for ch in text.chars().chain(std::iter::once('\0')) {
+        if ch.is_alphanumeric() || ch == '_' {
+            word.push(ch);
+            continue;
+        }
+        if !word.is_empty() {
+            out.push_str(&display_symbol(&word));
+            word.clear();
+        }
+        if ch != '\0' {
+            out.push(ch);
+        }
+    }
+    out
 }
 
 /// Greek letters spelled out, and their Unicode letters.
