@@ -82,8 +82,13 @@ pub enum DeriveError {
         span: Option<Span>,
     },
     /// Coefficients that depend on time or on the coordinate.
-    #[error("the coefficient `{0}` depends on time or on the coordinate; only constant coefficients are supported")]
-    VariableCoefficient(String),
+    #[error("the coefficient `{coefficient}` depends on time or on the coordinate; only constant coefficients are supported")]
+    VariableCoefficient {
+        /// The coefficient.
+        coefficient: String,
+        /// The term that makes it vary, where it is in the file.
+        span: Option<Span>,
+    },
     /// The second derivative enters nonlinearly.
     #[error("the equation is not linear in the second derivative: `{0}`")]
     NotSolvableForAcceleration(String),
@@ -104,7 +109,8 @@ impl DeriveError {
         match self {
             DeriveError::Nonlinear { span, .. }
             | DeriveError::UnsupportedForcing { span, .. }
-            | DeriveError::NegativeDamping { span, .. } => *span,
+            | DeriveError::NegativeDamping { span, .. }
+            | DeriveError::VariableCoefficient { span, .. } => *span,
             _ => None,
         }
     }
@@ -119,13 +125,16 @@ impl DeriveError {
                 ..
             } => Some(format!("not linear in {coordinate}")),
             DeriveError::UnsupportedForcing { span: Some(_), .. } => {
-                Some("not a constant, polynomial or sinusoidal forcing".into())
+                Some("not a polynomial times an exponential and a sinusoid of t".into())
             }
             DeriveError::NegativeDamping {
                 coordinate,
                 span: Some(_),
                 ..
             } => Some(format!("pushes along the velocity {coordinate}'")),
+            DeriveError::VariableCoefficient { span: Some(_), .. } => {
+                Some("a coefficient that changes with time".into())
+            }
             _ => None,
         }
     }
@@ -134,11 +143,14 @@ impl DeriveError {
     pub fn help(&self) -> Option<String> {
         match self {
             DeriveError::Nonlinear { .. } => Some(
-                "add `approximation = \"small-angle\"` at the top of the file to linearise about 0"
+                "add `approximation = \"small-angle\"` at the top of the file to linearise about 0; a forcing term must be free of the coordinate (a polynomial in t times exp(a*t) times cos(w*t) or sin(w*t))"
                     .into(),
             ),
             DeriveError::UnsupportedForcing { .. } => Some(
-                "a forcing may be a constant, a polynomial in t, cos(w*t) or sin(w*t), and products of a polynomial with those".into(),
+                "a forcing term may be a polynomial in t times exp(a*t) times cos(w*t) or sin(w*t), any factor left out (a constant, t^2, exp(-t/tau), t*sin(w*t)), and sums of those".into(),
+            ),
+            DeriveError::VariableCoefficient { .. } => Some(
+                "the inertia, damping and stiffness must be constants; a forcing term may be a polynomial in t times exp(a*t) times cos(w*t) or sin(w*t), free of the coordinate".into(),
             ),
             DeriveError::ZeroInertia(_) => Some("give the mass or moment of inertia a nonzero value".into()),
             DeriveError::NoRestoringForce(_) => Some(
@@ -522,7 +534,19 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     let depends = |e: &Expr| e.contains(&solve::time()) || qs.iter().any(|s| e.contains(s));
     for coeff in [&a, &b, &c] {
         if depends(coeff) {
-            return Err(DeriveError::VariableCoefficient(coeff.to_string()));
+            // The term whose coefficient of the coordinate (or a derivative) varies.
+            let varying = lhs_lin.iter().chain(&rhs_lin).find(|t| {
+                qs.iter().any(|q| {
+                    t.expr
+                        .expand()
+                        .polynomial_in(q)
+                        .is_ok_and(|p| p.degree() >= 1 && depends(&p.coeff(1)))
+                })
+            });
+            return Err(DeriveError::VariableCoefficient {
+                coefficient: coeff.to_string(),
+                span: varying.map(|t| t.span),
+            });
         }
     }
     if p1.degree() > 1 || p0.degree() > 1 || qs.iter().any(|s| forcing.contains(s)) {

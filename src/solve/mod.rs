@@ -1,11 +1,13 @@
 //! Solving `q'' + b q' + omega_n^2 q = f(t)` by undetermined coefficients, with initial
 //! conditions.
 //!
-//! The forcing is split into groups of one frequency each (`t^k cos(w t)`, `t^k sin(w t)`, and
-//! polynomials as frequency 0). For each group the guess is `t^s` times the general
-//! polynomial-times-trigonometric form, where `s` is the multiplicity of `i w` as a root of
-//! the characteristic polynomial: that is the modification rule, and exact resonance is
-//! nothing more than `s = 1`. The guess is substituted, coefficients of like functions are
+//! The forcing is split into groups of one exponent `a + i w` each (`t^k e^(a t) cos(w t)`,
+//! `t^k e^(a t) sin(w t)`; `a = 0` without an exponential, polynomials at `w = 0`). For each
+//! group the guess is `t^s` times the general polynomial-times-exponential-times-trigonometric
+//! form, where `s` is the multiplicity of `a + i w` as a root of the characteristic
+//! polynomial: that is the modification rule, and exact resonance is nothing more than
+//! `s = 1` (a drive at a damped system's own decaying mode is `s = 1` too, and a drive at the
+//! double root of critical damping `s = 2`). The guess is substituted, coefficients of like functions are
 //! equated, and the linear system is solved exactly.
 //!
 //! **Invariant:** the solver decides every equality it relies on exactly, or says it cannot:
@@ -28,8 +30,8 @@ use std::collections::BTreeMap;
 /// Why the solver refused.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum SolveError {
-    /// A forcing term outside the family constant × polynomial in t × cos/sin(w t).
-    #[error("the forcing term `{0}` is not of the form constant × polynomial in t × cos or sin of (w t); undetermined coefficients cannot handle it")]
+    /// A forcing term outside the family polynomial in t × e^(a t) × cos/sin(w t).
+    #[error("the forcing term `{0}` is not of the form polynomial in t × exp(a t) × cos or sin of (w t); undetermined coefficients cannot handle it")]
     UnsupportedForcing(String),
     /// An equality could not be decided.
     #[error("cannot decide whether {0}")]
@@ -134,9 +136,11 @@ pub enum Trig {
     Sin,
 }
 
-/// The forcing terms of one frequency.
+/// The forcing terms of one exponent `rate + i freq`: `t^k e^(rate t) cos/sin(freq t)`.
 #[derive(Clone, Debug)]
 struct Group {
+    /// The exponential rate (zero without an exponential factor).
+    rate: Expr,
     freq: Expr,
     /// `(power of t, trig) -> coefficient`.
     coeffs: BTreeMap<(u32, Trig), Expr>,
@@ -210,35 +214,29 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         homogeneous_cite,
     );
 
+    // The module's equations describe sinusoids and polynomials only.
+    let module_form = groups.iter().all(|g| g.rate.is_zero());
     // Decide resonance for each group; undecided ones split the cases.
-    let mut decided: Vec<(Option<bool>, Reason)> = Vec::new();
-    for g in &groups {
-        if regime != Regime::Undamped {
-            decided.push((Some(false), Reason::Damped));
-            continue;
-        }
-        if g.freq.is_zero() {
-            decided.push((Some(false), Reason::ZeroFrequency));
-            continue;
-        }
-        match resonance::decide_equal(&g.freq, &p.omega_n) {
-            Decision::Equal(why) => decided.push((Some(true), why)),
-            Decision::Distinct(why) => decided.push((Some(false), why)),
-            Decision::Unknown => decided.push((None, Reason::Assumed)),
-        }
-    }
+    let matches: Vec<Match> = groups.iter().map(|g| decide(p, regime, g)).collect();
     let undecided: Vec<usize> = (0..groups.len())
-        .filter(|&i| decided[i].0.is_none())
+        .filter(|&i| matches[i].multiplicity.is_none())
         .collect();
-    let mut scenarios: Vec<(Option<Condition>, Vec<bool>)> = Vec::new();
-    let base: Vec<bool> = decided.iter().map(|(d, _)| d.unwrap_or(false)).collect();
+    // Per scenario and group: the multiplicity and, for an assumed root, the root it is
+    // retuned to.
+    type Scenario = (Option<Condition>, Vec<(u32, Option<(Expr, Expr)>)>);
+    let mut scenarios: Vec<Scenario> = Vec::new();
+    let base: Vec<(u32, Option<(Expr, Expr)>)> = matches
+        .iter()
+        .map(|m| (m.multiplicity.unwrap_or(0), None))
+        .collect();
     if undecided.is_empty() {
         scenarios.push((None, base));
     } else {
         let general = Condition(
             undecided
                 .iter()
-                .map(|&i| Formula::rel(&groups[i].freq, Op::Ne, &p.omega_n))
+                .flat_map(|&i| matches[i].if_root.iter().map(move |r| (i, r)))
+                .map(|(i, r)| r.relation(&groups[i], Op::Ne))
                 .collect(),
         );
         scenarios.push((Some(general), base.clone()));
@@ -248,13 +246,19 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             &[]
         };
         for &i in per_case {
-            let mut s = base.clone();
-            s[i] = true;
-            scenarios.push((Some(Condition::rel(&groups[i].freq, Op::Eq, &p.omega_n)), s));
+            for root in &matches[i].if_root {
+                let mut s = base.clone();
+                s[i] = (
+                    root.multiplicity,
+                    Some((root.rate.clone(), root.freq_value.clone())),
+                );
+                scenarios.push((Some(root.condition(&groups[i])), s));
+            }
         }
     }
     let mut cases = Vec::new();
-    for (condition, resonant) in scenarios {
+    for (condition, plan) in scenarios {
+        let resonant: Vec<bool> = plan.iter().map(|(m, _)| *m > 0).collect();
         let condition = Condition::join(p.condition.as_ref(), condition.as_ref());
         log.set_condition(condition.clone());
         let mut freq_cases = Vec::new();
@@ -264,47 +268,46 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         let mut forcing_terms = Vec::new();
         for (i, g) in groups.iter().enumerate() {
             let mut g = g.clone();
-            let reason = decided[i].1.clone();
-            let original_freq = g.freq.clone();
-            if resonant[i] && decided[i].0.is_none() {
-                // In the resonance case the forcing frequency is omega_n itself.
-                g = retune(&g, &p.omega_n);
+            let reason = matches[i].reason.clone();
+            let original = g.clone();
+            if let (_, Some((rate, freq))) = &plan[i] {
+                // In the resonance case the forcing's exponent is the root itself.
+                g = retune(&g, rate, freq);
             }
-            let s = u32::from(resonant[i]);
+            let s = plan[i].0;
             let why = reason.sentence();
-            log.push(
-                Rule::ResonanceTest,
-                if resonant[i] {
-                    sentence![
-                        "The forcing frequency ",
-                        original_freq,
-                        " equals the natural frequency ",
-                        &p.omega_n,
-                        " ("
-                    ]
+            let text = if !original.rate.is_zero() {
+                exponent_sentence(&original, s, why)
+            } else if resonant[i] {
+                sentence![
+                    "The forcing frequency ",
+                    original.freq.clone(),
+                    " equals the natural frequency ",
+                    &p.omega_n,
+                    " ("
+                ]
+                .extend(why)
+                .and(").")
+            } else if g.freq.is_zero() {
+                sentence!["The forcing has frequency 0 ("]
                     .extend(why)
                     .and(").")
-                } else if g.freq.is_zero() {
-                    sentence!["The forcing has frequency 0 ("]
-                        .extend(why)
-                        .and(").")
-                } else if regime != Regime::Undamped {
-                    sentence!["The forcing frequency is ", &g.freq, "; "]
-                        .extend(why)
-                        .and(".")
-                } else {
-                    sentence![
-                        "The forcing frequency ",
-                        &g.freq,
-                        " differs from the natural frequency ",
-                        &p.omega_n,
-                        " ("
-                    ]
+            } else if regime != Regime::Undamped {
+                sentence!["The forcing frequency is ", &g.freq, "; "]
                     .extend(why)
-                    .and(").")
-                },
-                vec![],
-            );
+                    .and(".")
+            } else {
+                sentence![
+                    "The forcing frequency ",
+                    &g.freq,
+                    " differs from the natural frequency ",
+                    &p.omega_n,
+                    " ("
+                ]
+                .extend(why)
+                .and(").")
+            };
+            log.push(Rule::ResonanceTest, text, vec![]);
             freq_cases.push(FrequencyCase {
                 frequency: g.freq.clone(),
                 multiplicity: s,
@@ -329,7 +332,8 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             Rule::TotalSolution,
             "The equation is linear, so the total solution is the homogeneous solution plus the particular solution.",
             vec![Equation::new(Expr::var(&p.coordinate), total.clone())],
-            cite(p, if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" }),
+            cite(p, if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" })
+                .filter(|_| module_form),
         );
         // Initial conditions: q(0) = x0, q'(0) = v0, linear in A_1, A_2.
         let at0: BTreeMap<Symbol, Expr> = [(time(), Expr::zero())].into_iter().collect();
@@ -376,7 +380,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 "."
             ],
             ic_eqs,
-            cite(p, "(10), (11)"),
+            cite(p, "(10), (11)").filter(|_| module_form),
         );
         let values: BTreeMap<Symbol, Expr> = unknowns.iter().cloned().zip(sol).collect();
         // The particular solution is free of A_1 and A_2, and no term of it combines with
@@ -390,7 +394,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             Rule::Response,
             "Substituting the constants gives the total response.",
             vec![Equation::new(Expr::var(&p.coordinate), response.clone())],
-            cite(p, response_citation(&groups, &resonant)),
+            cite(p, response_citation(&groups, &resonant)).filter(|_| module_form),
         );
         cases.push(Case {
             condition,
@@ -410,8 +414,11 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         // Too many frequencies for a case each: by linearity, resonance of one of them changes
         // only its own particular solution, so give that once per frequency.
         for &i in &undecided {
-            let g = retune(&groups[i], &p.omega_n);
-            let condition = Condition::rel(&groups[i].freq, Op::Eq, &p.omega_n);
+            let Some(root) = matches[i].if_root.first() else {
+                continue;
+            };
+            let g = retune(&groups[i], &root.rate, &root.freq_value);
+            let condition = root.condition(&groups[i]);
             log.set_condition(Condition::join(p.condition.as_ref(), Some(&condition)));
             log.push(
                 Rule::ResonanceTest,
@@ -429,7 +436,15 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 vec![],
             );
             let forcing = group_expr(&g);
-            let xp = particular_for_group(p, &g, &forcing, 1, groups.len(), &mut 0, log)?;
+            let xp = particular_for_group(
+                p,
+                &g,
+                &forcing,
+                root.multiplicity,
+                groups.len(),
+                &mut 0,
+                log,
+            )?;
             // No case check covers it: check it here.
             let residual = Expr::sub(&p.operator(&xp)?, &forcing);
             if !residual.is_identically_zero() {
@@ -439,6 +454,206 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     }
     log.set_condition(None);
     Ok(cases)
+}
+
+/// What the modification rule needs to know about one group: the multiplicity of its
+/// exponent `rate + i freq` among the characteristic roots, decided or not.
+struct Match {
+    /// `Some(s)` when decided; `None` when it depends on the parameters.
+    multiplicity: Option<u32>,
+    reason: Reason,
+    /// The roots that the exponent may equal when undecided: each is a case of its own.
+    if_root: Vec<RootMatch>,
+}
+
+/// A characteristic root `rate ± i freq` that an undecided exponent may equal, with the
+/// multiplicity it has then.
+struct RootMatch {
+    multiplicity: u32,
+    rate: Expr,
+    /// As the conditions write it (`omega_d` where the problem names the damped frequency).
+    freq: Expr,
+    /// Its value in the problem's symbols, which the retuned group uses so that the
+    /// substitution cancels exactly.
+    freq_value: Expr,
+}
+
+impl RootMatch {
+    /// `exponent op root`: a frequency against `omega_n` without an exponential, a rate
+    /// against a real root, else the complex pair `rate ± i freq`.
+    fn relation(&self, g: &Group, op: Op) -> Formula {
+        if g.rate.is_zero() && self.rate.is_zero() {
+            return Formula::rel(&g.freq, op, &self.freq);
+        }
+        if g.freq.is_zero() && self.freq.is_zero() {
+            return Formula::rel(&g.rate, op, &self.rate);
+        }
+        Formula::rel(
+            exponent(&g.rate, &g.freq),
+            op,
+            exponent(&self.rate, &self.freq),
+        )
+    }
+
+    /// The condition under which the exponent is this root.
+    fn condition(&self, g: &Group) -> Condition {
+        if g.rate.is_zero() == self.rate.is_zero() && (g.rate.is_zero() || g.freq.is_zero()) {
+            return Condition(vec![self.relation(g, Op::Eq)]);
+        }
+        Condition(vec![
+            Formula::rel(&g.rate, Op::Eq, &self.rate),
+            Formula::rel(&g.freq, Op::Eq, &self.freq),
+        ])
+    }
+}
+
+/// `rate ± i freq` for a sentence (the rate alone at frequency 0).
+fn exponent(rate: &Expr, freq: &Expr) -> Operand {
+    if freq.is_zero() {
+        Operand::Expr(rate.clone())
+    } else {
+        Operand::PlusMinus(rate.clone(), Expr::mul([Expr::var("i"), freq.clone()]))
+    }
+}
+
+/// The resonance test of a group with an exponential factor.
+fn exponent_sentence(g: &Group, s: u32, why: Sentence) -> Sentence {
+    let text = sentence![
+        "The forcing's exponent ",
+        Formula::rel(Expr::var("s"), Op::Eq, exponent(&g.rate, &g.freq)),
+    ];
+    if s > 0 {
+        text.and(format!(
+            " is a root of the characteristic equation of multiplicity {s} ("
+        ))
+        .extend(why)
+        .and(").")
+    } else {
+        text.and(" is not a root of the characteristic equation (")
+            .extend(why)
+            .and(").")
+    }
+}
+
+/// The exact comparison of `a` and `b`: `Some(true)` equal, `Some(false)` different,
+/// `None` when it depends on the parameters.
+fn same(a: &Expr, b: &Expr) -> Option<bool> {
+    resonance::sign(&Expr::sub(a, b)).map(|o| o == std::cmp::Ordering::Equal)
+}
+
+/// The multiplicity of a group's exponent `rate + i freq` among the characteristic roots of
+/// the regime: the modification rule's `s`.
+fn decide(p: &Problem, regime: Regime, g: &Group) -> Match {
+    let decided = |m: u32, reason: Reason| Match {
+        multiplicity: Some(m),
+        reason,
+        if_root: Vec::new(),
+    };
+    if g.rate.is_zero() {
+        // A sinusoid or a polynomial: only an undamped system has roots on the imaginary axis.
+        if regime != Regime::Undamped {
+            return decided(0, Reason::Damped);
+        }
+        if g.freq.is_zero() {
+            return decided(0, Reason::ZeroFrequency);
+        }
+        return match resonance::decide_equal(&g.freq, &p.omega_n) {
+            Decision::Equal(why) => decided(1, why),
+            Decision::Distinct(why) => decided(0, why),
+            Decision::Unknown => Match {
+                multiplicity: None,
+                reason: Reason::Assumed,
+                if_root: vec![RootMatch {
+                    multiplicity: 1,
+                    rate: Expr::zero(),
+                    freq: p.omega_n.clone(),
+                    freq_value: p.omega_n.clone(),
+                }],
+            },
+        };
+    }
+    // The exponent s = rate + i freq is a root of P(z) = z^2 + b z + omega_n^2 exactly when
+    // P(s) = 0: for freq != 0, rate = -b/2 and freq^2 = omega_n^2 - b^2/4; for freq = 0,
+    // P(rate) = 0, a double root when also P'(rate) = 2 rate + b = 0. Each is decided on
+    // polynomials in the parameters, exactly.
+    let wn = &p.omega_n;
+    let decay = Expr::mul([Expr::ratio(-1, 2), p.damping.clone()]);
+    // omega_n sqrt(1 - (decay/omega_n)^2): omega_n sqrt(1 - zeta^2) in the general case.
+    let scaled_root = |inside: Expr| Expr::mul([wn.clone(), Expr::sqrt(inside)]);
+    let decay_ratio_sq = Expr::powi(&Expr::div(&decay, wn), 2);
+    let mut if_root = Vec::new();
+    match regime {
+        Regime::Undamped => return decided(0, Reason::ExponentOffAxis),
+        Regime::Underdamped if g.freq.is_zero() => {
+            return decided(0, Reason::RootKind { real_roots: false });
+        }
+        Regime::CriticallyDamped | Regime::Overdamped if !g.freq.is_zero() => {
+            return decided(0, Reason::RootKind { real_roots: true });
+        }
+        Regime::Underdamped => {
+            let wd_squared = Expr::sub(&Expr::powi(wn, 2), &Expr::powi(&decay, 2));
+            let freq_squared = Expr::powi(&g.freq, 2);
+            match (same(&g.rate, &decay), same(&freq_squared, &wd_squared)) {
+                (Some(true), Some(true)) => {
+                    return decided(1, Reason::ExactRoot { equal: true });
+                }
+                (Some(false), _) | (_, Some(false)) => {}
+                _ => {
+                    let value = scaled_root(Expr::sub(&Expr::one(), &decay_ratio_sq));
+                    if_root.push(RootMatch {
+                        multiplicity: 1,
+                        rate: decay,
+                        freq: p.damped_frequency.clone().unwrap_or_else(|| value.clone()),
+                        freq_value: value,
+                    });
+                }
+            }
+        }
+        Regime::CriticallyDamped => match same(&g.rate, &decay) {
+            Some(true) => return decided(2, Reason::ExactRoot { equal: true }),
+            Some(false) => {}
+            None => if_root.push(RootMatch {
+                multiplicity: 2,
+                rate: decay,
+                freq: Expr::zero(),
+                freq_value: Expr::zero(),
+            }),
+        },
+        Regime::Overdamped => {
+            let at_rate = Expr::add([
+                Expr::powi(&g.rate, 2),
+                Expr::mul([p.damping.clone(), g.rate.clone()]),
+                Expr::powi(wn, 2),
+            ]);
+            match same(&at_rate, &Expr::zero()) {
+                Some(true) => return decided(1, Reason::ExactRoot { equal: true }),
+                Some(false) => {}
+                None => {
+                    let spread = scaled_root(Expr::sub(&decay_ratio_sq, &Expr::one()));
+                    for rate in [
+                        Expr::add([decay.clone(), spread.clone()]),
+                        Expr::sub(&decay, &spread),
+                    ] {
+                        if_root.push(RootMatch {
+                            multiplicity: 1,
+                            rate,
+                            freq: Expr::zero(),
+                            freq_value: Expr::zero(),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    if if_root.is_empty() {
+        decided(0, Reason::ExactRoot { equal: false })
+    } else {
+        Match {
+            multiplicity: None,
+            reason: Reason::Assumed,
+            if_root,
+        }
+    }
 }
 
 /// The largest number of forcing frequencies that cannot be compared with `omega_n` for
@@ -580,6 +795,16 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, Sentence, Option<
     }
 }
 
+/// The module's equation numbers for a group: none for an exponential drive, which the
+/// module does not treat.
+fn cite_for(p: &Problem, g: &Group, eq: &'static str) -> Option<&'static str> {
+    if g.rate.is_zero() {
+        cite(p, eq)
+    } else {
+        None
+    }
+}
+
 /// The module's equation numbers apply to the undamped system only.
 fn cite(p: &Problem, eq: &'static str) -> Option<&'static str> {
     p.damping.is_zero().then_some(eq)
@@ -600,11 +825,12 @@ fn response_citation(groups: &[Group], resonant: &[bool]) -> &'static str {
     }
 }
 
-/// The group with its frequency replaced by `omega_n` (the resonance case of a symbolic
-/// frequency).
-fn retune(g: &Group, omega_n: &Expr) -> Group {
+/// The group with its exponent replaced by a characteristic root (the resonance case of a
+/// symbolic exponent): `freq = omega_n` without damping.
+fn retune(g: &Group, rate: &Expr, freq: &Expr) -> Group {
     Group {
-        freq: omega_n.clone(),
+        rate: rate.clone(),
+        freq: freq.clone(),
         coeffs: g.coeffs.clone(),
     }
 }
@@ -617,13 +843,21 @@ fn trig_of(kind: Trig, freq: &Expr) -> Expr {
     }
 }
 
-/// `t^k * cos/sin(freq t)` (a plain power of t at frequency 0).
-fn basis_function(k: u32, kind: Trig, freq: &Expr) -> Expr {
+/// `t^k * e^(rate t) * cos/sin(freq t)` (no exponential at rate 0, a plain power of t times
+/// it at frequency 0).
+fn basis_function(k: u32, kind: Trig, rate: &Expr, freq: &Expr) -> Expr {
     let tk = Expr::powi(&Expr::time(), i64::from(k));
-    if freq.is_zero() {
-        return tk;
+    let mut factors = vec![tk];
+    if !rate.is_zero() {
+        factors.push(Expr::func(
+            Func::Exp,
+            Expr::mul([rate.clone(), Expr::time()]),
+        ));
     }
-    Expr::mul([tk, trig_of(kind, freq)])
+    if !freq.is_zero() {
+        factors.push(trig_of(kind, freq));
+    }
+    Expr::mul(factors)
 }
 
 /// The particular solution for the forcing `rhs` of one group (its `group_expr`), with the
@@ -654,7 +888,7 @@ fn particular_for_group(
         for j in 0..=degree {
             for &kind in kinds {
                 let k = j + shift;
-                if p.damping.is_zero() && !classes.contains(&parity(k, kind)) {
+                if p.damping.is_zero() && g.rate.is_zero() && !classes.contains(&parity(k, kind)) {
                     continue;
                 }
                 basis.push((k, kind));
@@ -678,7 +912,10 @@ fn particular_for_group(
             .iter()
             .zip(&unknowns)
             .map(|(&(k, kind), u)| {
-                Expr::mul([Expr::sym(u.clone()), basis_function(k, kind, &g.freq)])
+                Expr::mul([
+                    Expr::sym(u.clone()),
+                    basis_function(k, kind, &g.rate, &g.freq),
+                ])
             })
             .collect::<Vec<_>>(),
     );
@@ -689,17 +926,24 @@ fn particular_for_group(
             .into_iter()
             .enumerate()
             .map(|(i, (k, kind))| {
-                Expr::mul([Expr::var(&name(i)), basis_function(k, kind, &g.freq)])
+                Expr::mul([
+                    Expr::var(&name(i)),
+                    basis_function(k, kind, &g.rate, &g.freq),
+                ])
             })
             .collect::<Vec<_>>();
         let power = Expr::powi(&Expr::time(), i64::from(s));
         let mut text = sentence![
             "The usual guess ",
             Expr::add(plain),
-            ", of the forcing's own form, solves the homogeneous equation, because its frequency is a root of the characteristic equation; by the modification rule it is multiplied by ",
+            if g.rate.is_zero() {
+                ", of the forcing's own form, solves the homogeneous equation, because its frequency is a root of the characteristic equation; by the modification rule it is multiplied by "
+            } else {
+                ", of the forcing's own form, solves the homogeneous equation, because its exponent is a root of the characteristic equation; by the modification rule it is multiplied by "
+            },
             power,
         ];
-        if p.damping.is_zero() {
+        if p.damping.is_zero() && g.rate.is_zero() {
             text =
                 text.and(" (without damping, only the terms of the forcing's parity are needed)");
         }
@@ -714,7 +958,7 @@ fn particular_for_group(
             Rule::GuessParticular,
             "Undetermined coefficients: guess a particular solution of the same form as the forcing.",
             vec![Equation::new(Expr::var(&xp_name), guess.clone())],
-            cite(p, "(4)"),
+            cite_for(p, g, "(4)"),
         );
     }
     // L[guess] = forcing of this group.
@@ -723,9 +967,9 @@ fn particular_for_group(
         Rule::Substitute,
         "Substitute the guess into the equation of motion.",
         vec![Equation::new(lhs.clone(), rhs.clone())],
-        cite(p, if s > 0 { "(19)" } else { "(5)" }),
+        cite_for(p, g, if s > 0 { "(19)" } else { "(5)" }),
     );
-    let lhs_c = decompose(&lhs, &g.freq)?;
+    let lhs_c = decompose(&lhs, &g.rate, &g.freq)?;
     let mut rows: std::collections::BTreeSet<(u32, Trig)> = lhs_c.keys().cloned().collect();
     rows.extend(g.coeffs.keys().cloned());
     let equations: Vec<Expr> = rows
@@ -747,7 +991,7 @@ fn particular_for_group(
         Rule::MatchCoefficients,
         "Equate the coefficients of like functions on both sides and solve for the unknown coefficients.",
         eqs,
-        cite(p, if s > 0 { "(19)" } else { "(6)" }),
+        cite_for(p, g, if s > 0 { "(19)" } else { "(6)" }),
     );
     let map: BTreeMap<Symbol, Expr> = unknowns.into_iter().zip(values).collect();
     let xp = guess.subs(&map).expand();
@@ -755,7 +999,7 @@ fn particular_for_group(
         Rule::ParticularSolution,
         "The particular solution for this forcing.",
         vec![Equation::new(Expr::var(&xp_name), xp.clone())],
-        cite(p, if s > 0 { "(18), (19)" } else { "(7)" }),
+        cite_for(p, g, if s > 0 { "(18), (19)" } else { "(7)" }),
     );
     Ok(xp)
 }
@@ -764,17 +1008,24 @@ fn group_expr(g: &Group) -> Expr {
     Expr::add(
         g.coeffs
             .iter()
-            .map(|(&(k, kind), c)| Expr::mul([c.clone(), basis_function(k, kind, &g.freq)]))
+            .map(|(&(k, kind), c)| {
+                Expr::mul([c.clone(), basis_function(k, kind, &g.rate, &g.freq)])
+            })
             .collect::<Vec<_>>(),
     )
 }
 
-/// Splits an expanded sum into `(power of t, trig) -> coefficient` for one frequency.
-fn decompose(e: &Expr, freq: &Expr) -> Result<BTreeMap<(u32, Trig), Expr>, SolveError> {
+/// Splits an expanded sum into `(power of t, trig) -> coefficient` for one exponent.
+fn decompose(
+    e: &Expr,
+    rate: &Expr,
+    freq: &Expr,
+) -> Result<BTreeMap<(u32, Trig), Expr>, SolveError> {
     let mut out: BTreeMap<(u32, Trig), Vec<Expr>> = BTreeMap::new();
     for term in e.expand().terms() {
-        let (k, kind, freq_found, rest) = split_term(term)?;
-        if freq_found != *freq && !(freq.is_zero() && freq_found.is_zero()) {
+        let (k, kind, rate_found, freq_found, rest) = split_term(term)?;
+        if rate_found != *rate || (freq_found != *freq && !(freq.is_zero() && freq_found.is_zero()))
+        {
             return Err(SolveError::UnsupportedForcing(term.to_string()));
         }
         out.entry((k, kind)).or_default().push(rest);
@@ -786,15 +1037,14 @@ fn decompose(e: &Expr, freq: &Expr) -> Result<BTreeMap<(u32, Trig), Expr>, Solve
         .collect())
 }
 
-/// `c * t^k * cos(w t)` -> `(k, Cos, w, c)`; a term free of trig functions has frequency 0.
-fn split_term(term: &Expr) -> Result<(u32, Trig, Expr, Expr), SolveError> {
+/// `c * t^k * e^(a t) * cos(w t)` -> `(k, Cos, a, w, c)`; a term free of trig functions has
+/// frequency 0, one without an exponential the rate 0.
+fn split_term(term: &Expr) -> Result<(u32, Trig, Expr, Expr, Expr), SolveError> {
     let unsupported = || SolveError::UnsupportedForcing(term.to_string());
     let (basis, coeff) = quasi::split_term(term).ok_or_else(unsupported)?;
-    if basis.rate.is_some() {
-        return Err(unsupported());
-    }
     let (kind, freq) = basis.trig.unwrap_or((Trig::Cos, Expr::zero()));
-    Ok((basis.k, kind, freq, Expr::mul_of_factors(coeff)))
+    let rate = basis.rate.unwrap_or_else(Expr::zero);
+    Ok((basis.k, kind, rate, freq, Expr::mul_of_factors(coeff)))
 }
 
 /// Checks that undetermined coefficients can handle a forcing term.
@@ -901,14 +1151,14 @@ fn reduce_product(trigs: &[(Func, Expr)]) -> Expr {
 /// Groups the forcing by frequency. Phases `cos(w t + phi)` are expanded by angle addition.
 fn classify(forcing: &Expr) -> Result<Vec<Group>, SolveError> {
     let expanded = expand_phases(&forcing.expand())?.expand();
-    let mut groups: BTreeMap<Expr, BTreeMap<(u32, Trig), Vec<Expr>>> = BTreeMap::new();
+    let mut groups: BTreeMap<(Expr, Expr), BTreeMap<(u32, Trig), Vec<Expr>>> = BTreeMap::new();
     if expanded.is_zero() {
         return Ok(Vec::new());
     }
     for term in expanded.terms() {
-        let (k, kind, freq, rest) = split_term(term)?;
+        let (k, kind, rate, freq, rest) = split_term(term)?;
         groups
-            .entry(freq)
+            .entry((rate, freq))
             .or_default()
             .entry((k, kind))
             .or_default()
@@ -916,7 +1166,8 @@ fn classify(forcing: &Expr) -> Result<Vec<Group>, SolveError> {
     }
     Ok(groups
         .into_iter()
-        .map(|(freq, cs)| Group {
+        .map(|((rate, freq), cs)| Group {
+            rate,
             freq,
             coeffs: cs
                 .into_iter()

@@ -36,6 +36,19 @@ pub enum Reason {
     },
     /// The case assumes it (a symbolic frequency).
     Assumed,
+    /// Without damping the roots `±i omega_n` are imaginary, and an exponential forcing's
+    /// exponent has a nonzero real part.
+    ExponentOffAxis,
+    /// The roots are real and the exponent complex, or the other way round.
+    RootKind {
+        /// True when the roots are real (critically and overdamped).
+        real_roots: bool,
+    },
+    /// The exponent's real and imaginary parts compared exactly with a root's.
+    ExactRoot {
+        /// True when they are equal.
+        equal: bool,
+    },
 }
 
 impl Reason {
@@ -71,6 +84,21 @@ impl Reason {
                 ", far more than the rounding error of the evaluation"
             ],
             Reason::Assumed => sentence!["assumed in this case"],
+            Reason::ExponentOffAxis => sentence![
+                "without damping the characteristic roots are imaginary, and the exponent has a nonzero real part"
+            ],
+            Reason::RootKind { real_roots: true } => sentence![
+                "the characteristic roots are real and the exponent is not"
+            ],
+            Reason::RootKind { real_roots: false } => sentence![
+                "the characteristic roots are complex and the exponent is real"
+            ],
+            Reason::ExactRoot { equal: true } => sentence![
+                "its real and imaginary parts equal those of a characteristic root, compared exactly"
+            ],
+            Reason::ExactRoot { equal: false } => sentence![
+                "compared exactly, it differs from every characteristic root"
+            ],
         }
     }
 }
