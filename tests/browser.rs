@@ -229,17 +229,18 @@ fn omega_n(d: &Derivation) -> f64 {
 
 /// The nonzero forcing frequency of the numeric solution nearest to `omega_n` (the page's
 /// rule reads the frequencies of the forcing, which for `cos(omega t)^2` is `2 omega`).
-fn nearest_frequency(d: &Derivation) -> f64 {
+/// The nonzero frequency of a plain sinusoid (no exponential factor) closest to `omega_n`.
+fn nearest_frequency(d: &Derivation) -> Option<f64> {
     let wn = omega_n(d);
     d.numeric
         .as_ref()
         .expect("numbers")
         .frequencies
         .iter()
+        .filter(|f| f.rate.is_zero())
         .filter_map(|f| f.frequency.eval_f64(&Default::default()).ok())
         .filter(|w| *w != 0.0)
         .min_by(|a, b| (a - wn).abs().total_cmp(&(b - wn).abs()))
-        .expect("a driving frequency")
 }
 
 /// The page's regime rule, on the frequency alone.
@@ -251,6 +252,22 @@ fn regime(w: f64, wn: f64) -> &'static str {
         "beats"
     } else {
         "off-resonance"
+    }
+}
+
+/// The page's regime of a derivation: by the nearest plain sinusoid, else `exponential
+/// drive` when a forcing term has an exponential factor.
+fn regime_of(d: &Derivation) -> &'static str {
+    match nearest_frequency(d) {
+        Some(w) => regime(w, omega_n(d)),
+        None if d
+            .numeric
+            .as_ref()
+            .is_some_and(|c| c.frequencies.iter().any(|f| !f.rate.is_zero())) =>
+        {
+            "exponential drive"
+        }
+        None => "off-resonance",
     }
 }
 
@@ -291,12 +308,16 @@ fn check_case(dom: &str, name: &str, c: &Case) {
         "{what}: #peak {got} but evaluate gives {}",
         c.peak
     );
-    let omega = number(dom, "omega", &what);
-    assert!(
-        (omega - c.omega).abs() <= 1e-9 * c.omega.abs(),
-        "{what}: #omega {omega}, expected {}",
-        c.omega
-    );
+    // A file without an `omega` has no case that sets it (its slider, if any, is checked by
+    // the peak).
+    if c.omega.is_finite() {
+        let omega = number(dom, "omega", &what);
+        assert!(
+            (omega - c.omega).abs() <= 1e-9 * c.omega.abs(),
+            "{what}: #omega {omega}, expected {}",
+            c.omega
+        );
+    }
     let regime = text_of(dom, "regime").unwrap_or_default();
     assert_eq!(regime, c.regime, "{what}: #regime");
 }
@@ -342,16 +363,20 @@ fn cases(name: &str) -> Vec<Case> {
         .iter()
         .find(|p| p.name == "omega")
         .and_then(|p| p.value.as_ref())
-        .and_then(|v| v.eval_f64(&Default::default()).ok())
-        .expect("omega has a value");
-    let mut out = vec![Case {
+        .and_then(|v| v.eval_f64(&Default::default()).ok());
+    let own = Case {
         query: String::new(),
-        omega: file_omega,
+        omega: file_omega.unwrap_or(f64::NAN),
         peak: peak(&d),
-        regime: regime(nearest_frequency(&d), wn),
-    }];
+        regime: regime_of(&d),
+    };
+    // Without an `omega` or a plain sinusoid (an exponential drive), the file's own case only.
+    let (Some(file_omega), Some(nearest)) = (file_omega, nearest_frequency(&d)) else {
+        return vec![own];
+    };
+    let mut out = vec![own];
     // The slider sets omega; the driving frequency is omega times this (2 for cos^2).
-    let per_unit = nearest_frequency(&d) / file_omega;
+    let per_unit = nearest / file_omega;
     let at = |r: f64| shortest((r * wn / per_unit * 1000.0).round() / 1000.0);
     let mut candidates = vec![at(0.6), at(0.95), at(1.04)];
     let exact = shortest(wn / per_unit);
@@ -359,7 +384,7 @@ fn cases(name: &str) -> Vec<Case> {
     for v in candidates {
         let dv = derive(&path, &with_omega(&text, &v));
         let w: f64 = v.parse().expect("a number");
-        let expected = regime(nearest_frequency(&dv), wn);
+        let expected = regime_of(&dv);
         if v == exact {
             // Only where omega_n is a decimal number, so that the derivation sees the same
             // frequency (and, undamped, decides resonance exactly).

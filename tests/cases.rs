@@ -47,17 +47,23 @@ fn expected(d: &Derivation) -> (Regime, usize) {
         }
     };
     let wn = value(d.standard.omega_n_value.as_ref().expect("numbers"));
-    let resonant = if regime == Regime::Undamped {
-        d.numeric
-            .as_ref()
-            .expect("numbers")
-            .frequencies
-            .iter()
-            .filter(|f| value(&f.frequency) == wn)
-            .count()
-    } else {
-        0
-    };
+    let zeta = d
+        .damping
+        .as_ref()
+        .and_then(|z| z.zeta_value.as_ref())
+        .map_or(0.0, value);
+    // A forcing exponent s = rate + i w is resonant where P(s) = s^2 + 2 zeta wn s + wn^2 = 0.
+    let resonant = d
+        .numeric
+        .as_ref()
+        .expect("numbers")
+        .frequencies
+        .iter()
+        .filter(|f| {
+            let s = num_complex::Complex64::new(value(&f.rate), value(&f.frequency));
+            (s * s + 2.0 * zeta * wn * s + wn * wn).norm() <= 1e-12 * wn * wn
+        })
+        .count();
     (regime, resonant)
 }
 

@@ -195,7 +195,7 @@ fn unit_mismatch_names_both_dimensions() {
 #[test]
 fn unsupported_forcing() {
     bad(
-        &GOOD.replace("F0*cos(omega*t)", "F0*exp(omega*t)"),
+        &GOOD.replace("F0*cos(omega*t)", "F0*exp(omega^2*t^2)"),
         &["undetermined coefficients"],
     );
 }

@@ -389,7 +389,7 @@ fn nonlinear_term_without_approximation_is_refused_with_position() {
 fn unsupported_forcing_is_refused() {
     let src = format!(
         "name = \"case\"\ntitle = \"case\"\n[parameters]\n{PARAMS}\n{}",
-        SPRING_MASS_SYSTEM.replace("F0*cos(omega*t)", "F0*exp(omega*t)")
+        SPRING_MASS_SYSTEM.replace("F0*cos(omega*t)", "F0*exp(omega^2*t^2)")
     );
     let msg = derive_source("case.toml", &src)
         .expect_err("unsupported")

@@ -274,12 +274,21 @@ impl Derivation {
         let mut values = self.model.values();
         // A resonant case writes its frequency as omega_n.
         values.insert(Symbol::new("omega_n"), self.standard.omega_n_value.clone()?);
-        let multiplicity = |w: &Expr| {
-            let w = w.subs(&values);
+        // A case at a damped root writes its exponent in zeta and omega_d.
+        if let Some(d) = &self.damping {
+            if let Some(z) = &d.zeta_value {
+                values.insert(Symbol::new("zeta"), z.clone());
+            }
+            if let Some(wd) = &d.omega_d_value {
+                values.insert(Symbol::new("omega_d"), wd.clone());
+            }
+        }
+        let same = |a: &Expr, b: &Expr| Expr::sub(a, &b.subs(&values)).together().is_zero();
+        let multiplicity = |g: &crate::solve::FrequencyCase| {
             numeric
                 .frequencies
                 .iter()
-                .find(|f| Expr::sub(&f.frequency, &w).together().is_zero())
+                .find(|f| same(&f.frequency, &g.frequency) && same(&f.rate, &g.rate))
                 .map(|f| f.multiplicity)
         };
         self.general.iter().position(|c| {
@@ -287,7 +296,7 @@ impl Derivation {
                 && c.frequencies.len() == numeric.frequencies.len()
                 && c.frequencies
                     .iter()
-                    .all(|f| multiplicity(&f.frequency) == Some(f.multiplicity))
+                    .all(|f| multiplicity(f) == Some(f.multiplicity))
         })
     }
 }
@@ -688,6 +697,18 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     // 5b. Damping: the ratio, the regime and the damped frequency.
     let damping_info = damping::damping(&a, &b, &c, &qe, all_values.then_some(&values), &mut log)?;
 
+    // Base excitation and unbalance: the frequency ratios, with the numbers after their steady
+    // state (before the check that ends the numeric part), else in symbols before the general
+    // solution.
+    let ratio_input = ratios::Equation3 {
+        abc: [a.clone(), b.clone(), c.clone()],
+        forcing: &forcing,
+    };
+    let mut ratios = None;
+    if !all_values || omega_n_value.is_none() {
+        ratios = ratios::frequency_ratios(model, &ratio_input, None, None, &mut log);
+    }
+
     // 6. The general solution, in the textbook's symbols (one problem per damping regime).
     log.set_stage(Stage::General);
     let x0_sym = Expr::var(&format!("{q}0"));
@@ -742,6 +763,20 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
             beats = beats::beats(&problem, case, &mut log);
             growth = beats::growth(case, &mut log);
             steady = damping::steady_state(case, q, &mut log);
+            let zeta = damping_info
+                .as_ref()
+                .and_then(|z| z.zeta_value.as_ref())
+                .map_or(Some(0.0), |z| z.eval_f64(&BTreeMap::new()).ok());
+            let numbers = wn
+                .eval_f64(&BTreeMap::new())
+                .ok()
+                .zip(zeta)
+                .map(|(wn, z)| (&values, wn, z));
+            let steady_phase = match steady.as_slice() {
+                [s] => Some(s.phase),
+                _ => None,
+            };
+            ratios = ratios::frequency_ratios(model, &ratio_input, numbers, steady_phase, &mut log);
         }
         for case in &cases {
             check(&problem, case, &BTreeMap::new(), &mut log, true)?;
@@ -751,33 +786,6 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         }
         initial = Some((x0, v0));
     }
-    let numbers = match (&omega_n_value, &damping_info) {
-        (Some(wn), _) if all_values => {
-            let zeta = damping_info
-                .as_ref()
-                .and_then(|z| z.zeta_value.as_ref())
-                .map_or(Some(0.0), |z| z.eval_f64(&BTreeMap::new()).ok());
-            wn.eval_f64(&BTreeMap::new())
-                .ok()
-                .zip(zeta)
-                .map(|(wn, z)| (&values, wn, z))
-        }
-        _ => None,
-    };
-    let steady_phase = match steady.as_slice() {
-        [s] => Some(s.phase),
-        _ => None,
-    };
-    let ratios = ratios::frequency_ratios(
-        model,
-        &ratios::Equation3 {
-            abc: [a.clone(), b.clone(), c.clone()],
-            forcing: &forcing,
-        },
-        numbers,
-        steady_phase,
-        &mut log,
-    );
     log.set_stage(Stage::Model);
     Ok(Derivation {
         model: owned,

@@ -220,10 +220,21 @@ fn reserved(name: &str) -> Option<String> {
         Some("`pi` is the constant π and cannot be redefined".to_string())
     } else if FUNCTIONS.contains(&name) {
         Some(format!("`{name}` is a function and cannot be a symbol"))
+    } else if let Some(meaning) = DERIVED.iter().find(|(n, _)| *n == name).map(|(_, m)| m) {
+        Some(format!(
+            "`{name}` is {meaning}, which the derivation defines itself; give the parameter another name"
+        ))
     } else {
         None
     }
 }
+
+/// Names the derivation gives a meaning of its own, in every case of the general solution.
+const DERIVED: &[(&str, &str)] = &[
+    ("omega_n", "the natural frequency"),
+    ("omega_d", "the damped frequency"),
+    ("zeta", "the damping ratio"),
+];
 
 /// True for the names translation refuses itself (`pi'`, a function name used as a value), so
 /// that they are not reported a second time as unknown symbols.

@@ -151,6 +151,9 @@ struct Group {
 pub struct FrequencyCase {
     /// The forcing frequency.
     pub frequency: Expr,
+    /// The exponential rate of the forcing terms (`e^(rate t)`; left out of the JSON when 0).
+    #[serde(skip_serializing_if = "Expr::is_zero")]
+    pub rate: Expr,
     /// The multiplicity `s` used by the modification rule.
     pub multiplicity: u32,
     /// How the comparison with `omega_n` was decided.
@@ -310,6 +313,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             log.push(Rule::ResonanceTest, text, vec![]);
             freq_cases.push(FrequencyCase {
                 frequency: g.freq.clone(),
+                rate: g.rate.clone(),
                 multiplicity: s,
                 reason,
             });
