@@ -7,10 +7,12 @@
 
 mod beats;
 mod damping;
+mod ratios;
 mod sweep;
 
 pub use beats::{Beats, Growth, BEATS_RELATIVE_DETUNING};
 pub use damping::{Damping, SteadyState};
+pub use ratios::{FrequencyRatio, FrequencyRatios, RatioKind};
 pub use sweep::{sweep, Sweep, SweepPoint};
 
 use crate::expr::{Expr, Symbol};
@@ -80,8 +82,13 @@ pub enum DeriveError {
         span: Option<Span>,
     },
     /// Coefficients that depend on time or on the coordinate.
-    #[error("the coefficient `{0}` depends on time or on the coordinate; only constant coefficients are supported")]
-    VariableCoefficient(String),
+    #[error("the coefficient `{coefficient}` depends on time or on the coordinate; only constant coefficients are supported")]
+    VariableCoefficient {
+        /// The coefficient.
+        coefficient: String,
+        /// The term that makes it vary, where it is in the file.
+        span: Option<Span>,
+    },
     /// The second derivative enters nonlinearly.
     #[error("the equation is not linear in the second derivative: `{0}`")]
     NotSolvableForAcceleration(String),
@@ -102,7 +109,8 @@ impl DeriveError {
         match self {
             DeriveError::Nonlinear { span, .. }
             | DeriveError::UnsupportedForcing { span, .. }
-            | DeriveError::NegativeDamping { span, .. } => *span,
+            | DeriveError::NegativeDamping { span, .. }
+            | DeriveError::VariableCoefficient { span, .. } => *span,
             _ => None,
         }
     }
@@ -117,13 +125,16 @@ impl DeriveError {
                 ..
             } => Some(format!("not linear in {coordinate}")),
             DeriveError::UnsupportedForcing { span: Some(_), .. } => {
-                Some("not a constant, polynomial or sinusoidal forcing".into())
+                Some("not a polynomial times an exponential and a sinusoid of t".into())
             }
             DeriveError::NegativeDamping {
                 coordinate,
                 span: Some(_),
                 ..
             } => Some(format!("pushes along the velocity {coordinate}'")),
+            DeriveError::VariableCoefficient { span: Some(_), .. } => {
+                Some("a coefficient that changes with time".into())
+            }
             _ => None,
         }
     }
@@ -132,11 +143,14 @@ impl DeriveError {
     pub fn help(&self) -> Option<String> {
         match self {
             DeriveError::Nonlinear { .. } => Some(
-                "add `approximation = \"small-angle\"` at the top of the file to linearise about 0"
+                "add `approximation = \"small-angle\"` at the top of the file to linearise about 0; a forcing term must be free of the coordinate (a polynomial in t times exp(a*t) times cos(w*t) or sin(w*t))"
                     .into(),
             ),
             DeriveError::UnsupportedForcing { .. } => Some(
-                "a forcing may be a constant, a polynomial in t, cos(w*t) or sin(w*t), and products of a polynomial with those".into(),
+                "a forcing term may be a polynomial in t times exp(a*t) times cos(w*t) or sin(w*t), any factor left out (a constant, t^2, exp(-t/tau), t*sin(w*t)), and sums of those".into(),
+            ),
+            DeriveError::VariableCoefficient { .. } => Some(
+                "the inertia, damping and stiffness must be constants; a forcing term may be a polynomial in t times exp(a*t) times cos(w*t) or sin(w*t), free of the coordinate".into(),
             ),
             DeriveError::ZeroInertia(_) => Some("give the mass or moment of inertia a nonzero value".into()),
             DeriveError::NoRestoringForce(_) => Some(
@@ -236,6 +250,11 @@ pub struct Derivation {
     pub damping: Option<Damping>,
     /// The steady state as amplitude and phase per forcing frequency (damped systems).
     pub steady: Vec<SteadyState>,
+    /// The transmissibilities of a base-excited system or the normalised amplitude of an
+    /// unbalance-driven one, as functions of the frequency ratio (left out of the JSON for
+    /// any other forcing).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ratios: Option<FrequencyRatios>,
     /// Every step, in order.
     pub steps: StepLog,
 }
@@ -255,12 +274,21 @@ impl Derivation {
         let mut values = self.model.values();
         // A resonant case writes its frequency as omega_n.
         values.insert(Symbol::new("omega_n"), self.standard.omega_n_value.clone()?);
-        let multiplicity = |w: &Expr| {
-            let w = w.subs(&values);
+        // A case at a damped root writes its exponent in zeta and omega_d.
+        if let Some(d) = &self.damping {
+            if let Some(z) = &d.zeta_value {
+                values.insert(Symbol::new("zeta"), z.clone());
+            }
+            if let Some(wd) = &d.omega_d_value {
+                values.insert(Symbol::new("omega_d"), wd.clone());
+            }
+        }
+        let same = |a: &Expr, b: &Expr| Expr::sub(a, &b.subs(&values)).together().is_zero();
+        let multiplicity = |g: &crate::solve::FrequencyCase| {
             numeric
                 .frequencies
                 .iter()
-                .find(|f| Expr::sub(&f.frequency, &w).together().is_zero())
+                .find(|f| same(&f.frequency, &g.frequency) && same(&f.rate, &g.rate))
                 .map(|f| f.multiplicity)
         };
         self.general.iter().position(|c| {
@@ -268,7 +296,7 @@ impl Derivation {
                 && c.frequencies.len() == numeric.frequencies.len()
                 && c.frequencies
                     .iter()
-                    .all(|f| multiplicity(&f.frequency) == Some(f.multiplicity))
+                    .all(|f| multiplicity(f) == Some(f.multiplicity))
         })
     }
 }
@@ -576,7 +604,19 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     let depends = |e: &Expr| e.contains(&solve::time()) || qs.iter().any(|s| e.contains(s));
     for coeff in [&a, &b, &c] {
         if depends(coeff) {
-            return Err(DeriveError::VariableCoefficient(coeff.to_string()));
+            // The term whose coefficient of the coordinate (or a derivative) varies.
+            let varying = lhs_lin.iter().chain(&rhs_lin).find(|t| {
+                qs.iter().any(|q| {
+                    t.expr
+                        .expand()
+                        .polynomial_in(q)
+                        .is_ok_and(|p| p.degree() >= 1 && depends(&p.coeff(1)))
+                })
+            });
+            return Err(DeriveError::VariableCoefficient {
+                coefficient: coeff.to_string(),
+                span: varying.map(|t| t.span),
+            });
         }
     }
     if p1.degree() > 1 || p0.degree() > 1 || qs.iter().any(|s| forcing.contains(s)) {
@@ -718,6 +758,18 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     // 5b. Damping: the ratio, the regime and the damped frequency.
     let damping_info = damping::damping(&a, &b, &c, &qe, all_values.then_some(&values), &mut log)?;
 
+    // Base excitation and unbalance: the frequency ratios, with the numbers after their steady
+    // state (before the check that ends the numeric part), else in symbols before the general
+    // solution.
+    let ratio_input = ratios::Equation3 {
+        abc: [a.clone(), b.clone(), c.clone()],
+        forcing: &forcing,
+    };
+    let mut ratios = None;
+    if !all_values || omega_n_value.is_none() {
+        ratios = ratios::frequency_ratios(model, &ratio_input, None, None, &mut log);
+    }
+
     // 6. The general solution, in the textbook's symbols (one problem per damping regime).
     log.set_stage(Stage::General);
     let x0_sym = Expr::var(&format!("{q}0"));
@@ -772,6 +824,20 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
             beats = beats::beats(&problem, case, &mut log);
             growth = beats::growth(case, &mut log);
             steady = damping::steady_state(case, q, &mut log);
+            let zeta = damping_info
+                .as_ref()
+                .and_then(|z| z.zeta_value.as_ref())
+                .map_or(Some(0.0), |z| z.eval_f64(&BTreeMap::new()).ok());
+            let numbers = wn
+                .eval_f64(&BTreeMap::new())
+                .ok()
+                .zip(zeta)
+                .map(|(wn, z)| (&values, wn, z));
+            let steady_phase = match steady.as_slice() {
+                [s] => Some(s.phase),
+                _ => None,
+            };
+            ratios = ratios::frequency_ratios(model, &ratio_input, numbers, steady_phase, &mut log);
         }
         for case in &cases {
             check(&problem, case, &BTreeMap::new(), &mut log, true)?;
@@ -809,6 +875,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         growth,
         damping: damping_info,
         steady,
+        ratios,
         steps: log,
     })
 }
