@@ -575,8 +575,9 @@ fn pages_match_eval_in_chromium() {
             check_case(dom, name, c);
         }
         let regimes: Vec<&str> = cases.iter().map(|c| c.regime).collect();
+        // A page whose drive is swept (an `omega`, a plain sinusoid) passes through the regimes.
         assert!(
-            regimes.contains(&"beats") && regimes.contains(&"off-resonance"),
+            cases.len() == 1 || (regimes.contains(&"beats") && regimes.contains(&"off-resonance")),
             "{name}: {regimes:?}"
         );
         if regimes.contains(&"resonance") {

@@ -1193,16 +1193,16 @@ terms = [
 
     #[test]
     fn parameters_named_like_the_solution_symbols_need_no_renaming() {
-        // `v0` and `omega_n` name no local of `$plan`: the parameters keep their names.
+        // `v0` and `wn` name no local of `$plan`: the parameters keep their names.
         let src = SPRING_MASS
             .replace("m     = { value = \"10\",", "v0    = { value = \"10\",")
             .replace("inertia = \"m\"", "inertia = \"v0\"")
-            .replace("omega = {", "omega_n = {")
-            .replace("F0*cos(omega*t)", "F0*cos(omega_n*t)");
+            .replace("omega = {", "wn = {")
+            .replace("F0*cos(omega*t)", "F0*cos(wn*t)");
         let html = page_of(&src);
         assert!(html.contains("const v0 = $P[\"v0\"];"), "{html}");
         assert!(html.contains("a0: k / v0, x0: $q0, v0: $v0"), "{html}");
-        assert!(html.contains("s: [0, omega_n]"), "{html}");
+        assert!(html.contains("s: [0, wn]"), "{html}");
         assert!(html.contains("id=\"omega-slider\""));
     }
 
