@@ -128,7 +128,14 @@ fn identity(w: &Expr, wn: &Expr) -> Formula {
 
 /// The growth rate at exact resonance: the size of the coefficients of `t cos` and `t sin`.
 pub fn growth(case: &Case, log: &mut StepLog) -> Option<Growth> {
-    if !case.resonant {
+    // Only a sinusoid at an undamped root grows without bound; a drive at a damped root
+    // (an exponential factor) decays with it.
+    if !case.resonant
+        || case
+            .frequencies
+            .iter()
+            .any(|f| f.multiplicity > 0 && !f.rate.is_zero())
+    {
         return None;
     }
     let t = time();

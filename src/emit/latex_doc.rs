@@ -846,6 +846,9 @@ pub(super) struct FreqCtx {
     pub zero: bool,
     /// How that was decided, escaped.
     pub reason: String,
+    /// True for forcing terms with an exponential factor `e^(a t)`, whose exponent
+    /// `a + i w` the step compares with the characteristic roots.
+    pub exponential: bool,
 }
 
 fn freq_ctx(f: &FrequencyCase) -> FreqCtx {
@@ -854,6 +857,7 @@ fn freq_ctx(f: &FrequencyCase) -> FreqCtx {
         resonant: f.multiplicity > 0,
         zero: f.frequency.is_zero(),
         reason: sentence(&Latex, &f.reason.sentence()),
+        exponential: !f.rate.is_zero(),
     }
 }
 
@@ -1558,6 +1562,9 @@ struct WorkedExample {
     numeric_regime: &'static str,
     /// The damping ratio with the numbers, LaTeX math (empty without).
     damping_zeta: String,
+    /// True when a forcing term has an exponential factor (its exponent, not its frequency,
+    /// is compared with the characteristic roots).
+    exponential_drive: bool,
     /// Transient, steady state, amplitude and phase (damped systems with numbers).
     steady: Option<SteadyCtx>,
     /// The transmissibilities or the normalised amplitude (base excitation, unbalance).
@@ -2259,6 +2266,11 @@ impl WorkedExample {
                 .map(constant_latex)
                 .unwrap_or_default(),
             numeric_regime: regime_id(d.numeric.as_ref().map_or(Regime::Undamped, |c| c.regime)),
+            exponential_drive: d
+                .general
+                .iter()
+                .chain(&d.numeric)
+                .any(|c| c.frequencies.iter().any(|f| !f.rate.is_zero())),
             steady: steady_ctx(d),
             ratios: ratios_ctx(d),
             plot,
