@@ -232,9 +232,12 @@ wd = { value = "sqrt(k/m - a^2)", unit = "rad/s" }"#,
     let d = derive(&text);
     assert_eq!(multiplicities(&d), vec![1], "the modification rule applies");
     // The response has a t e^(-t) sin(sqrt(99) t) term.
-    let response = d.response().expect("response").to_string();
+    let response = d.response().expect("response");
     assert!(
-        response.contains("t*sin(3*t*sqrt(11))*exp(-t)"),
+        response.terms().iter().any(|term| {
+            term.factors().contains(&harmonic::Expr::time())
+                && harmonic::print::text(term).contains("sin(3*t*sqrt(11))*exp(-t)")
+        }),
         "{response}"
     );
     let s = Complex64::new(-1.0, 99f64.sqrt());
