@@ -6,6 +6,7 @@
 
 pub mod derive;
 pub mod expr;
+pub mod fourier;
 pub mod model;
 pub mod parse;
 pub mod print;

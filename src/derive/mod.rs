@@ -7,11 +7,13 @@
 
 mod beats;
 mod damping;
+mod periodic;
 mod ratios;
 mod sweep;
 
 pub use beats::{Beats, Growth, BEATS_RELATIVE_DETUNING};
 pub use damping::{Damping, SteadyState};
+pub use periodic::{Fourier, FourierTerm};
 pub use ratios::{FrequencyRatio, FrequencyRatios, RatioKind};
 pub use sweep::{sweep, Sweep, SweepPoint};
 
@@ -243,6 +245,10 @@ pub struct Derivation {
     /// any other forcing).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ratios: Option<FrequencyRatios>,
+    /// A `[drive]` waveform's Fourier series and the response harmonic by harmonic (left out
+    /// of the JSON without a drive).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fourier: Option<Fourier>,
     /// Every step, in order.
     pub steps: StepLog,
 }
@@ -316,6 +322,14 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         );
         log.push(Rule::PlainRate, text, Vec::new());
     }
+
+    // 0b. A `[drive]` waveform: its Fourier series, as one more term of the balance (or one
+    // more generalised force) from here on.
+    let expanded = periodic::expand(model, &mut log);
+    let (model, series) = match &expanded {
+        Some((working, series)) => (working, series.as_slice()),
+        None => (model, &[][..]),
+    };
 
     // 1. The balance or Lagrange's equation, as labelled pieces of `lhs = rhs`, with the
     // prescribed motions substituted: after the balance as the file writes it, and into the
@@ -651,11 +665,28 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     );
 
     // 5. The forcing amplitudes per unit inertia: f(t) = sum of f_j g_j(t).
-    let (generic_forcing, amplitudes) = abbreviate_forcing(&f_t, model);
+    // With a `[drive]`, the general solution is found for one harmonic `f_n sin(n omega_0 t)`
+    // standing for all of them (by linearity the drive's response is their sum), so that its
+    // size does not grow with the number of harmonics; the numbers below solve them all.
+    let (generic_forcing, amplitudes) = match model.drive.as_ref().filter(|_| !series.is_empty()) {
+        Some(drive) => {
+            let own = Expr::div(&crate::fourier::sum(series), &a).expand();
+            let (rest, mut defs) = abbreviate_forcing(&Expr::sub(&f_t, &own).expand(), model);
+            let (shape, def) = periodic::representative(drive, &a);
+            defs.push(def);
+            (Expr::add([rest, shape]), defs)
+        }
+        None => abbreviate_forcing(&f_t, model),
+    };
     if !amplitudes.is_empty() {
+        let text = if model.drive.is_some() {
+            periodic::abbreviation_sentence()
+        } else {
+            "Abbreviate the forcing per unit inertia.".into()
+        };
         log.push_cited(
             Rule::ForcingAmplitude,
-            "Abbreviate the forcing per unit inertia.",
+            text,
             amplitudes.clone(),
             undamped_cite(&b, "(3)"),
         );
@@ -695,6 +726,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     let mut beats = None;
     let mut growth = None;
     let mut steady = Vec::new();
+    let mut fourier = None;
     let forcing_value = all_values.then(|| f_t.subs(&values).expand());
     if let (Some(wn), Some(fv)) = (&omega_n_value, &forcing_value) {
         log.set_stage(Stage::Numeric);
@@ -725,6 +757,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         if cases.len() == 1 {
             numeric = Some(cases.remove(0));
         }
+        fourier = periodic::response(model, series, numeric.as_ref(), Some(wn), &mut log);
         initial = Some((x0, v0));
     }
     let numbers = match (&omega_n_value, &damping_info) {
@@ -754,6 +787,9 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         steady_phase,
         &mut log,
     );
+    if fourier.is_none() {
+        fourier = periodic::response(model, series, None, None, &mut log);
+    }
     log.set_stage(Stage::Model);
     Ok(Derivation {
         model: owned,
@@ -783,6 +819,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         damping: damping_info,
         steady,
         ratios,
+        fourier,
         steps: log,
     })
 }

@@ -8,10 +8,12 @@
 
 use super::error::{closest, from_toml, ModelError};
 use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawPrescribed, RawTerm, Text};
-use super::raw::{RawExercise, RawVary};
+use super::raw::{RawDrive, RawExercise, RawVary};
 use super::{Approximation, Coordinate, Model, Motion, Parameter, Prescribed, System, Term};
-use super::{Ask, Exercise, Quantity, Vary, VaryValues};
+use super::{Ask, Exercise, PeriodicDrive, Quantity, Vary, VaryValues};
 use crate::expr::{EvalError, Expr, Rational, Symbol};
+use crate::fourier::Waveform;
+use crate::parse::MAX_HARMONICS;
 use crate::parse::{
     self, AstKind, AstNode, ParseError, Span, FUNCTIONS, MAX_EXPANDED_TERMS, MAX_EXPRESSION_TERMS,
     MAX_SYSTEM_TERMS,
@@ -844,6 +846,8 @@ impl Checker<'_> {
             }
         };
 
+        let drive = self.drive_of(raw.drive.as_ref(), &scope, motion, system.as_ref());
+
         let parameters = params
             .into_iter()
             .map(|p| {
@@ -877,6 +881,7 @@ impl Checker<'_> {
             initial_velocity: velocity?,
             rates: plain_rates(system.as_ref()?, &prescribed),
             prescribed,
+            drive: drive?,
             system: system?,
             exercise,
         })
@@ -2164,6 +2169,277 @@ impl Checker<'_> {
             dissipation: dissipation?,
             forces: forces?,
         })
+    }
+}
+
+// ----- [drive] ----------------------------------------------------------------------------------
+
+impl Checker<'_> {
+    /// `[drive]`, if the file has one: `Some(None)` without the table, `None` after an error.
+    fn drive_of(
+        &mut self,
+        raw: Option<&Spanned<RawDrive>>,
+        scope: &Scope,
+        motion: Option<Motion>,
+        system: Option<&System>,
+    ) -> Option<Option<PeriodicDrive>> {
+        let Some(raw) = raw else {
+            return Some(None);
+        };
+        let is_energy = matches!(system, Some(System::Energy { .. }));
+        // The unit of a balance term (inertia times the coordinate over s^2), or of a
+        // generalised force (energy over the coordinate).
+        let expected = match (motion, &scope.coord_dim) {
+            (_, Some(c)) if is_energy => Some(&energy() / c),
+            (Some(Motion::Translation), Some(c)) => {
+                Some(&(&Dimension::new(1, 0, 0) * c) / &seconds().powi(2))
+            }
+            (Some(Motion::Rotation), Some(c)) => {
+                Some(&(&Dimension::new(1, 2, 0) * c) / &seconds().powi(2))
+            }
+            _ => None,
+        };
+        let noun = if is_energy {
+            "generalised force"
+        } else if motion == Some(Motion::Rotation) {
+            "moment"
+        } else {
+            "force"
+        };
+        self.drive(raw, scope, expected.as_ref(), noun, system)
+            .map(Some)
+    }
+
+    /// Checks `[drive]`: a known waveform, an amplitude with the unit of the balance's terms
+    /// (`expected`), a positive period in s, `1..=MAX_HARMONICS` harmonics, and a label that no
+    /// term of the system uses.
+    fn drive(
+        &mut self,
+        raw: &Spanned<RawDrive>,
+        scope: &Scope,
+        expected: Option<&Dimension>,
+        noun: &str,
+        system: Option<&System>,
+    ) -> Option<PeriodicDrive> {
+        let table = span_of(raw);
+        let d = raw.get_ref();
+        let missing = |c: &mut Self, key: &str, example: &str| {
+            c.push(
+                ModelError::at(
+                    table,
+                    format!("[drive] has no `{key}`"),
+                    format!("no `{key}` in this table"),
+                )
+                .with_help(format!("add {key} = {example}")),
+            );
+        };
+        let names = Waveform::NAMES.map(|n| format!("\"{n}\"")).join(", ");
+        let waveform = match &d.waveform {
+            None => {
+                missing(
+                    self,
+                    "waveform",
+                    "\"square\" (or \"triangle\" or \"sawtooth\")",
+                );
+                None
+            }
+            Some(w) => match Waveform::from_name(w.get_ref()) {
+                Some(w) => Some(w),
+                None => {
+                    let text = w.get_ref();
+                    let help = match closest(text, Waveform::NAMES.into_iter()) {
+                        Some(best) => {
+                            format!("did you mean \"{best}\"? waveform is one of {names}")
+                        }
+                        None => format!("waveform is one of {names}"),
+                    };
+                    self.push(
+                        ModelError::at(
+                            span_of(w),
+                            format!("unknown waveform `{text}`"),
+                            "unknown waveform",
+                        )
+                        .with_help(help),
+                    );
+                    None
+                }
+            },
+        };
+        let amplitude = match &d.amplitude {
+            None => {
+                missing(self, "amplitude", "\"F0\" (the peak value, a parameter)");
+                None
+            }
+            Some(v) => self.drive_value(v, scope, "the amplitude of the drive", expected, noun),
+        };
+        let period = match &d.period {
+            None => {
+                missing(self, "period", "\"T\" (a parameter in s)");
+                None
+            }
+            Some(v) => self
+                .drive_value(
+                    v,
+                    scope,
+                    "the period of the drive",
+                    Some(&seconds()),
+                    "time",
+                )
+                .and_then(|(e, span)| self.positive_period(e, span, scope)),
+        };
+        let harmonics = match &d.harmonics {
+            None => {
+                missing(
+                    self,
+                    "harmonics",
+                    "5 (the number of nonzero terms of the series kept)",
+                );
+                None
+            }
+            Some(h) => {
+                let n = *h.get_ref();
+                let max = i64::from(MAX_HARMONICS);
+                if (1..=max).contains(&n) {
+                    u32::try_from(n).ok()
+                } else {
+                    let (message, label) = if n < 1 {
+                        (
+                            format!("the drive keeps {n} harmonics; a Fourier series needs at least one term"),
+                            "not a positive number of terms",
+                        )
+                    } else {
+                        (
+                            format!("the drive keeps {n} harmonics; at most {MAX_HARMONICS} are allowed"),
+                            "too many terms",
+                        )
+                    };
+                    self.push(
+                        ModelError::at(span_of(h), message, label).with_help(format!(
+                            "harmonics is the number of nonzero terms of the series kept, from 1 to {MAX_HARMONICS}"
+                        )),
+                    );
+                    None
+                }
+            }
+        };
+        let label = match &d.label {
+            Some(l) if l.get_ref().trim().is_empty() => {
+                self.push(ModelError::at(
+                    span_of(l),
+                    "the label of the drive is empty",
+                    "an empty label",
+                ));
+                None
+            }
+            Some(l) => Some((l.get_ref().clone(), span_of(l))),
+            None => Some((format!("periodic {noun}"), table)),
+        };
+        let label = label.and_then(|(label, span)| {
+            let taken = system.is_some_and(|s| s.terms().iter().any(|t| t.label == label));
+            if taken {
+                self.push(
+                    ModelError::at(
+                        span,
+                        format!("the drive's label `{label}` is the label of a term too"),
+                        "a label used before",
+                    )
+                    .with_help(
+                        "give the drive a label of its own, e.g. label = \"periodic drive\"",
+                    ),
+                );
+                return None;
+            }
+            Some(label)
+        });
+        Some(PeriodicDrive {
+            waveform: waveform?,
+            amplitude: amplitude?.0,
+            period: period?,
+            harmonics: harmonics?,
+            label: label?,
+            span: table,
+        })
+    }
+
+    /// The amplitude or the period of `[drive]`: an expression of numbers, `pi` and parameters
+    /// whose unit is `expected` (a plain number is taken in that unit).
+    fn drive_value(
+        &mut self,
+        value: &Spanned<Text>,
+        scope: &Scope,
+        what: &str,
+        expected: Option<&Dimension>,
+        noun: &str,
+    ) -> Option<(Expr, Span)> {
+        let parsed = self.parse_text(value, what)?;
+        let ok = self.symbols(&parsed, scope, Allow::CONSTANT, what);
+        let expr = parsed.expr.clone()?;
+        if !ok {
+            return None;
+        }
+        let span = parsed.loc.whole();
+        if let (true, Some(expected)) = (expr.has_symbols(), expected) {
+            let found = self.infer(&expr, scope, span, what)?;
+            if found != *expected {
+                self.push(
+                    ModelError::at(
+                        span,
+                        format!("{what} is {}, expected {}", show(&found), show(expected)),
+                        format!("{} here, {} expected", show(&found), show(expected)),
+                    )
+                    .with_help(format!(
+                        "the {} is a {noun}: use a parameter with unit {}",
+                        if noun == "time" {
+                            "period"
+                        } else {
+                            "amplitude (the peak value)"
+                        },
+                        show(expected)
+                    )),
+                );
+                return None;
+            }
+        }
+        Some((expr, span))
+    }
+
+    /// The period, if it is positive with the parameters' values (or has no value to test).
+    fn positive_period(&mut self, period: Expr, span: Span, scope: &Scope) -> Option<Expr> {
+        let values: BTreeMap<Symbol, Expr> = scope
+            .params
+            .iter()
+            .filter_map(|p| p.value.clone().map(|v| (Symbol::new(&p.name), v)))
+            .collect();
+        let value = period.subs(&values);
+        if value.has_symbols() {
+            return Some(period);
+        }
+        match value.eval_f64(&BTreeMap::new()) {
+            Ok(v) if v > 0.0 && v.is_finite() => Some(period),
+            Ok(v) => {
+                self.push(
+                    ModelError::at(
+                        span,
+                        format!("the period of the drive is {}, which is not positive", show_value(v)),
+                        format!("{} s with the parameters' values", show_value(v)),
+                    )
+                    .with_help("a period is a positive time in s, e.g. period = \"T\" with T = { value = \"0.5\", unit = \"s\" }"),
+                );
+                None
+            }
+            Err(_) => Some(period),
+        }
+    }
+}
+
+/// A float for a message: up to six significant digits.
+fn show_value(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
     }
 }
 

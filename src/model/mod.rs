@@ -337,6 +337,30 @@ pub struct Model {
     /// `[exercise]`, for `harmonic variants` (not part of the derivation, so not in its JSON).
     #[serde(skip)]
     pub exercise: Option<Exercise>,
+    /// `[drive]`: a standard periodic waveform acting as one more term of the balance (or
+    /// generalised force), expanded by `derive` into its Fourier series (left out of the JSON
+    /// when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drive: Option<PeriodicDrive>,
+}
+
+/// A standard periodic waveform driving the system (`[drive]`): a force for a translation, a
+/// moment for a rotation, a generalised force with `[energy]`.
+#[derive(Clone, Debug, Serialize)]
+pub struct PeriodicDrive {
+    /// The waveform.
+    pub waveform: crate::fourier::Waveform,
+    /// The peak value `A`, in parameters (checked to have the balance terms' unit).
+    pub amplitude: Expr,
+    /// The period `T`, in parameters, in s (positive with the file's numbers).
+    pub period: Expr,
+    /// The number of nonzero terms of the series kept, `1..=MAX_HARMONICS`.
+    pub harmonics: u32,
+    /// The label of the term it brings to the balance.
+    pub label: String,
+    /// Where `[drive]` is in the file.
+    #[serde(skip)]
+    pub span: Span,
 }
 
 impl Model {

@@ -26,6 +26,19 @@ pub(super) struct RawFile {
     pub energy: Option<Spanned<RawEnergy>>,
     /// What `harmonic variants` asks and how it keeps the variants sensible.
     pub exercise: Option<Spanned<RawExercise>>,
+    /// A standard periodic waveform driving the system, expanded into its Fourier series.
+    pub drive: Option<Spanned<RawDrive>>,
+}
+
+/// `[drive]`: `waveform = "square"`, `amplitude`, `period`, `harmonics`, optional `label`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawDrive {
+    pub waveform: Option<Spanned<String>>,
+    pub amplitude: Option<Spanned<Text>>,
+    pub period: Option<Spanned<Text>>,
+    pub harmonics: Option<Spanned<i64>>,
+    pub label: Option<Spanned<String>>,
 }
 
 /// `[exercise]`.

@@ -28,6 +28,8 @@ pub enum Rule {
     SmallAngle,
     /// Products of sinusoids in the forcing rewritten as sums (product-to-sum identities).
     ProductToSum,
+    /// A `[drive]` waveform expanded into its truncated Fourier series.
+    FourierSeries,
     /// The equation collected as `a q'' + b q' + c q = F(t)`.
     EquationOfMotion,
     /// Divided by the inertia coefficient.
@@ -69,6 +71,9 @@ pub enum Rule {
     Beats,
     /// The growing envelope at resonance.
     Resonance,
+    /// The response to a periodic drive read harmonic by harmonic, with the harmonic nearest
+    /// resonance.
+    HarmonicResponse,
     /// Numbers substituted for the parameters.
     Numeric,
     /// The solution substituted back into the equation of motion and the initial conditions.
@@ -86,6 +91,7 @@ impl Rule {
             Rule::PlainRate => "plain-rate",
             Rule::SmallAngle => "small-angle",
             Rule::ProductToSum => "product-to-sum",
+            Rule::FourierSeries => "fourier-series",
             Rule::EquationOfMotion => "equation-of-motion",
             Rule::StandardForm => "standard-form",
             Rule::NaturalFrequency => "natural-frequency",
@@ -106,6 +112,7 @@ impl Rule {
             Rule::Response => "response",
             Rule::Beats => "beats",
             Rule::Resonance => "resonance",
+            Rule::HarmonicResponse => "harmonic-response",
             Rule::Numeric => "numeric",
             Rule::Check => "check",
         }
