@@ -2420,7 +2420,7 @@ impl Checker<'_> {
                 self.push(
                     ModelError::at(
                         span,
-                        format!("the period of the drive is {}, which is not positive", show_value(v)),
+                        format!("the period of the drive is {} s, which is not positive", show_value(v)),
                         format!("{} s with the parameters' values", show_value(v)),
                     )
                     .with_help("a period is a positive time in s, e.g. period = \"T\" with T = { value = \"0.5\", unit = \"s\" }"),
