@@ -220,6 +220,17 @@ struct PageContext {
     explore: Option<ExploreContext>,
     /// Why there is no interactive part, as HTML (empty when there is one).
     no_explore: String,
+    /// A `[drive]` waveform: the response harmonic by harmonic.
+    fourier: Option<FourierPage>,
+}
+
+/// The response to a `[drive]` waveform, harmonic by harmonic.
+#[derive(Debug, Serialize)]
+struct FourierPage {
+    /// The sentence of the step `harmonic-response`, HTML.
+    note: String,
+    /// The bar chart of the amplitudes, inline SVG.
+    chart: String,
 }
 
 /// The problem statement.
@@ -326,16 +337,107 @@ fn page(d: &Derivation) -> PageContext {
         Ok(e) => (Some(e), String::new()),
         Err(why) => (None, why),
     };
+    let mut problem = problem(d);
+    if let Some(f) = &d.fourier {
+        let count = f.terms.len();
+        problem.terms.push(LabelledContext {
+            label: escape_html(&f.label),
+            math: format!(
+                "a {} wave of peak value {} and period {}, replaced by the first {count} nonzero term{} of its Fourier series",
+                f.waveform.name(),
+                inline(&print::mathml(&f.amplitude)),
+                inline(&print::mathml(&f.period)),
+                if count == 1 { "" } else { "s" }
+            ),
+        });
+    }
     PageContext {
+        fourier: fourier_page(d),
         title: escape_html(&d.model.title),
         file: escape_html(&d.model.file),
         duration: number(d.model.duration),
-        problem: problem(d),
+        problem,
         solution: solution(d),
         stages: stages(d),
         explore,
         no_explore,
     }
+}
+
+/// The bar chart of the response's amplitude per harmonic (the harmonic nearest resonance in
+/// red), from `Derivation::fourier`.
+fn fourier_page(d: &Derivation) -> Option<FourierPage> {
+    let f = d.fourier.as_ref()?;
+    let step = d
+        .steps
+        .steps()
+        .iter()
+        .find(|s| s.rule == crate::steps::Rule::HarmonicResponse)?;
+    let note = print::sentence::sentence(&super::sentence::Html, &step.text);
+    let bars: Vec<(u32, f64)> = f
+        .terms
+        .iter()
+        .filter_map(|t| t.amplitude_value.map(|x| (t.n, x)))
+        .collect();
+    let top = bars.iter().map(|b| b.1).fold(0.0, f64::max);
+    if !(top.is_finite() && top > 0.0) {
+        return Some(FourierPage {
+            note,
+            chart: String::new(),
+        });
+    }
+    let y_max = nice_ceil(top);
+    let n_max = f.terms.last().map_or(1, |t| t.n) + 1;
+    let (left, right, top_px, bottom) = (70.0, 940.0, 20.0, 250.0);
+    let x_of = |n: f64| left + (right - left) * n / f64::from(n_max);
+    let y_of = |v: f64| bottom - (bottom - top_px) * v / y_max;
+    let unit = unit_text(&d.model.coordinate.unit);
+    let mut svg = format!(
+        "<svg class=\"bars\" viewBox=\"0 0 960 290\" role=\"img\" aria-labelledby=\"bars-title bars-desc\">\n\
+         <title id=\"bars-title\">Amplitude of the response per harmonic</title>\n\
+         <desc id=\"bars-desc\">One bar per kept harmonic n of the drive: the amplitude of the particular solution at n times the fundamental frequency{}; the harmonic nearest the natural frequency is red.</desc>\n",
+        if unit.is_empty() { String::new() } else { format!(", in {unit}") }
+    );
+    for k in 0..=4 {
+        let v = y_max * f64::from(k) / 4.0;
+        let y = y_of(v);
+        svg.push_str(&format!(
+            "<line x1=\"{left}\" x2=\"{right}\" y1=\"{y:.1}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\" font-size=\"13\">{}</text>\n",
+            left - 6.0,
+            y + 4.0,
+            number(v)
+        ));
+    }
+    let width = ((right - left) / f64::from(n_max) * 0.6).clamp(3.0, 40.0);
+    for (n, x) in &bars {
+        let cx = x_of(f64::from(*n));
+        let y = y_of(*x);
+        let fill = if f.closest == Some(*n) {
+            "#b22"
+        } else {
+            "#236"
+        };
+        svg.push_str(&format!(
+            "<rect x=\"{:.1}\" y=\"{y:.1}\" width=\"{width:.1}\" height=\"{:.1}\" fill=\"{fill}\"><title>n = {n}: {}</title></rect>\n",
+            cx - width / 2.0,
+            bottom - y,
+            number(*x)
+        ));
+        svg.push_str(&format!(
+            "<text x=\"{cx:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"13\">{n}</text>\n",
+            bottom + 18.0
+        ));
+    }
+    svg.push_str(&format!(
+        "<line x1=\"{left}\" x2=\"{right}\" y1=\"{bottom}\" y2=\"{bottom}\" stroke=\"#333\"/>\n\
+         <text x=\"{:.1}\" y=\"284\" text-anchor=\"middle\" font-size=\"14\">harmonic n</text>\n\
+         <text x=\"16\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"14\" transform=\"rotate(-90 16 {:.1})\">amplitude{}</text>\n</svg>",
+        (left + right) / 2.0,
+        (top_px + bottom) / 2.0,
+        (top_px + bottom) / 2.0,
+        if unit.is_empty() { String::new() } else { format!(" ({unit})") }
+    ));
+    Some(FourierPage { note, chart: svg })
 }
 
 /// `f(args)` in MathML, with brackets that do not stretch (as the printer sets them around
@@ -939,6 +1041,10 @@ fn frequencies(plan: &Plan) -> Vec<Expr> {
 /// The driving parameter: the only parameter with a value in the first nonzero forcing
 /// frequency, with that frequency.
 fn drive_param<'a>(d: &'a Derivation, plan: &Plan) -> Option<(&'a Parameter, Expr)> {
+    // A waveform's frequencies are all set by its period: no driving-frequency parameter.
+    if d.model.drive.is_some() {
+        return None;
+    }
     let first = frequencies(plan).into_iter().next()?;
     let in_freq = first.symbols();
     let mut candidates = d

@@ -1450,6 +1450,9 @@ struct VerifyCtx {
 /// Everything the worked-example template reads.
 #[derive(Debug, Serialize)]
 struct WorkedExample {
+    /// A `[drive]` waveform: its series, the plot of the truncated drive and the response's
+    /// harmonics.
+    fourier: Option<FourierCtx>,
     title: String,
     file: String,
     name: String,
@@ -2138,6 +2141,7 @@ impl WorkedExample {
             .map(|s| latex(&Expr::var(s)))
             .collect();
         WorkedExample {
+            fourier: fourier_ctx(d),
             title: escape_latex(&m.title),
             file: escape_latex(&m.file),
             name: escape_latex(&m.name),
@@ -2436,6 +2440,111 @@ fn plot_number(x: f64) -> String {
     let mut out = Vec::new();
     push_plot_number(&mut out, x);
     ascii_string(out)
+}
+
+/// A `[drive]` waveform in the worked example.
+#[derive(Debug, Serialize)]
+struct FourierCtx {
+    /// The drive's label, escaped.
+    label: String,
+    /// `square`, `triangle` or `sawtooth`.
+    waveform: &'static str,
+    /// The peak value and the period, LaTeX math.
+    amplitude: String,
+    period: String,
+    /// The number of kept terms.
+    count: usize,
+    /// The drive's symbol in the balance (`F` or `M`), LaTeX math.
+    symbol: String,
+    /// The step `fourier-series`: its sentence and equations.
+    series_text: String,
+    series: Vec<Row>,
+    /// Over two periods: `t series exact` rows for pgfplots (empty without numbers).
+    table: String,
+    /// `2 T`, seconds.
+    t_max: String,
+    /// The step `harmonic-response`, if solved with numbers.
+    response_text: String,
+    response: Vec<Row>,
+    /// Per harmonic: `n`, `n omega_0`, `b_n`, `C_n` (or empty at resonance), `r_n`.
+    harmonics: Vec<[String; 5]>,
+    /// `(n,C_n)` coordinates of the bar chart.
+    bars: String,
+    /// The largest harmonic index kept.
+    n_max: u32,
+    /// The unit of the drive (`N` or `N m`), LaTeX text.
+    drive_unit: &'static str,
+}
+
+fn fourier_ctx(d: &Derivation) -> Option<FourierCtx> {
+    let f = d.fourier.as_ref()?;
+    let series = first_step(d, Stage::Model, Rule::FourierSeries).map(|(_, s)| s)?;
+    let response = first_step(d, Stage::Numeric, Rule::HarmonicResponse).map(|(_, s)| s);
+    let mut table = String::new();
+    let mut t_max = String::new();
+    if let Some(period) = f.period_value() {
+        let samples = 480;
+        t_max = plot_number(2.0 * period);
+        table.push_str("t series exact \\\\ ");
+        for i in 0..=samples {
+            let t = 2.0 * period * f64::from(i) / f64::from(samples);
+            if let Some((sum, exact)) = f.values_at(t) {
+                table.push_str(&format!(
+                    "{} {} {} \\\\ ",
+                    plot_number(t),
+                    plot_number(sum),
+                    plot_number(exact)
+                ));
+            }
+        }
+    }
+    let mut bars = String::new();
+    let harmonics = f
+        .terms
+        .iter()
+        .map(|t| {
+            let show = |v: Option<f64>| v.map(decimal).unwrap_or_default();
+            if let Some(x) = t.amplitude_value {
+                bars.push_str(&format!("({},{})", t.n, plot_number(x)));
+            }
+            [
+                t.n.to_string(),
+                show(t.frequency_value.as_ref().and_then(value)),
+                show(t.coefficient_value.as_ref().and_then(value)),
+                show(t.amplitude_value),
+                show(t.ratio),
+            ]
+        })
+        .collect();
+    let symbol = match d.model.coordinate.motion {
+        Motion::Translation => "F",
+        Motion::Rotation => "M",
+    };
+    Some(FourierCtx {
+        label: escape_latex(&f.label),
+        waveform: f.waveform.name(),
+        amplitude: latex(&f.amplitude),
+        period: latex(&f.period),
+        count: f.terms.len(),
+        symbol: latex(&Expr::var(symbol)),
+        series_text: sentence(&Latex, &series.text),
+        series: series.equations.iter().map(row).collect(),
+        table,
+        t_max,
+        response_text: response
+            .map(|s| sentence(&Latex, &s.text))
+            .unwrap_or_default(),
+        response: response
+            .map(|s| s.equations.iter().map(row).collect())
+            .unwrap_or_default(),
+        harmonics,
+        bars,
+        n_max: f.terms.last().map_or(1, |t| t.n),
+        drive_unit: match d.model.coordinate.motion {
+            Motion::Translation => "N",
+            Motion::Rotation => "N\\,m",
+        },
+    })
 }
 
 /// Significant digits of a [`plot_number`].
