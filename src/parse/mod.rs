@@ -69,8 +69,11 @@ pub const MAX_EXPRESSION_TERMS: usize = 1000;
 /// expanded (checked by the model layer): `(a+b+c+d)^60` would give 39711,
 /// `(x+a)^40*(y+b)^40` 1681, and twelve fractions `1/(a_i+b_i)` 24576.
 pub const MAX_EXPANDED_TERMS: u64 = 1000;
-/// The most nonzero terms of a `[drive]` waveform's Fourier series (`harmonics`).
-pub const MAX_HARMONICS: u32 = 50;
+/// The most nonzero terms of a `[drive]` waveform's Fourier series (`harmonics`). With damping
+/// the exact numeric solution's cost grows about as the fourth power of the count (the
+/// initial-condition constants sum one exact fraction in pi per harmonic, and their numbers
+/// grow): 25 take about 2 s in a release build, 30 about 4 s, 50 would take 35 s.
+pub const MAX_HARMONICS: u32 = 30;
 /// The functions of the expression language, in the order error messages list them.
 pub const FUNCTIONS: [&str; 5] = ["sin", "cos", "tan", "exp", "sqrt"];
 
