@@ -1826,7 +1826,7 @@ fn ratios_ctx(d: &Derivation) -> Option<RatiosCtx> {
         .damping
         .as_ref()
         .and_then(|z| z.zeta_value.as_ref())
-        .and_then(|z| value(z))
+        .and_then(value)
         .unwrap_or(0.0);
     let r_max = match ratios.ratio {
         Some(r) if r > 2.4 => (1.25 * r).ceil(),
