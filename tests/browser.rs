@@ -164,6 +164,14 @@ fn derivation_names() -> Vec<String> {
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        // A `[drive]` waveform's page has no driving-frequency slider (its period sets every
+        // frequency), so the slider cases below do not apply to it.
+        .filter(|n| {
+            let text =
+                std::fs::read_to_string(Path::new(ROOT).join(format!("derivations/{n}.toml")))
+                    .unwrap_or_default();
+            !text.lines().any(|l| l.trim() == "[drive]")
+        })
         .collect();
     names.sort();
     names

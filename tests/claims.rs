@@ -116,6 +116,11 @@ fn steady_state_amplitude_and_phase_match_the_integrated_response() {
         };
         // Long enough that the transient is below 1e-12 of its start.
         let t_end = 28.0 / slowest;
+        // A `[drive]` has one steady state per harmonic; tests/waveform.rs checks each
+        // against the transfer function.
+        if d.fourier.is_some() {
+            continue;
+        }
         let freqs: Vec<f64> = d.steady.iter().map(|s| num(&s.frequency)).collect();
         assert_eq!(freqs.len(), 1, "{name}: one driving frequency expected");
         let w = freqs[0];

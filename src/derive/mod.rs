@@ -265,6 +265,19 @@ impl Derivation {
     /// when no general case matches.
     pub fn applying_case(&self) -> Option<usize> {
         let numeric = self.numeric.as_ref()?;
+        // With a `[drive]` the general case solves one representative harmonic
+        // `n omega_0`: it applies when the numbers make some harmonic resonant exactly when
+        // its own multiplicity says so.
+        if let Some(f) = &self.fourier {
+            let resonant = f.terms.iter().any(|t| t.resonant);
+            let representative = Expr::mul([Expr::var("n"), Expr::var("omega_0")]);
+            return self.general.iter().position(|c| {
+                c.regime == numeric.regime
+                    && c.frequencies.iter().any(|fr| {
+                        fr.frequency == representative && (fr.multiplicity > 0) == resonant
+                    })
+            });
+        }
         let mut values = self.model.values();
         // A resonant case writes its frequency as omega_n.
         values.insert(Symbol::new("omega_n"), self.standard.omega_n_value.clone()?);
@@ -751,13 +764,15 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
             growth = beats::growth(case, &mut log);
             steady = damping::steady_state(case, q, &mut log);
         }
+        if let [case] = cases.as_slice() {
+            fourier = periodic::response(model, series, Some(case), Some(wn), &mut log);
+        }
         for case in &cases {
             check(&problem, case, &BTreeMap::new(), &mut log, true)?;
         }
         if cases.len() == 1 {
             numeric = Some(cases.remove(0));
         }
-        fourier = periodic::response(model, series, numeric.as_ref(), Some(wn), &mut log);
         initial = Some((x0, v0));
     }
     let numbers = match (&omega_n_value, &damping_info) {
