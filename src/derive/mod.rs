@@ -7,11 +7,13 @@
 
 mod beats;
 mod damping;
+mod periodic;
 mod ratios;
 mod sweep;
 
 pub use beats::{Beats, Growth, BEATS_RELATIVE_DETUNING};
 pub use damping::{Damping, SteadyState};
+pub use periodic::{Fourier, FourierTerm};
 pub use ratios::{FrequencyRatio, FrequencyRatios, RatioKind};
 pub use sweep::{sweep, Sweep, SweepPoint};
 
@@ -255,6 +257,10 @@ pub struct Derivation {
     /// any other forcing).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ratios: Option<FrequencyRatios>,
+    /// A `[drive]` waveform's Fourier series and the response harmonic by harmonic (left out
+    /// of the JSON without a drive).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fourier: Option<Fourier>,
     /// Every step, in order.
     pub steps: StepLog,
 }
@@ -271,6 +277,19 @@ impl Derivation {
     /// when no general case matches.
     pub fn applying_case(&self) -> Option<usize> {
         let numeric = self.numeric.as_ref()?;
+        // With a `[drive]` the general case solves one representative harmonic
+        // `n omega_0`: it applies when the numbers make some harmonic resonant exactly when
+        // its own multiplicity says so.
+        if let Some(f) = &self.fourier {
+            let resonant = f.terms.iter().any(|t| t.resonant);
+            let representative = Expr::mul([Expr::var("n"), Expr::var("omega_0")]);
+            return self.general.iter().position(|c| {
+                c.regime == numeric.regime
+                    && c.frequencies.iter().any(|fr| {
+                        fr.frequency == representative && (fr.multiplicity > 0) == resonant
+                    })
+            });
+        }
         let mut values = self.model.values();
         // A resonant case writes its frequency as omega_n.
         values.insert(Symbol::new("omega_n"), self.standard.omega_n_value.clone()?);
@@ -398,6 +417,14 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         );
         log.push(Rule::PlainRate, text, Vec::new());
     }
+
+    // 0b. A `[drive]` waveform: its Fourier series, as one more term of the balance (or one
+    // more generalised force) from here on.
+    let expanded = periodic::expand(model, &mut log);
+    let (model, series) = match &expanded {
+        Some((working, series)) => (working, series.as_slice()),
+        None => (model, &[][..]),
+    };
 
     // 1. The balance or Lagrange's equation, as labelled pieces of `lhs = rhs`, with the
     // prescribed motions substituted: after the balance as the file writes it, and into the
@@ -745,11 +772,28 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     );
 
     // 5. The forcing amplitudes per unit inertia: f(t) = sum of f_j g_j(t).
-    let (generic_forcing, amplitudes) = abbreviate_forcing(&f_t, model);
+    // With a `[drive]`, the general solution is found for one harmonic `f_n sin(n omega_0 t)`
+    // standing for all of them (by linearity the drive's response is their sum), so that its
+    // size does not grow with the number of harmonics; the numbers below solve them all.
+    let (generic_forcing, amplitudes) = match model.drive.as_ref().filter(|_| !series.is_empty()) {
+        Some(drive) => {
+            let own = Expr::div(&crate::fourier::sum(series), &a).expand();
+            let (rest, mut defs) = abbreviate_forcing(&Expr::sub(&f_t, &own).expand(), model);
+            let (shape, def) = periodic::representative(drive, &a);
+            defs.push(def);
+            (Expr::add([rest, shape]), defs)
+        }
+        None => abbreviate_forcing(&f_t, model),
+    };
     if !amplitudes.is_empty() {
+        let text = if model.drive.is_some() {
+            periodic::abbreviation_sentence()
+        } else {
+            "Abbreviate the forcing per unit inertia.".into()
+        };
         log.push_cited(
             Rule::ForcingAmplitude,
-            "Abbreviate the forcing per unit inertia.",
+            text,
             amplitudes.clone(),
             undamped_cite(&b, "(3)"),
         );
@@ -801,6 +845,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     let mut beats = None;
     let mut growth = None;
     let mut steady = Vec::new();
+    let mut fourier = None;
     let forcing_value = all_values.then(|| f_t.subs(&values).expand());
     if let (Some(wn), Some(fv)) = (&omega_n_value, &forcing_value) {
         log.set_stage(Stage::Numeric);
@@ -839,6 +884,9 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
             };
             ratios = ratios::frequency_ratios(model, &ratio_input, numbers, steady_phase, &mut log);
         }
+        if let [case] = cases.as_slice() {
+            fourier = periodic::response(model, series, Some(case), Some(wn), &mut log);
+        }
         for case in &cases {
             check(&problem, case, &BTreeMap::new(), &mut log, true)?;
         }
@@ -846,6 +894,9 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
             numeric = Some(cases.remove(0));
         }
         initial = Some((x0, v0));
+    }
+    if fourier.is_none() {
+        fourier = periodic::response(model, series, None, None, &mut log);
     }
     log.set_stage(Stage::Model);
     Ok(Derivation {
@@ -876,6 +927,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         damping: damping_info,
         steady,
         ratios,
+        fourier,
         steps: log,
     })
 }

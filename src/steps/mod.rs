@@ -30,6 +30,8 @@ pub enum Rule {
     SmallAngle,
     /// Products of sinusoids in the forcing rewritten as sums (product-to-sum identities).
     ProductToSum,
+    /// A `[drive]` waveform expanded into its truncated Fourier series.
+    FourierSeries,
     /// The equation collected as `a q'' + b q' + c q = F(t)`.
     EquationOfMotion,
     /// Divided by the inertia coefficient.
@@ -71,6 +73,9 @@ pub enum Rule {
     Beats,
     /// The growing envelope at resonance.
     Resonance,
+    /// The response to a periodic drive read harmonic by harmonic, with the harmonic nearest
+    /// resonance.
+    HarmonicResponse,
     /// Numbers substituted for the parameters.
     Numeric,
     /// The solution substituted back into the equation of motion and the initial conditions.
@@ -89,6 +94,7 @@ impl Rule {
             Rule::PlainRate => "plain-rate",
             Rule::SmallAngle => "small-angle",
             Rule::ProductToSum => "product-to-sum",
+            Rule::FourierSeries => "fourier-series",
             Rule::EquationOfMotion => "equation-of-motion",
             Rule::StandardForm => "standard-form",
             Rule::NaturalFrequency => "natural-frequency",
@@ -109,6 +115,7 @@ impl Rule {
             Rule::Response => "response",
             Rule::Beats => "beats",
             Rule::Resonance => "resonance",
+            Rule::HarmonicResponse => "harmonic-response",
             Rule::Numeric => "numeric",
             Rule::Check => "check",
         }
