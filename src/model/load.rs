@@ -252,12 +252,12 @@ fn reserved(name: &str) -> Option<String> {
         Some("`pi` is the constant π and cannot be redefined".to_string())
     } else if FUNCTIONS.contains(&name) {
         Some(format!("`{name}` is a function and cannot be a symbol"))
-    } else if let Some(meaning) = DERIVED.iter().find(|(n, _)| *n == name).map(|(_, m)| m) {
-        Some(format!(
-            "`{name}` is {meaning}, which the derivation defines itself; give the parameter another name"
-        ))
     } else {
-        None
+        DERIVED.iter().find(|(n, _)| *n == name).map(|(_, meaning)| {
+            format!(
+                "`{name}` is {meaning}, which the derivation defines itself; give the parameter another name"
+            )
+        })
     }
 }
 

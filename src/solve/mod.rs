@@ -1155,7 +1155,9 @@ fn reduce_product(trigs: &[(Func, Expr)]) -> Expr {
 /// Groups the forcing by frequency. Phases `cos(w t + phi)` are expanded by angle addition.
 fn classify(forcing: &Expr) -> Result<Vec<Group>, SolveError> {
     let expanded = expand_phases(&forcing.expand())?.expand();
-    let mut groups: BTreeMap<(Expr, Expr), BTreeMap<(u32, Trig), Vec<Expr>>> = BTreeMap::new();
+    // (rate, frequency) -> (power of t, trig) -> coefficient terms.
+    type Terms = BTreeMap<(u32, Trig), Vec<Expr>>;
+    let mut groups: BTreeMap<(Expr, Expr), Terms> = BTreeMap::new();
     if expanded.is_zero() {
         return Ok(Vec::new());
     }
