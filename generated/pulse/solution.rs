@@ -6,23 +6,36 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! k*x + m*x'' = F0*t*exp(-t/tau)/tau
-//! x'' + x*omega_n^2 = f0*t*exp(-t/tau)
+//! c*x' + k*x + m*x'' = F0*t*exp(-t/tau)/tau
+//! x'' + 2*omega_n*x'*zeta + x*omega_n^2 = f0*t*exp(-t/tau)
 //! omega_n = sqrt(k/m)
+//! zeta = c/(2*sqrt(k*m))
+//! omega_d = omega_n*sqrt(-zeta^2 + 1) (when zeta < 1)
 //! f0 = F0/(m*tau)
 //! ```
 //!
 //! General response, with x0 = x(0) and v0 = x'(0):
 //!
 //! ```text
-//! x(t) = f0*t*exp(-t/tau)/(omega_n^2 + 1/tau^2) + 2*f0*sin(omega_n*t)/(omega_n*tau^2*(omega_n^2 + 1/tau^2)^2) - f0*sin(omega_n*t)/(omega_n*(omega_n^2 + 1/tau^2)) - 2*f0*cos(omega_n*t)/(tau*(omega_n^2 + 1/tau^2)^2) + 2*f0*exp(-t/tau)/(tau*(omega_n^2 + 1/tau^2)^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//! if zeta < 1:
+//!     x(t) = -4*f0*omega_n*zeta*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2) + 2*f0*omega_n*zeta*cos(omega_d*t)*exp(-omega_n*t*zeta)/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2 - 2*f0*omega_n*zeta*exp(-t/tau)/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2 + f0*t*exp(-t/tau)/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2) + 2*f0*omega_n^2*zeta^2*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2) + 2*f0*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*tau^2*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2) - f0*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)) - 2*f0*cos(omega_d*t)*exp(-omega_n*t*zeta)/(tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2) + 2*f0*exp(-t/tau)/(tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2) + omega_n*x0*zeta*sin(omega_d*t)*exp(-omega_n*t*zeta)/omega_d + v0*sin(omega_d*t)*exp(-omega_n*t*zeta)/omega_d + x0*cos(omega_d*t)*exp(-omega_n*t*zeta)
+//! if zeta = 1 and -1/tau != -omega_n:
+//!     x(t) = -4*f0*omega_n*t*exp(-omega_n*t)/(tau*(-2*omega_n/tau + omega_n^2 + 1/tau^2)^2) + 2*f0*omega_n*exp(-omega_n*t)/(-2*omega_n/tau + omega_n^2 + 1/tau^2)^2 - 2*f0*omega_n*exp(-t/tau)/(-2*omega_n/tau + omega_n^2 + 1/tau^2)^2 + 2*f0*t*omega_n^2*exp(-omega_n*t)/(-2*omega_n/tau + omega_n^2 + 1/tau^2)^2 + 2*f0*t*exp(-omega_n*t)/(tau^2*(-2*omega_n/tau + omega_n^2 + 1/tau^2)^2) - f0*t*exp(-omega_n*t)/(-2*omega_n/tau + omega_n^2 + 1/tau^2) + f0*t*exp(-t/tau)/(-2*omega_n/tau + omega_n^2 + 1/tau^2) - 2*f0*exp(-omega_n*t)/(tau*(-2*omega_n/tau + omega_n^2 + 1/tau^2)^2) + 2*f0*exp(-t/tau)/(tau*(-2*omega_n/tau + omega_n^2 + 1/tau^2)^2) + omega_n*t*x0*exp(-omega_n*t) + t*v0*exp(-omega_n*t) + x0*exp(-omega_n*t)
+//! if zeta = 1 and -1/tau = -omega_n:
+//!     x(t) = f0*t^3*exp(-omega_n*t)/6 + omega_n*t*x0*exp(-omega_n*t) + t*v0*exp(-omega_n*t) + x0*exp(-omega_n*t)
+//! if zeta > 1 and -1/tau != -omega_n*zeta + omega_n*sqrt(zeta^2 - 1) and -1/tau != -omega_n*zeta - omega_n*sqrt(zeta^2 - 1):
+//!     x(t) = 2*f0*omega_n*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - 2*f0*omega_n*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*omega_n*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2 + f0*omega_n*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2 - 2*f0*omega_n*zeta*exp(-t/tau)/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2 + f0*t*exp(-t/tau)/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2) - f0*omega_n^2*zeta^2*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/((-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*omega_n^2*zeta^2*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/((-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(tau^2*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(tau^2*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2) - f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2) + 2*f0*exp(-t/tau)/(tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)^2) + f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - omega_n*x0*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + omega_n*x0*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - v0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + v0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + x0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2 + x0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2
+//! if zeta > 1 and -1/tau = -omega_n*zeta + omega_n*sqrt(zeta^2 - 1):
+//!     x(t) = -f0*t*exp(-omega_n*t*zeta + omega_n*t*sqrt(zeta^2 - 1))/(4*omega_n^2*(zeta^2 - 1)) - f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(8*omega_n^2*(zeta^2 - 1)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(8*omega_n^2*(zeta^2 - 1)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*t^2*exp(-omega_n*t*zeta + omega_n*t*sqrt(zeta^2 - 1))/(4*omega_n*sqrt(zeta^2 - 1)) - omega_n*x0*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + omega_n*x0*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - v0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + v0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + x0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2 + x0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2
+//! if zeta > 1 and -1/tau = -omega_n*zeta - omega_n*sqrt(zeta^2 - 1):
+//!     x(t) = -f0*t*exp(-omega_n*t*zeta - omega_n*t*sqrt(zeta^2 - 1))/(4*omega_n^2*(zeta^2 - 1)) - f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(8*omega_n^2*(zeta^2 - 1)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(8*omega_n^2*(zeta^2 - 1)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*t^2*exp(-omega_n*t*zeta - omega_n*t*sqrt(zeta^2 - 1))/(4*omega_n*sqrt(zeta^2 - 1)) - omega_n*x0*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + omega_n*x0*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - v0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + v0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + x0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2 + x0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
 //!
 //! ```text
 //! omega_n = 20 rad/s
-//! x(t) = 2*t*exp(-10*t)/5 - 3*sin(20*t)/250 - 2*cos(20*t)/125 + 2*exp(-10*t)/125
+//! x(t) = 5*t*exp(-10*t)/12 - 53*sqrt(399)*sin(t*sqrt(399))*exp(-t)/76608 - cos(t*sqrt(399))*exp(-t)/64 + exp(-10*t)/64
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -34,21 +47,21 @@ pub const NATURAL_FREQUENCY: f64 = 20.0;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = 2*t*exp(-10*t)/5 - 3*sin(20*t)/250 - 2*cos(20*t)/125 + 2*exp(-10*t)/125
+/// x(t) = 5*t*exp(-10*t)/12 - 53*sqrt(399)*sin(t*sqrt(399))*exp(-t)/76608 - cos(t*sqrt(399))*exp(-t)/64 + exp(-10*t)/64
 /// ```
 pub fn position(t: f64) -> f64 {
-    let (sin_1, cos_1) = (20.0 * t).sin_cos();
-    -(2.0 / 125.0) * cos_1 - (3.0 / 250.0) * sin_1 + (2.0 / 5.0) * t * (-10.0 * t).exp() + (2.0 / 125.0) * (-10.0 * t).exp()
+    let (sin_1, cos_1) = (t * 399.0_f64.sqrt()).sin_cos();
+    -(1.0 / 64.0) * cos_1 * (-t).exp() - (53.0 / 76608.0) * sin_1 * 399.0_f64.sqrt() * (-t).exp() + (5.0 / 12.0) * t * (-10.0 * t).exp() + (1.0 / 64.0) * (-10.0 * t).exp()
 }
 
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = -4*t*exp(-10*t) + 8*sin(20*t)/25 - 6*cos(20*t)/25 + 6*exp(-10*t)/25
+/// x'(t) = -25*t*exp(-10*t)/6 + 625*sqrt(399)*sin(t*sqrt(399))*exp(-t)/38304 - 25*cos(t*sqrt(399))*exp(-t)/96 + 25*exp(-10*t)/96
 /// ```
 pub fn velocity(t: f64) -> f64 {
-    let (sin_1, cos_1) = (20.0 * t).sin_cos();
-    -(6.0 / 25.0) * cos_1 + (8.0 / 25.0) * sin_1 - 4.0 * t * (-10.0 * t).exp() + (6.0 / 25.0) * (-10.0 * t).exp()
+    let (sin_1, cos_1) = (t * 399.0_f64.sqrt()).sin_cos();
+    -(25.0 / 96.0) * cos_1 * (-t).exp() + (625.0 / 38304.0) * sin_1 * 399.0_f64.sqrt() * (-t).exp() - (25.0 / 6.0) * t * (-10.0 * t).exp() + (25.0 / 96.0) * (-10.0 * t).exp()
 }
 
 /// The number of samples that [`sample`] advances by recurrence before it evaluates the sines
@@ -63,14 +76,14 @@ const SAMPLE_BLOCK: usize = 64;
 /// evaluated directly at the start of every block of `SAMPLE_BLOCK` samples, which keeps the
 /// rounding error that the recurrence accumulates far below 1e-12 of the amplitude.
 pub fn sample(t0: f64, dt: f64, out: &mut [f64]) {
-    let (rs_1, rc_1) = (20.0 * dt).sin_cos();
+    let (rs_1, rc_1) = (dt * 399.0_f64.sqrt()).sin_cos();
     for (block, chunk) in out.chunks_mut(SAMPLE_BLOCK).enumerate() {
         let start = block * SAMPLE_BLOCK;
         let t = t0 + start as f64 * dt;
-        let (mut sin_1, mut cos_1) = (20.0 * t).sin_cos();
+        let (mut sin_1, mut cos_1) = (t * 399.0_f64.sqrt()).sin_cos();
         for (k, x) in chunk.iter_mut().enumerate() {
             let t = t0 + (start + k) as f64 * dt;
-            *x = -(2.0 / 125.0) * cos_1 - (3.0 / 250.0) * sin_1 + (2.0 / 5.0) * t * (-10.0 * t).exp() + (2.0 / 125.0) * (-10.0 * t).exp();
+            *x = -(1.0 / 64.0) * cos_1 * (-t).exp() - (53.0 / 76608.0) * sin_1 * 399.0_f64.sqrt() * (-t).exp() + (5.0 / 12.0) * t * (-10.0 * t).exp() + (1.0 / 64.0) * (-10.0 * t).exp();
             (sin_1, cos_1) = (sin_1 * rc_1 + cos_1 * rs_1, cos_1 * rc_1 - sin_1 * rs_1);
         }
     }
@@ -86,6 +99,8 @@ pub struct Parameters {
     pub m: f64,
     /// Spring stiffness, in N/m.
     pub k: f64,
+    /// Damping coefficient, in N*s/m.
+    pub c: f64,
     /// E times the peak force of the pulse, in N.
     pub F0: f64,
     /// Time of the peak, in s.
@@ -102,6 +117,7 @@ impl Default for Parameters {
         Parameters {
             m: 5.0,
             k: 2000.0,
+            c: 10.0,
             F0: 100.0,
             tau: 1.0 / 10.0,
             x0: 0.0,
@@ -126,7 +142,7 @@ pub fn velocity_with(p: &Parameters, t: f64) -> f64 {
 /// (x(t), x'(t)) for the parameters.
 ///
 /// ```text
-/// x'' + a1 x' + a0 x = f(t), a1 = 0, a0 = k/m
+/// x'' + a1 x' + a0 x = f(t), a1 = c/m, a0 = k/m
 /// f(t) = F0*t*exp(-t/tau)/(m*tau)
 /// ```
 ///
@@ -136,7 +152,7 @@ pub fn velocity_with(p: &Parameters, t: f64) -> f64 {
 /// of them meet, so the same code holds at, near and far from resonance and critical damping.
 #[allow(non_snake_case)]
 fn response_with(p: &Parameters, t: f64) -> (f64, f64) {
-    let Parameters { m, k, F0, tau, x0, v0 } = *p;
+    let Parameters { m, k, c, F0, tau, x0, v0 } = *p;
     let drives = [
         kernel::Drive {
             c: kernel::C::new(F0 / (m * tau), 0.0),
@@ -144,7 +160,7 @@ fn response_with(p: &Parameters, t: f64) -> (f64, f64) {
             k: 1,
         },
     ];
-    kernel::response(0.0, k / m, x0, v0, &drives, t)
+    kernel::response(c / m, k / m, x0, v0, &drives, t)
 }
 
 // The response kernel of harmonic (`src/response/kernel.rs`), copied verbatim.
