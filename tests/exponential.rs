@@ -360,3 +360,25 @@ wd = { unit = "rad/s" }"#,
     assert!(condition.contains("omega_d"), "{condition}");
     assert_eq!(resonant.frequencies[0].multiplicity, 1);
 }
+
+#[test]
+fn the_bundled_fading_drive_on_an_undamped_spring() {
+    // derivations/decaying_drive.toml: x'' + 400 x = 20 e^(-2 t) cos(15 t), from rest; the
+    // exponent -2 + 15 i is not a root of z^2 + 400.
+    let text = std::fs::read_to_string("derivations/decaying_drive.toml").expect("bundled file");
+    assert_eq!(multiplicities(&derive(&text)), vec![0]);
+    let s = Complex64::new(-2.0, 15.0);
+    let xp = |t: f64| particular(0.0, 400.0, 20.0.into(), 0, s, 0, t);
+    let closed: Vec<f64> = TIMES
+        .iter()
+        .filter(|&&t| t <= 5.0)
+        .map(|&t| with_initial(0.0, 400.0, &xp, 0.0, 0.0, t))
+        .collect();
+    let times: Vec<f64> = TIMES.iter().copied().filter(|&t| t <= 5.0).collect();
+    let got = eval(&text, &times);
+    // The reference takes x_p'(0) by a central difference (step 1e-5), whose error, about
+    // h^2 |x_p'''(0)| / 6, is some 1e-9 of the peak at these frequencies.
+    agree(&got, &closed, 1e-8, "closed form");
+    let f = |t: f64, x: f64, _v: f64| -400.0 * x + 20.0 * (-2.0 * t).exp() * (15.0 * t).cos();
+    agree(&got, &rk4(&f, 0.0, 0.0, &times), 1e-8, "integration");
+}

@@ -462,6 +462,9 @@ pub(super) struct Row {
     /// `rhs_read` broken into lines when it is too wide for one (empty when it fits); lines
     /// after the first start with their sign.
     pub lines: Vec<String>,
+    /// True when `lines` hold the whole equation, `lhs`, the relation and `rhs`, because the
+    /// left side is too wide to stand before the alignment point.
+    pub whole: bool,
     /// The template it is serialised for.
     pub view: View,
 }
@@ -469,8 +472,10 @@ pub(super) struct Row {
 impl Row {
     /// A row from printed sides; `rhs_read` is `rhs`.
     fn new(lhs: String, rel: &'static str, rhs: String, tag: Option<String>) -> Row {
+        let (lines, whole) = equation_lines(&lhs, rel, &rhs);
         Row {
-            lines: break_lines(&lhs, &rhs),
+            lines,
+            whole,
             rhs_read: rhs.clone(),
             lhs,
             rel,
@@ -486,7 +491,7 @@ impl Serialize for Row {
     /// `lhs rhs lines` in the LaTeX step log, `lhs rhs` in the Markdown one.
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let mut st = serializer.serialize_struct("Row", 5)?;
+        let mut st = serializer.serialize_struct("Row", 6)?;
         st.serialize_field("lhs", &self.lhs)?;
         match self.view {
             View::Document => {
@@ -494,10 +499,12 @@ impl Serialize for Row {
                 st.serialize_field("rhs_read", &self.rhs_read)?;
                 st.serialize_field("tag", &self.tag)?;
                 st.serialize_field("lines", &self.lines)?;
+                st.serialize_field("whole", &self.whole)?;
             }
             View::LatexLog => {
                 st.serialize_field("rhs", &self.rhs)?;
                 st.serialize_field("lines", &self.lines)?;
+                st.serialize_field("whole", &self.whole)?;
             }
             View::Markdown => st.serialize_field("rhs", &self.rhs)?,
         }
@@ -651,16 +658,49 @@ pub(super) fn split_sum(s: &str) -> Vec<String> {
 /// empty when it fits on one line.
 fn break_lines(lhs: &str, rhs: &str) -> Vec<String> {
     let first_budget = LINE_WIDTH - visual_width(lhs) - 2.0;
-    let total = visual_width(rhs);
-    if total <= first_budget {
+    if visual_width(rhs) <= first_budget {
         return Vec::new();
     }
-    // As many lines as needed, filled about equally (the continuation lines are indented).
+    fill_lines(split_sum(rhs), first_budget)
+}
+
+/// The lines of `lhs rel rhs` when it is too wide for one, and whether they hold the whole
+/// equation ([`break_whole`]) or only its right side ([`break_lines`]).
+fn equation_lines(lhs: &str, rel: &str, rhs: &str) -> (Vec<String>, bool) {
+    match break_whole(lhs, rel, rhs) {
+        Some(lines) => (lines, true),
+        None => (break_lines(lhs, rhs), false),
+    }
+}
+
+/// The whole of `lhs rel rhs` broken into lines of whole terms, for an equation whose left
+/// side is too wide to stand before the alignment point (the substituted guess, a sum of many
+/// terms): the lines of the left side's terms, then the relation and the right side's terms.
+/// `None` when the left side is narrow enough for [`break_lines`].
+fn break_whole(lhs: &str, rel: &str, rhs: &str) -> Option<Vec<String>> {
+    if visual_width(lhs) <= LINE_WIDTH / 2.0 || visual_width(lhs) + visual_width(rhs) <= LINE_WIDTH
+    {
+        return None;
+    }
+    let mut terms = split_sum(lhs);
+    let mut right = split_sum(rhs).into_iter();
+    if let Some(first) = right.next() {
+        terms.push(format!("{rel} {first}"));
+    }
+    terms.extend(right);
+    let lines = fill_lines(terms, LINE_WIDTH - 2.0);
+    (!lines.is_empty()).then_some(lines)
+}
+
+/// Terms filled into lines, about equally (continuation lines are indented, so they get a
+/// budget of `LINE_WIDTH - 6`; the first gets `first_budget`); empty when one line holds all.
+fn fill_lines(terms: Vec<String>, first_budget: f64) -> Vec<String> {
+    let total: f64 = terms.iter().map(|t| visual_width(t)).sum();
     let count = (total / (LINE_WIDTH - 6.0)).ceil().max(2.0);
     let target = total / count;
     let mut lines: Vec<String> = Vec::new();
     let mut current = String::new();
-    for term in split_sum(rhs) {
+    for term in terms {
         let budget = if lines.is_empty() {
             first_budget
         } else {
@@ -695,8 +735,10 @@ fn row(e: &Equation) -> Row {
     } else {
         rhs.clone()
     };
+    let (lines, whole) = equation_lines(&lhs, "=", &rhs_read);
     Row {
-        lines: break_lines(&lhs, &rhs_read),
+        lines,
+        whole,
         lhs,
         rel: "=",
         rhs,
@@ -934,14 +976,21 @@ fn blocks(equations: &[Equation]) -> Vec<Block> {
     let mut out: Vec<Block> = Vec::new();
     for e in equations {
         let r = row(e);
-        let lines = break_lines(&r.lhs, &r.rhs);
+        let (lines, whole) = equation_lines(&r.lhs, "=", &r.rhs);
         let widest = if lines.is_empty() {
             visual_width(&r.lhs) + visual_width(&r.rhs)
         } else {
             lines
                 .iter()
                 .enumerate()
-                .map(|(i, l)| visual_width(l) + if i == 0 { visual_width(&r.lhs) } else { 6.0 })
+                .map(|(i, l)| {
+                    visual_width(l)
+                        + match (i, whole) {
+                            (0, false) => visual_width(&r.lhs),
+                            (0, true) => 0.0,
+                            _ => 6.0,
+                        }
+                })
                 .fold(0.0, f64::max)
         };
         if widest > LINE_WIDTH {
@@ -957,6 +1006,7 @@ fn blocks(equations: &[Equation]) -> Vec<Block> {
         }
         let math = Row {
             lines,
+            whole,
             rhs_read: r.rhs.clone(),
             ..r
         };
@@ -1097,7 +1147,7 @@ impl StepLogCtx {
             }
             if let Some(last) = stages.last_mut() {
                 let mut step = step_ctx(i + 1, s, target, cite, memo);
-                if target == Target::Latex && !cite {
+                if target == Target::Latex {
                     step.blocks = blocks(&s.equations);
                 }
                 step.set_view(match target {
@@ -1332,6 +1382,27 @@ struct CaseStep {
     /// True for the `particular-solution` step that sums those of several forcing
     /// frequencies.
     combined: bool,
+    /// True when the step's equations would fill more than [`MAX_DISPLAY_LINES`] lines: the
+    /// worked example then points to the step log instead of printing them.
+    long: bool,
+}
+
+/// The most display lines the worked example gives one step's equations.
+const MAX_DISPLAY_LINES: usize = 12;
+
+/// The display lines `rows` take in the worked example; a row that cannot be broken and is
+/// far wider than a line (a single long fraction) counts as more than a step may take.
+fn display_lines(rows: &[Row]) -> usize {
+    rows.iter()
+        .map(|r| {
+            let width = visual_width(&r.lhs) + visual_width(&r.rhs_read);
+            if r.lines.is_empty() && width > 1.25 * LINE_WIDTH {
+                MAX_DISPLAY_LINES + 1
+            } else {
+                r.lines.len().max(1)
+            }
+        })
+        .sum()
 }
 
 /// A constant too wide for its line (the exact form the core leaves unsimplified, often with
@@ -1349,6 +1420,7 @@ fn fit_constants(rows: &mut [Row], equations: &[Equation]) {
             r.rel = "\\approx";
             r.rhs_read = decimal(v);
             r.lines = Vec::new();
+            r.whole = false;
         }
     }
 }
@@ -1411,7 +1483,12 @@ fn case_ctx(
                 // The two equations for A_1 and A_2, not their long solution.
                 step.rows.truncate(2);
             }
+            let long = display_lines(&step.rows) > MAX_DISPLAY_LINES;
+            if long && s.rule == Rule::InitialConditions {
+                step.rows.truncate(2);
+            }
             CaseStep {
+                long,
                 step,
                 frequency: if s.rule == Rule::ResonanceTest {
                     freqs.next().map(freq_ctx)
@@ -1424,6 +1501,14 @@ fn case_ctx(
                     && seen_particular > groups,
             }
         })
+        .collect::<Vec<CaseStep>>();
+    // Constants too long to show: the sentence that says so covers the response too.
+    let constants_long = steps
+        .iter()
+        .any(|c| c.long && c.step.rule == Rule::InitialConditions.id());
+    let steps = steps
+        .into_iter()
+        .filter(|c| !(constants_long && c.step.rule == Rule::Response.id()))
         .collect();
     CaseCtx {
         condition: case.and_then(|c| c.condition.as_ref()).map(condition_latex),
@@ -2694,6 +2779,45 @@ fn verify_ctx(r: &Report) -> VerifyCtx {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A substituted guess: a left side of eight terms, far wider than a line, equal to one
+    /// forcing term. The whole equation is broken at its terms, the relation leads the right
+    /// side's line, every line fits, and nothing is lost or reordered.
+    #[test]
+    fn a_wide_left_side_breaks_with_the_equation() {
+        let term = |s: &str, f: &str| {
+            format!("{s} \\frac{{2 \\omega X_{{1}}}}{{\\tau}} e^{{-\\frac{{t}}{{\\tau}}}} \\{f}\\left(\\omega t\\right)")
+        };
+        let terms: Vec<String> = (0..8)
+            .map(|i| {
+                term(
+                    if i % 3 == 2 { "-" } else { "+" },
+                    if i % 2 == 0 { "sin" } else { "cos" },
+                )
+            })
+            .collect();
+        let lhs = terms.join(" ").trim_start_matches("+ ").to_string();
+        let rhs = "f_{0} e^{-\\frac{t}{\\tau}} \\cos\\left(\\omega t\\right)";
+        let (lines, whole) = equation_lines(&lhs, "=", rhs);
+        assert!(whole, "{lines:?}");
+        assert!(lines.len() >= 3, "{lines:?}");
+        for (i, l) in lines.iter().enumerate() {
+            let indent = if i == 0 { 0.0 } else { 6.0 };
+            assert!(
+                visual_width(l) + indent <= LINE_WIDTH,
+                "line {i} too wide: {l}"
+            );
+        }
+        assert_eq!(lines.join(" "), format!("{lhs} = {rhs}"));
+        assert!(lines
+            .last()
+            .is_some_and(|l| l.starts_with("= ") || l.contains(" = ")));
+        // A narrow left side stays before the alignment point; a short equation is not broken.
+        let (lines, whole) = equation_lines("x_{p}", "=", &lhs);
+        assert!(!whole && lines.len() >= 2);
+        assert_eq!(lines.join(" "), lhs);
+        assert_eq!(equation_lines("x", "=", rhs), (Vec::new(), false));
+    }
 
     #[test]
     fn decimals() {
