@@ -236,7 +236,7 @@ wd = { value = "sqrt(k/m - a^2)", unit = "rad/s" }"#,
     assert!(
         response.terms().iter().any(|term| {
             term.factors().contains(&harmonic::Expr::time())
-                && harmonic::print::text(term).contains("sin(3*t*sqrt(11))*exp(-t)")
+                && harmonic::print::text(term).contains("exp(-t)*sin(3*sqrt(11)*t)")
         }),
         "{response}"
     );

@@ -121,7 +121,7 @@ fn text_cases() {
     check(
         text,
         &[
-            ("x'' + omega_n^2*x", "x'' + x*omega_n^2"),
+            ("x'' + omega_n^2*x", "x'' + omega_n^2*x"),
             ("3 + x", "x + 3"),
             ("a - b", "a - b"),
             ("-x*(r-1)", "-x*(r - 1)"),
@@ -138,7 +138,7 @@ fn text_cases() {
             ("x^(3/2)", "x^(3/2)"),
             ("(x^y)^(1/3)", "(x^y)^(1/3)"),
             ("x^y^z", "x^(y^z)"),
-            ("exp(-zeta*omega_n*t)", "exp(-omega_n*t*zeta)"),
+            ("exp(-zeta*omega_n*t)", "exp(-zeta*omega_n*t)"),
             ("-pi", "-pi"),
             ("-(x + 1)*sin(y)", "(-x - 1)*sin(y)"),
             ("-((x + 1)*sin(y))", "-((x + 1)*sin(y))"),
@@ -397,4 +397,50 @@ fn rust_output_is_clippy_clean() {
             .arg(&src),
         "clippy",
     );
+}
+
+/// Conventional notation (issue #19): in every display printer a product reads the number,
+/// the parameters in the order the file writes them, time, the coordinate, the functions; a
+/// sum of parameters starts with a positive term. The orders asserted are those of the file
+/// `derivations/spring_pendulum.toml` (`-m*g*l*sin(theta)`, `-k*a^2*sin(theta)*cos(theta)`,
+/// inertia `m*l^2`) and of the textbook (`ω_n^2 - ω^2`, `2 ζ ω_n ω`).
+#[test]
+fn products_read_in_the_files_order() {
+    let d = harmonic::report::derive_source(
+        "derivations/spring_pendulum.toml",
+        &std::fs::read_to_string("derivations/spring_pendulum.toml").expect("bundled file"),
+    )
+    .unwrap_or_else(|f| panic!("{f}"));
+    let steps = harmonic::emit::steps_text(&d);
+    for want in [
+        "m*l^2*theta'' = -m*g*l*sin(theta) - k*a^2*sin(theta)*cos(theta) + M0*cos(omega*t)",
+        "-k*a^2*sin(theta)*cos(theta) = -k*a^2*theta",
+        "m*l^2*theta'' + (m*g*l + k*a^2)*theta = M0*cos(omega*t)",
+        "omega_n = sqrt((m*g*l + k*a^2)/(m*l^2))",
+    ] {
+        assert!(steps.contains(want), "{want:?} not in\n{steps}");
+    }
+    let tex = harmonic::emit::steps_latex(&d);
+    for want in [
+        r"m l^{2} \ddot{\theta} + \left(m g l + k a^{2}\right) \theta",
+        r"&= -k a^{2} \theta",
+    ] {
+        assert!(tex.contains(want), "{want:?} not in\n{tex}");
+    }
+    // Outside a derivation the same expressions keep the storage order of names, but the
+    // coordinate's derivatives still read last in a product and a positive term first.
+    assert_eq!(text(&p("theta''*l^2*m")), "m*l^2*theta''");
+    assert_eq!(text(&p("-omega^2 + omega_n^2")), "omega_n^2 - omega^2");
+    assert_eq!(text(&p("sin(t*sqrt(6)*10)")), "sin(10*sqrt(6)*t)");
+    let order = harmonic::print::ReadingOrder {
+        coordinate: Some("theta".into()),
+        names: vec!["m".into(), "g".into(), "l".into()],
+    };
+    harmonic::print::with_reading_order(&order, || {
+        assert_eq!(text(&p("g*l*m*theta")), "m*g*l*theta");
+        assert_eq!(latex(&p("g*l*m*theta")), r"m g l \theta");
+        assert_eq!(text(&p("2*omega*omega_n*zeta")), "2*zeta*omega_n*omega");
+    });
+    // The order is restored afterwards.
+    assert_eq!(text(&p("g*l*m*theta")), "g*l*m*theta");
 }

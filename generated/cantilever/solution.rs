@@ -6,8 +6,8 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! k*x + m*x'' = F0*cos(omega*t)
-//! x'' + x*omega_n^2 = f0*cos(omega*t)
+//! m*x'' + k*x = F0*cos(omega*t)
+//! x'' + omega_n^2*x = f0*cos(omega*t)
 //! omega_n = sqrt(k/m)
 //! f0 = F0/m
 //! ```
@@ -16,7 +16,7 @@
 //!
 //! ```text
 //! if omega != omega_n:
-//!     x(t) = f0*cos(omega*t)/(-omega^2 + omega_n^2) - f0*cos(omega_n*t)/(-omega^2 + omega_n^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f0*cos(omega*t)/(omega_n^2 - omega^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - f0*cos(omega_n*t)/(omega_n^2 - omega^2)
 //! if omega = omega_n:
 //!     x(t) = f0*t*sin(omega_n*t)/(2*omega_n) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
 //! ```
@@ -25,7 +25,7 @@
 //!
 //! ```text
 //! omega_n = 500*sqrt(3)/9 rad/s
-//! x(t) = -27*cos(20*pi*t)/(2700*pi^2 - 62500) + 27*cos(500*t*sqrt(3)/9)/(2700*pi^2 - 62500) + cos(500*t*sqrt(3)/9)/500
+//! x(t) = 27*cos(500*sqrt(3)*t/9)/(2700*pi^2 - 62500) + cos(500*sqrt(3)*t/9)/500 - 27*cos(20*pi*t)/(2700*pi^2 - 62500)
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -37,7 +37,7 @@ pub const NATURAL_FREQUENCY: f64 = 96.22504486493763;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = -27*cos(20*pi*t)/(2700*pi^2 - 62500) + 27*cos(500*t*sqrt(3)/9)/(2700*pi^2 - 62500) + cos(500*t*sqrt(3)/9)/500
+/// x(t) = 27*cos(500*sqrt(3)*t/9)/(2700*pi^2 - 62500) + cos(500*sqrt(3)*t/9)/500 - 27*cos(20*pi*t)/(2700*pi^2 - 62500)
 /// ```
 pub fn position(t: f64) -> f64 {
     let cos_1 = (20.0 * std::f64::consts::PI * t).cos();
@@ -48,7 +48,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = 540*pi*sin(20*pi*t)/(2700*pi^2 - 62500) - 1500*sqrt(3)*sin(500*t*sqrt(3)/9)/(2700*pi^2 - 62500) - sqrt(3)*sin(500*t*sqrt(3)/9)/9
+/// x'(t) = 540*pi*sin(20*pi*t)/(2700*pi^2 - 62500) - 1500*sqrt(3)*sin(500*sqrt(3)*t/9)/(2700*pi^2 - 62500) - sqrt(3)*sin(500*sqrt(3)*t/9)/9
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let sin_1 = (20.0 * std::f64::consts::PI * t).sin();

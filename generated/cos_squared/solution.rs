@@ -6,8 +6,8 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! k*x + m*x'' = F0/2 + F0*cos(2*omega*t)/2
-//! x'' + x*omega_n^2 = f_1 + f_2*cos(2*omega*t)
+//! m*x'' + k*x = F0/2 + F0*cos(2*omega*t)/2
+//! x'' + omega_n^2*x = f_1 + f_2*cos(2*omega*t)
 //! omega_n = sqrt(k/m)
 //! f_1 = F0/(2*m)
 //! f_2 = F0/(2*m)
@@ -17,16 +17,16 @@
 //!
 //! ```text
 //! if 2*omega != omega_n:
-//!     x(t) = f_1/omega_n^2 - f_1*cos(omega_n*t)/omega_n^2 + f_2*cos(2*omega*t)/(-4*omega^2 + omega_n^2) - f_2*cos(omega_n*t)/(-4*omega^2 + omega_n^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f_1/omega_n^2 + f_2*cos(2*omega*t)/(omega_n^2 - 4*omega^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - f_1*cos(omega_n*t)/omega_n^2 - f_2*cos(omega_n*t)/(omega_n^2 - 4*omega^2)
 //! if 2*omega = omega_n:
-//!     x(t) = f_1/omega_n^2 - f_1*cos(omega_n*t)/omega_n^2 + f_2*t*sin(omega_n*t)/(2*omega_n) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f_1/omega_n^2 + f_2*t*sin(omega_n*t)/(2*omega_n) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - f_1*cos(omega_n*t)/omega_n^2
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
 //!
 //! ```text
 //! omega_n = 10 rad/s
-//! x(t) = sin(10*t)/1000 - 25839*cos(10*t)/2599100 - 3125*cos(408*t/25)/103964 + 1/20
+//! x(t) = sin(10*t)/1000 + 1/20 - 25839*cos(10*t)/2599100 - 3125*cos(408*t/25)/103964
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -38,7 +38,7 @@ pub const NATURAL_FREQUENCY: f64 = 10.0;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = sin(10*t)/1000 - 25839*cos(10*t)/2599100 - 3125*cos(408*t/25)/103964 + 1/20
+/// x(t) = sin(10*t)/1000 + 1/20 - 25839*cos(10*t)/2599100 - 3125*cos(408*t/25)/103964
 /// ```
 pub fn position(t: f64) -> f64 {
     let (sin_1, cos_1) = (10.0 * t).sin_cos();

@@ -6,11 +6,11 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! c*x' + k*x + m*x'' = F0*cos(omega*t)
-//! x'' + 2*omega_n*x'*zeta + x*omega_n^2 = f0*cos(omega*t)
+//! m*x'' + c*x' + k*x = F0*cos(omega*t)
+//! x'' + 2*zeta*omega_n*x' + omega_n^2*x = f0*cos(omega*t)
 //! omega_n = sqrt(k/m)
 //! zeta = c/(2*sqrt(k*m))
-//! omega_d = omega_n*sqrt(-zeta^2 + 1) (when zeta < 1)
+//! omega_d = omega_n*sqrt(1 - zeta^2) (when zeta < 1)
 //! f0 = F0/m
 //! ```
 //!
@@ -18,18 +18,18 @@
 //!
 //! ```text
 //! if zeta < 1:
-//!     x(t) = 2*f0*omega*omega_n*zeta*sin(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) - f0*omega_n*zeta*omega^2*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)) - f0*zeta*omega_n^3*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)) - f0*omega^2*cos(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + f0*omega^2*cos(omega_d*t)*exp(-omega_n*t*zeta)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + f0*omega_n^2*cos(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) - f0*omega_n^2*cos(omega_d*t)*exp(-omega_n*t*zeta)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + omega_n*x0*zeta*sin(omega_d*t)*exp(-omega_n*t*zeta)/omega_d + v0*sin(omega_d*t)*exp(-omega_n*t*zeta)/omega_d + x0*cos(omega_d*t)*exp(-omega_n*t*zeta)
+//!     x(t) = 2*zeta*omega_n*omega*f0*sin(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + omega^2*f0*exp(-zeta*omega_n*t)*cos(omega_d*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + omega_n^2*f0*cos(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + zeta*omega_n*x0*exp(-zeta*omega_n*t)*sin(omega_d*t)/omega_d + v0*exp(-zeta*omega_n*t)*sin(omega_d*t)/omega_d + x0*exp(-zeta*omega_n*t)*cos(omega_d*t) - zeta*omega_n*omega^2*f0*exp(-zeta*omega_n*t)*sin(omega_d*t)/(omega_d*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)) - zeta*omega_n^3*f0*exp(-zeta*omega_n*t)*sin(omega_d*t)/(omega_d*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)) - omega^2*f0*cos(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) - omega_n^2*f0*exp(-zeta*omega_n*t)*cos(omega_d*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)
 //! if zeta = 1:
-//!     x(t) = 2*f0*omega*omega_n*sin(omega*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) - f0*omega_n*t*omega^2*exp(-omega_n*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) - f0*t*omega_n^3*exp(-omega_n*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) - f0*omega^2*cos(omega*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) + f0*omega^2*exp(-omega_n*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) + f0*omega_n^2*cos(omega*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) - f0*omega_n^2*exp(-omega_n*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) + omega_n*t*x0*exp(-omega_n*t) + t*v0*exp(-omega_n*t) + x0*exp(-omega_n*t)
+//!     x(t) = 2*omega_n*omega*f0*sin(omega*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) + omega^2*f0*exp(-omega_n*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) + omega_n^2*f0*cos(omega*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) + omega_n*x0*t*exp(-omega_n*t) + v0*t*exp(-omega_n*t) + x0*exp(-omega_n*t) - omega_n*omega^2*f0*t*exp(-omega_n*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) - omega_n^3*f0*t*exp(-omega_n*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) - omega^2*f0*cos(omega*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) - omega_n^2*f0*exp(-omega_n*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4)
 //! if zeta > 1:
-//!     x(t) = 2*f0*omega*omega_n*zeta*sin(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + f0*omega_n*zeta*omega^2*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*omega_n*zeta*omega^2*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*zeta*omega_n^3*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*zeta*omega_n^3*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*omega^2*cos(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + (1/2)*f0*omega^2*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + (1/2)*f0*omega^2*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + f0*omega_n^2*cos(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) - (1/2)*f0*omega_n^2*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) - (1/2)*f0*omega_n^2*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) - omega_n*x0*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + omega_n*x0*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - v0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + v0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + x0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2 + x0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2
+//!     x(t) = 2*zeta*omega_n*omega*f0*sin(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + zeta*omega_n*omega^2*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + zeta*omega_n^3*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + (1/2)*omega^2*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + (1/2)*omega^2*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + omega_n^2*f0*cos(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + zeta*omega_n*x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + v0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/2 + x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/2 - zeta*omega_n*omega^2*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - zeta*omega_n^3*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - omega^2*f0*cos(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) - (1/2)*omega_n^2*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) - (1/2)*omega_n^2*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) - zeta*omega_n*x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) - v0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2))
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
 //!
 //! ```text
 //! omega_n = 10 rad/s
-//! x(t) = -5*sqrt(11)*sin(3*t*sqrt(11))*exp(-t)/33 + sin(10*t)/2
+//! x(t) = sin(10*t)/2 - 5*sqrt(11)*exp(-t)*sin(3*sqrt(11)*t)/33
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -41,7 +41,7 @@ pub const NATURAL_FREQUENCY: f64 = 10.0;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = -5*sqrt(11)*sin(3*t*sqrt(11))*exp(-t)/33 + sin(10*t)/2
+/// x(t) = sin(10*t)/2 - 5*sqrt(11)*exp(-t)*sin(3*sqrt(11)*t)/33
 /// ```
 pub fn position(t: f64) -> f64 {
     let sin_1 = (3.0 * t * 11.0_f64.sqrt()).sin();
@@ -52,7 +52,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = 5*sqrt(11)*sin(3*t*sqrt(11))*exp(-t)/33 - 5*cos(3*t*sqrt(11))*exp(-t) + 5*cos(10*t)
+/// x'(t) = 5*sqrt(11)*exp(-t)*sin(3*sqrt(11)*t)/33 + 5*cos(10*t) - 5*exp(-t)*cos(3*sqrt(11)*t)
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let (sin_1, cos_1) = (3.0 * t * 11.0_f64.sqrt()).sin_cos();

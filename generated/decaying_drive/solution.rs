@@ -6,8 +6,8 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! k*x + m*x'' = F0*cos(omega*t)*exp(-t/tau)
-//! x'' + x*omega_n^2 = f0*cos(omega*t)*exp(-t/tau)
+//! m*x'' + k*x = F0*exp(-t/tau)*cos(omega*t)
+//! x'' + omega_n^2*x = f0*exp(-t/tau)*cos(omega*t)
 //! omega_n = sqrt(k/m)
 //! f0 = F0/m
 //! ```
@@ -15,14 +15,14 @@
 //! General response, with x0 = x(0) and v0 = x'(0):
 //!
 //! ```text
-//! x(t) = -2*f0*omega*sin(omega*t)*exp(-t/tau)/(tau*(-2*omega^2*omega_n^2 + 2*omega^2/tau^2 + 2*omega_n^2/tau^2 + omega^4 + omega_n^4 + 1/tau^4)) - f0*omega_n*tau^3*sin(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - f0*tau*sin(omega_n*t)/(omega_n*(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - f0*omega^2*tau^3*sin(omega_n*t)/(omega_n*(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - f0*omega^2*tau^4*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - f0*omega^2*cos(omega*t)*exp(-t/tau)/(-2*omega^2*omega_n^2 + 2*omega^2/tau^2 + 2*omega_n^2/tau^2 + omega^4 + omega_n^4 + 1/tau^4) + f0*omega_n^2*tau^4*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) + f0*omega_n^2*cos(omega*t)*exp(-t/tau)/(-2*omega^2*omega_n^2 + 2*omega^2/tau^2 + 2*omega_n^2/tau^2 + omega^4 + omega_n^4 + 1/tau^4) + f0*cos(omega*t)*exp(-t/tau)/(tau^2*(-2*omega^2*omega_n^2 + 2*omega^2/tau^2 + 2*omega_n^2/tau^2 + omega^4 + omega_n^4 + 1/tau^4)) + f0*tau^2*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) + 2*omega_n*v0*omega^2*tau^4*sin(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - 2*omega_n*v0*tau^2*sin(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - 2*v0*omega^2*tau^2*sin(omega_n*t)/(omega_n*(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - v0*omega^4*tau^4*sin(omega_n*t)/(omega_n*(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - v0*sin(omega_n*t)/(omega_n*(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - v0*omega_n^3*tau^4*sin(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) + 2*x0*omega^2*omega_n^2*tau^4*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - 2*x0*omega^2*tau^2*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - x0*omega^4*tau^4*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - 2*x0*omega_n^2*tau^2*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - x0*omega_n^4*tau^4*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - x0*cos(omega_n*t)/(2*omega^2*omega_n^2*tau^4 - 2*omega^2*tau^2 - omega^4*tau^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)
+//! x(t) = omega_n^2*tau^4*f0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) + omega_n^2*f0*exp(-t/tau)*cos(omega*t)/(2*omega^2/tau^2 + 2*omega_n^2/tau^2 + omega^4 + omega_n^4 + 1/tau^4 - 2*omega_n^2*omega^2) + f0*exp(-t/tau)*cos(omega*t)/(tau^2*(2*omega^2/tau^2 + 2*omega_n^2/tau^2 + omega^4 + omega_n^4 + 1/tau^4 - 2*omega_n^2*omega^2)) + tau^2*f0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) + 2*omega_n*tau^4*omega^2*v0*sin(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) + 2*omega_n^2*tau^4*omega^2*x0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - 2*omega*f0*exp(-t/tau)*sin(omega*t)/(tau*(2*omega^2/tau^2 + 2*omega_n^2/tau^2 + omega^4 + omega_n^4 + 1/tau^4 - 2*omega_n^2*omega^2)) - omega_n*tau^3*f0*sin(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - tau*f0*sin(omega_n*t)/(omega_n*(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - tau^3*omega^2*f0*sin(omega_n*t)/(omega_n*(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - tau^4*omega^2*f0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - omega^2*f0*exp(-t/tau)*cos(omega*t)/(2*omega^2/tau^2 + 2*omega_n^2/tau^2 + omega^4 + omega_n^4 + 1/tau^4 - 2*omega_n^2*omega^2) - 2*omega_n*tau^2*v0*sin(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - 2*tau^2*omega^2*v0*sin(omega_n*t)/(omega_n*(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - tau^4*omega^4*v0*sin(omega_n*t)/(omega_n*(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - v0*sin(omega_n*t)/(omega_n*(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)) - omega_n^3*tau^4*v0*sin(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - 2*tau^2*omega^2*x0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - tau^4*omega^4*x0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - 2*omega_n^2*tau^2*x0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - omega_n^4*tau^4*x0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1) - x0*cos(omega_n*t)/(2*omega_n^2*tau^4*omega^2 - 2*tau^2*omega^2 - tau^4*omega^4 - 2*omega_n^2*tau^2 - omega_n^4*tau^4 - 1)
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
 //!
 //! ```text
 //! omega_n = 20 rad/s
-//! x(t) = -1200*sin(15*t)*exp(-2*t)/35641 + 3580*cos(15*t)*exp(-2*t)/35641 + 1258*sin(20*t)/35641 - 3580*cos(20*t)/35641
+//! x(t) = 3580*exp(-2*t)*cos(15*t)/35641 + 1258*sin(20*t)/35641 - 1200*exp(-2*t)*sin(15*t)/35641 - 3580*cos(20*t)/35641
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -34,7 +34,7 @@ pub const NATURAL_FREQUENCY: f64 = 20.0;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = -1200*sin(15*t)*exp(-2*t)/35641 + 3580*cos(15*t)*exp(-2*t)/35641 + 1258*sin(20*t)/35641 - 3580*cos(20*t)/35641
+/// x(t) = 3580*exp(-2*t)*cos(15*t)/35641 + 1258*sin(20*t)/35641 - 1200*exp(-2*t)*sin(15*t)/35641 - 3580*cos(20*t)/35641
 /// ```
 pub fn position(t: f64) -> f64 {
     let (sin_1, cos_1) = (15.0 * t).sin_cos();
@@ -45,7 +45,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = -51300*sin(15*t)*exp(-2*t)/35641 - 25160*cos(15*t)*exp(-2*t)/35641 + 71600*sin(20*t)/35641 + 25160*cos(20*t)/35641
+/// x'(t) = 71600*sin(20*t)/35641 + 25160*cos(20*t)/35641 - 51300*exp(-2*t)*sin(15*t)/35641 - 25160*exp(-2*t)*cos(15*t)/35641
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let (sin_1, cos_1) = (15.0 * t).sin_cos();
@@ -135,7 +135,7 @@ pub fn velocity_with(p: &Parameters, t: f64) -> f64 {
 ///
 /// ```text
 /// x'' + a1 x' + a0 x = f(t), a1 = 0, a0 = k/m
-/// f(t) = F0*cos(omega*t)*exp(-t/tau)/m
+/// f(t) = F0*exp(-t/tau)*cos(omega*t)/m
 /// ```
 ///
 /// f(t) is handed to [`kernel::response`] as a sum of drives Re[c t^k e^(s t)], with the

@@ -6,11 +6,11 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! c*x' + k*x + m*x'' = F0*exp(-t/tau)
-//! x'' + 2*omega_n*x'*zeta + x*omega_n^2 = f0*exp(-t/tau)
+//! m*x'' + c*x' + k*x = F0*exp(-t/tau)
+//! x'' + 2*zeta*omega_n*x' + omega_n^2*x = f0*exp(-t/tau)
 //! omega_n = sqrt(k/m)
 //! zeta = c/(2*sqrt(k*m))
-//! omega_d = omega_n*sqrt(-zeta^2 + 1) (when zeta < 1)
+//! omega_d = omega_n*sqrt(1 - zeta^2) (when zeta < 1)
 //! f0 = F0/m
 //! ```
 //!
@@ -18,24 +18,24 @@
 //!
 //! ```text
 //! if zeta < 1:
-//!     x(t) = -f0*omega_n*zeta*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)) + f0*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)) - f0*cos(omega_d*t)*exp(-omega_n*t*zeta)/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2) + f0*exp(-t/tau)/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2) + omega_n*x0*zeta*sin(omega_d*t)*exp(-omega_n*t*zeta)/omega_d + v0*sin(omega_d*t)*exp(-omega_n*t*zeta)/omega_d + x0*cos(omega_d*t)*exp(-omega_n*t*zeta)
+//!     x(t) = f0*exp(-zeta*omega_n*t)*sin(omega_d*t)/(omega_d*tau*(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau)) + f0*exp(-t/tau)/(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau) + zeta*omega_n*x0*exp(-zeta*omega_n*t)*sin(omega_d*t)/omega_d + v0*exp(-zeta*omega_n*t)*sin(omega_d*t)/omega_d + x0*exp(-zeta*omega_n*t)*cos(omega_d*t) - zeta*omega_n*f0*exp(-zeta*omega_n*t)*sin(omega_d*t)/(omega_d*(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau)) - f0*exp(-zeta*omega_n*t)*cos(omega_d*t)/(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau)
 //! if zeta = 1 and -1/tau != -omega_n:
-//!     x(t) = -f0*omega_n*t*exp(-omega_n*t)/(-2*omega_n/tau + omega_n^2 + 1/tau^2) + f0*t*exp(-omega_n*t)/(tau*(-2*omega_n/tau + omega_n^2 + 1/tau^2)) - f0*exp(-omega_n*t)/(-2*omega_n/tau + omega_n^2 + 1/tau^2) + f0*exp(-t/tau)/(-2*omega_n/tau + omega_n^2 + 1/tau^2) + omega_n*t*x0*exp(-omega_n*t) + t*v0*exp(-omega_n*t) + x0*exp(-omega_n*t)
+//!     x(t) = f0*t*exp(-omega_n*t)/(tau*(omega_n^2 + 1/tau^2 - 2*omega_n/tau)) + f0*exp(-t/tau)/(omega_n^2 + 1/tau^2 - 2*omega_n/tau) + omega_n*x0*t*exp(-omega_n*t) + v0*t*exp(-omega_n*t) + x0*exp(-omega_n*t) - omega_n*f0*t*exp(-omega_n*t)/(omega_n^2 + 1/tau^2 - 2*omega_n/tau) - f0*exp(-omega_n*t)/(omega_n^2 + 1/tau^2 - 2*omega_n/tau)
 //! if zeta = 1 and -1/tau = -omega_n:
-//!     x(t) = f0*t^2*exp(-omega_n*t)/2 + omega_n*t*x0*exp(-omega_n*t) + t*v0*exp(-omega_n*t) + x0*exp(-omega_n*t)
-//! if zeta > 1 and -1/tau != -omega_n*zeta + omega_n*sqrt(zeta^2 - 1) and -1/tau != -omega_n*zeta - omega_n*sqrt(zeta^2 - 1):
-//!     x(t) = f0*omega_n*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*omega_n*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*tau*(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - (1/2)*f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2) - (1/2)*f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2) + f0*exp(-t/tau)/(-2*omega_n*zeta/tau + omega_n^2 + 1/tau^2) - omega_n*x0*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + omega_n*x0*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - v0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + v0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + x0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2 + x0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2
-//! if zeta > 1 and -1/tau = -omega_n*zeta + omega_n*sqrt(zeta^2 - 1):
-//!     x(t) = f0*t*exp(-omega_n*t*zeta + omega_n*t*sqrt(zeta^2 - 1))/(2*omega_n*sqrt(zeta^2 - 1)) + f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(4*omega_n*sqrt(zeta^2 - 1)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(4*omega_n*sqrt(zeta^2 - 1)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - omega_n*x0*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + omega_n*x0*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - v0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + v0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + x0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2 + x0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2
-//! if zeta > 1 and -1/tau = -omega_n*zeta - omega_n*sqrt(zeta^2 - 1):
-//!     x(t) = -f0*t*exp(-omega_n*t*zeta - omega_n*t*sqrt(zeta^2 - 1))/(2*omega_n*sqrt(zeta^2 - 1)) - f0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(4*omega_n*sqrt(zeta^2 - 1)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(4*omega_n*sqrt(zeta^2 - 1)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - omega_n*x0*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + omega_n*x0*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - v0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + v0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + x0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2 + x0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2
+//!     x(t) = f0*t^2*exp(-omega_n*t)/2 + omega_n*x0*t*exp(-omega_n*t) + v0*t*exp(-omega_n*t) + x0*exp(-omega_n*t)
+//! if zeta > 1 and -1/tau != omega_n*sqrt(zeta^2 - 1) - zeta*omega_n and -1/tau != -zeta*omega_n - omega_n*sqrt(zeta^2 - 1):
+//!     x(t) = zeta*omega_n*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*tau*(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + f0*exp(-t/tau)/(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau) + zeta*omega_n*x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + v0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/2 + x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/2 - zeta*omega_n*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*tau*(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - (1/2)*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau) - (1/2)*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(omega_n^2 + 1/tau^2 - 2*zeta*omega_n/tau) - zeta*omega_n*x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) - v0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2))
+//! if zeta > 1 and -1/tau = omega_n*sqrt(zeta^2 - 1) - zeta*omega_n:
+//!     x(t) = f0*t*exp(omega_n*sqrt(zeta^2 - 1)*t - zeta*omega_n*t)/(2*omega_n*sqrt(zeta^2 - 1)) + f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(4*omega_n*sqrt(zeta^2 - 1)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + zeta*omega_n*x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + v0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/2 + x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/2 - f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(4*omega_n*sqrt(zeta^2 - 1)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - zeta*omega_n*x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) - v0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2))
+//! if zeta > 1 and -1/tau = -zeta*omega_n - omega_n*sqrt(zeta^2 - 1):
+//!     x(t) = f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(4*omega_n*sqrt(zeta^2 - 1)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + zeta*omega_n*x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + v0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/2 + x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/2 - f0*t*exp(-zeta*omega_n*t - omega_n*sqrt(zeta^2 - 1)*t)/(2*omega_n*sqrt(zeta^2 - 1)) - f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(4*omega_n*sqrt(zeta^2 - 1)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - zeta*omega_n*x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) - v0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2))
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
 //!
 //! ```text
 //! omega_n = 20 rad/s
-//! x(t) = sqrt(11)*sin(6*t*sqrt(11))*exp(-2*t)/528 - cos(6*t*sqrt(11))*exp(-2*t)/16 + exp(-4*t)/16
+//! x(t) = sqrt(11)*exp(-2*t)*sin(6*sqrt(11)*t)/528 + exp(-4*t)/16 - exp(-2*t)*cos(6*sqrt(11)*t)/16
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -47,7 +47,7 @@ pub const NATURAL_FREQUENCY: f64 = 20.0;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = sqrt(11)*sin(6*t*sqrt(11))*exp(-2*t)/528 - cos(6*t*sqrt(11))*exp(-2*t)/16 + exp(-4*t)/16
+/// x(t) = sqrt(11)*exp(-2*t)*sin(6*sqrt(11)*t)/528 + exp(-4*t)/16 - exp(-2*t)*cos(6*sqrt(11)*t)/16
 /// ```
 pub fn position(t: f64) -> f64 {
     let (sin_1, cos_1) = (6.0 * t * 11.0_f64.sqrt()).sin_cos();
@@ -57,7 +57,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = 49*sqrt(11)*sin(6*t*sqrt(11))*exp(-2*t)/132 + cos(6*t*sqrt(11))*exp(-2*t)/4 - exp(-4*t)/4
+/// x'(t) = 49*sqrt(11)*exp(-2*t)*sin(6*sqrt(11)*t)/132 + exp(-2*t)*cos(6*sqrt(11)*t)/4 - exp(-4*t)/4
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let (sin_1, cos_1) = (6.0 * t * 11.0_f64.sqrt()).sin_cos();

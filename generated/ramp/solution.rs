@@ -6,8 +6,8 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! k*x + m*x'' = F0*t/T
-//! x'' + x*omega_n^2 = f0*t
+//! m*x'' + k*x = F0*t/T
+//! x'' + omega_n^2*x = f0*t
 //! omega_n = sqrt(k/m)
 //! f0 = F0/(T*m)
 //! ```
@@ -15,7 +15,7 @@
 //! General response, with x0 = x(0) and v0 = x'(0):
 //!
 //! ```text
-//! x(t) = f0*t/omega_n^2 - f0*sin(omega_n*t)/omega_n^3 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//! x(t) = f0*t/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - f0*sin(omega_n*t)/omega_n^3
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
@@ -44,7 +44,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = -cos(20*t)/40 + 1/40
+/// x'(t) = 1/40 - cos(20*t)/40
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let cos_1 = (20.0 * t).cos();

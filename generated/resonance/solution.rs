@@ -6,8 +6,8 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! k*x + m*x'' = F0*cos(omega*t)
-//! x'' + x*omega_n^2 = f0*cos(omega*t)
+//! m*x'' + k*x = F0*cos(omega*t)
+//! x'' + omega_n^2*x = f0*cos(omega*t)
 //! omega_n = sqrt(k/m)
 //! f0 = F0/m
 //! ```
@@ -16,7 +16,7 @@
 //!
 //! ```text
 //! if omega != omega_n:
-//!     x(t) = f0*cos(omega*t)/(-omega^2 + omega_n^2) - f0*cos(omega_n*t)/(-omega^2 + omega_n^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f0*cos(omega*t)/(omega_n^2 - omega^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - f0*cos(omega_n*t)/(omega_n^2 - omega^2)
 //! if omega = omega_n:
 //!     x(t) = f0*t*sin(omega_n*t)/(2*omega_n) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
 //! ```

@@ -6,8 +6,8 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! k*x + m*x'' = F0*sin(omega*t)
-//! x'' + x*omega_n^2 = f0*sin(omega*t)
+//! m*x'' + k*x = F0*sin(omega*t)
+//! x'' + omega_n^2*x = f0*sin(omega*t)
 //! omega_n = sqrt(k/m)
 //! f0 = F0/m
 //! ```
@@ -16,16 +16,16 @@
 //!
 //! ```text
 //! if omega != omega_n:
-//!     x(t) = -f0*omega*sin(omega_n*t)/(omega_n*(-omega^2 + omega_n^2)) + f0*sin(omega*t)/(-omega^2 + omega_n^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f0*sin(omega*t)/(omega_n^2 - omega^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - omega*f0*sin(omega_n*t)/(omega_n*(omega_n^2 - omega^2))
 //! if omega = omega_n:
-//!     x(t) = -f0*t*cos(omega_n*t)/(2*omega_n) + f0*sin(omega_n*t)/(2*omega_n^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f0*sin(omega_n*t)/(2*omega_n^2) + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - f0*t*cos(omega_n*t)/(2*omega_n)
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
 //!
 //! ```text
 //! omega_n = 10 rad/s
-//! x(t) = 5*sin(6*t)/32 - 71*sin(10*t)/800 + cos(10*t)/100
+//! x(t) = 5*sin(6*t)/32 + cos(10*t)/100 - 71*sin(10*t)/800
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -37,7 +37,7 @@ pub const NATURAL_FREQUENCY: f64 = 10.0;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = 5*sin(6*t)/32 - 71*sin(10*t)/800 + cos(10*t)/100
+/// x(t) = 5*sin(6*t)/32 + cos(10*t)/100 - 71*sin(10*t)/800
 /// ```
 pub fn position(t: f64) -> f64 {
     let sin_1 = (6.0 * t).sin();
@@ -48,7 +48,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = -sin(10*t)/10 + 15*cos(6*t)/16 - 71*cos(10*t)/80
+/// x'(t) = 15*cos(6*t)/16 - sin(10*t)/10 - 71*cos(10*t)/80
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let (sin_1, cos_1) = (10.0 * t).sin_cos();

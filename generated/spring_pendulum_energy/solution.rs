@@ -6,17 +6,17 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! m*theta''*l^2 + theta*(g*l*m + k*a^2) = M0*cos(omega*t)
-//! theta'' + theta*omega_n^2 = f0*cos(omega*t)
-//! omega_n = sqrt((g*l*m + k*a^2)/(l^2*m))
-//! f0 = M0/(l^2*m)
+//! m*l^2*theta'' + (m*l*g + k*a^2)*theta = M0*cos(omega*t)
+//! theta'' + omega_n^2*theta = f0*cos(omega*t)
+//! omega_n = sqrt((m*l*g + k*a^2)/(m*l^2))
+//! f0 = M0/(m*l^2)
 //! ```
 //!
 //! General response, with theta0 = theta(0) and v0 = theta'(0):
 //!
 //! ```text
 //! if omega != omega_n:
-//!     theta(t) = f0*cos(omega*t)/(-omega^2 + omega_n^2) - f0*cos(omega_n*t)/(-omega^2 + omega_n^2) + theta0*cos(omega_n*t) + v0*sin(omega_n*t)/omega_n
+//!     theta(t) = f0*cos(omega*t)/(omega_n^2 - omega^2) + theta0*cos(omega_n*t) + v0*sin(omega_n*t)/omega_n - f0*cos(omega_n*t)/(omega_n^2 - omega^2)
 //! if omega = omega_n:
 //!     theta(t) = f0*t*sin(omega_n*t)/(2*omega_n) + theta0*cos(omega_n*t) + v0*sin(omega_n*t)/omega_n
 //! ```
@@ -25,7 +25,7 @@
 //!
 //! ```text
 //! omega_n = sqrt(553)/5 rad/s
-//! theta(t) = 500*cos(t*sqrt(553)/5)/(400*pi^2 - 553) - 500*cos(4*pi*t)/(400*pi^2 - 553) + 7*cos(t*sqrt(553)/5)/40
+//! theta(t) = 500*cos(sqrt(553)*t/5)/(400*pi^2 - 553) + 7*cos(sqrt(553)*t/5)/40 - 500*cos(4*pi*t)/(400*pi^2 - 553)
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -37,7 +37,7 @@ pub const NATURAL_FREQUENCY: f64 = 4.703190406521939;
 /// The position theta(t), in rad, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// theta(t) = 500*cos(t*sqrt(553)/5)/(400*pi^2 - 553) - 500*cos(4*pi*t)/(400*pi^2 - 553) + 7*cos(t*sqrt(553)/5)/40
+/// theta(t) = 500*cos(sqrt(553)*t/5)/(400*pi^2 - 553) + 7*cos(sqrt(553)*t/5)/40 - 500*cos(4*pi*t)/(400*pi^2 - 553)
 /// ```
 pub fn position(t: f64) -> f64 {
     let cos_1 = ((1.0 / 5.0) * t * 553.0_f64.sqrt()).cos();
@@ -48,7 +48,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity theta'(t), in rad/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// theta'(t) = 2000*pi*sin(4*pi*t)/(400*pi^2 - 553) - 100*sqrt(553)*sin(t*sqrt(553)/5)/(400*pi^2 - 553) - 7*sqrt(553)*sin(t*sqrt(553)/5)/200
+/// theta'(t) = 2000*pi*sin(4*pi*t)/(400*pi^2 - 553) - 100*sqrt(553)*sin(sqrt(553)*t/5)/(400*pi^2 - 553) - 7*sqrt(553)*sin(sqrt(553)*t/5)/200
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let sin_1 = (4.0 * std::f64::consts::PI * t).sin();
@@ -142,8 +142,8 @@ pub fn velocity_with(p: &Parameters, t: f64) -> f64 {
 /// (theta(t), theta'(t)) for the parameters.
 ///
 /// ```text
-/// theta'' + a1 theta' + a0 theta = f(t), a1 = 0, a0 = (g*l*m + k*a^2)/(l^2*m)
-/// f(t) = M0*cos(omega*t)/(l^2*m)
+/// theta'' + a1 theta' + a0 theta = f(t), a1 = 0, a0 = (m*l*g + k*a^2)/(m*l^2)
+/// f(t) = M0*cos(omega*t)/(m*l^2)
 /// ```
 ///
 /// f(t) is handed to [`kernel::response`] as a sum of drives Re[c t^k e^(s t)], with the

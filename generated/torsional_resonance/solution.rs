@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! J*theta'' + kt*theta = M0*cos(omega*t)
-//! theta'' + theta*omega_n^2 = f0*cos(omega*t)
+//! theta'' + omega_n^2*theta = f0*cos(omega*t)
 //! omega_n = sqrt(kt/J)
 //! f0 = M0/J
 //! ```
@@ -16,7 +16,7 @@
 //!
 //! ```text
 //! if omega != omega_n:
-//!     theta(t) = f0*cos(omega*t)/(-omega^2 + omega_n^2) - f0*cos(omega_n*t)/(-omega^2 + omega_n^2) + theta0*cos(omega_n*t) + v0*sin(omega_n*t)/omega_n
+//!     theta(t) = f0*cos(omega*t)/(omega_n^2 - omega^2) + theta0*cos(omega_n*t) + v0*sin(omega_n*t)/omega_n - f0*cos(omega_n*t)/(omega_n^2 - omega^2)
 //! if omega = omega_n:
 //!     theta(t) = f0*t*sin(omega_n*t)/(2*omega_n) + theta0*cos(omega_n*t) + v0*sin(omega_n*t)/omega_n
 //! ```

@@ -6,30 +6,30 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! c*x' + k*x + m*x'' = e*m0*omega^2*sin(omega*t)
-//! x'' + 2*omega_n*x'*zeta + x*omega_n^2 = f0*sin(omega*t)
+//! m*x'' + c*x' + k*x = m0*e*omega^2*sin(omega*t)
+//! x'' + 2*zeta*omega_n*x' + omega_n^2*x = f0*sin(omega*t)
 //! omega_n = sqrt(k/m)
 //! zeta = c/(2*sqrt(k*m))
-//! omega_d = omega_n*sqrt(-zeta^2 + 1) (when zeta < 1)
-//! f0 = e*m0*omega^2/m
+//! omega_d = omega_n*sqrt(1 - zeta^2) (when zeta < 1)
+//! f0 = m0*e*omega^2/m
 //! ```
 //!
 //! General response, with x0 = x(0) and v0 = x'(0):
 //!
 //! ```text
 //! if zeta < 1:
-//!     x(t) = -2*f0*omega*omega_n*zeta*cos(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + 2*f0*omega*omega_n*zeta*cos(omega_d*t)*exp(-omega_n*t*zeta)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + 2*f0*omega*omega_n^2*zeta^2*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)) - f0*omega*omega_n^2*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)) - f0*omega^2*sin(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + f0*omega^3*sin(omega_d*t)*exp(-omega_n*t*zeta)/(omega_d*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)) + f0*omega_n^2*sin(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + omega_n*x0*zeta*sin(omega_d*t)*exp(-omega_n*t*zeta)/omega_d + v0*sin(omega_d*t)*exp(-omega_n*t*zeta)/omega_d + x0*cos(omega_d*t)*exp(-omega_n*t*zeta)
+//!     x(t) = 2*zeta*omega_n*omega*f0*exp(-zeta*omega_n*t)*cos(omega_d*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + 2*zeta^2*omega_n^2*omega*f0*exp(-zeta*omega_n*t)*sin(omega_d*t)/(omega_d*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)) + omega^3*f0*exp(-zeta*omega_n*t)*sin(omega_d*t)/(omega_d*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)) + omega_n^2*f0*sin(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + zeta*omega_n*x0*exp(-zeta*omega_n*t)*sin(omega_d*t)/omega_d + v0*exp(-zeta*omega_n*t)*sin(omega_d*t)/omega_d + x0*exp(-zeta*omega_n*t)*cos(omega_d*t) - 2*zeta*omega_n*omega*f0*cos(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) - omega_n^2*omega*f0*exp(-zeta*omega_n*t)*sin(omega_d*t)/(omega_d*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)) - omega^2*f0*sin(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)
 //! if zeta = 1:
-//!     x(t) = -2*f0*omega*omega_n*cos(omega*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) + 2*f0*omega*omega_n*exp(-omega_n*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) + f0*omega*t*omega_n^2*exp(-omega_n*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) + f0*t*omega^3*exp(-omega_n*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) - f0*omega^2*sin(omega*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) + f0*omega_n^2*sin(omega*t)/(2*omega^2*omega_n^2 + omega^4 + omega_n^4) + omega_n*t*x0*exp(-omega_n*t) + t*v0*exp(-omega_n*t) + x0*exp(-omega_n*t)
+//!     x(t) = 2*omega_n*omega*f0*exp(-omega_n*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) + omega_n^2*omega*f0*t*exp(-omega_n*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) + omega^3*f0*t*exp(-omega_n*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) + omega_n^2*f0*sin(omega*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) + omega_n*x0*t*exp(-omega_n*t) + v0*t*exp(-omega_n*t) + x0*exp(-omega_n*t) - 2*omega_n*omega*f0*cos(omega*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4) - omega^2*f0*sin(omega*t)/(2*omega_n^2*omega^2 + omega^4 + omega_n^4)
 //! if zeta > 1:
-//!     x(t) = -2*f0*omega*omega_n*zeta*cos(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + f0*omega*omega_n*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) + f0*omega*omega_n*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) - f0*omega*omega_n^2*zeta^2*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/((-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*omega*omega_n^2*zeta^2*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/((-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*omega*omega_n^2*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*omega*omega_n^2*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) - f0*omega^2*sin(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) - f0*omega^3*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*omega^3*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4)*sqrt(omega_n^2*zeta^2 - omega_n^2)) + f0*omega_n^2*sin(omega*t)/(-2*omega^2*omega_n^2 + 4*omega^2*omega_n^2*zeta^2 + omega^4 + omega_n^4) - omega_n*x0*zeta*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + omega_n*x0*zeta*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) - v0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + v0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/(2*sqrt(omega_n^2*zeta^2 - omega_n^2)) + x0*exp(-omega_n*t*zeta - t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2 + x0*exp(-omega_n*t*zeta + t*sqrt(omega_n^2*zeta^2 - omega_n^2))/2
+//!     x(t) = zeta*omega_n*omega*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + zeta*omega_n*omega*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + zeta^2*omega_n^2*omega*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/((4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + omega_n^2*omega*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + omega^3*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) + omega_n^2*f0*sin(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) + zeta*omega_n*x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + v0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) + x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/2 + x0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/2 - 2*zeta*omega_n*omega*f0*cos(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) - zeta^2*omega_n^2*omega*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/((4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - omega_n^2*omega*f0*exp(sqrt(zeta^2*omega_n^2 - omega_n^2)*t - zeta*omega_n*t)/(2*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - omega^2*f0*sin(omega*t)/(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2) - omega^3*f0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*(4*zeta^2*omega_n^2*omega^2 + omega^4 + omega_n^4 - 2*omega_n^2*omega^2)*sqrt(zeta^2*omega_n^2 - omega_n^2)) - zeta*omega_n*x0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2)) - v0*exp(-zeta*omega_n*t - sqrt(zeta^2*omega_n^2 - omega_n^2)*t)/(2*sqrt(zeta^2*omega_n^2 - omega_n^2))
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
 //!
 //! ```text
 //! omega_n = 20 rad/s
-//! x(t) = -1503*sqrt(11)*sin(6*t*sqrt(11))*exp(-2*t)/12047200 + 27*cos(6*t*sqrt(11))*exp(-2*t)/136900 + 63*sin(15*t)/109520 - 27*cos(15*t)/136900
+//! x(t) = 27*exp(-2*t)*cos(6*sqrt(11)*t)/136900 + 63*sin(15*t)/109520 - 1503*sqrt(11)*exp(-2*t)*sin(6*sqrt(11)*t)/12047200 - 27*cos(15*t)/136900
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -41,7 +41,7 @@ pub const NATURAL_FREQUENCY: f64 = 20.0;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = -1503*sqrt(11)*sin(6*t*sqrt(11))*exp(-2*t)/12047200 + 27*cos(6*t*sqrt(11))*exp(-2*t)/136900 + 63*sin(15*t)/109520 - 27*cos(15*t)/136900
+/// x(t) = 27*exp(-2*t)*cos(6*sqrt(11)*t)/136900 + 63*sin(15*t)/109520 - 1503*sqrt(11)*exp(-2*t)*sin(6*sqrt(11)*t)/12047200 - 27*cos(15*t)/136900
 /// ```
 pub fn position(t: f64) -> f64 {
     let (sin_1, cos_1) = (6.0 * t * 11.0_f64.sqrt()).sin_cos();
@@ -52,7 +52,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = -225*sqrt(11)*sin(6*t*sqrt(11))*exp(-2*t)/240944 - 189*cos(6*t*sqrt(11))*exp(-2*t)/21904 + 81*sin(15*t)/27380 + 189*cos(15*t)/21904
+/// x'(t) = 81*sin(15*t)/27380 + 189*cos(15*t)/21904 - 225*sqrt(11)*exp(-2*t)*sin(6*sqrt(11)*t)/240944 - 189*exp(-2*t)*cos(6*sqrt(11)*t)/21904
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let (sin_1, cos_1) = (6.0 * t * 11.0_f64.sqrt()).sin_cos();
@@ -144,7 +144,7 @@ pub fn velocity_with(p: &Parameters, t: f64) -> f64 {
 ///
 /// ```text
 /// x'' + a1 x' + a0 x = f(t), a1 = c/m, a0 = k/m
-/// f(t) = e*m0*omega^2*sin(omega*t)/m
+/// f(t) = m0*e*omega^2*sin(omega*t)/m
 /// ```
 ///
 /// f(t) is handed to [`kernel::response`] as a sum of drives Re[c t^k e^(s t)], with the

@@ -6,8 +6,8 @@
 //! Equation of motion, standard form, natural frequency and forcing amplitudes:
 //!
 //! ```text
-//! k*x + m*x'' = F0*cos(omega*t) + g*m
-//! x'' + x*omega_n^2 = g + f0*cos(omega*t)
+//! m*x'' + k*x = F0*cos(omega*t) + m*g
+//! x'' + omega_n^2*x = g + f0*cos(omega*t)
 //! omega_n = sqrt(k/m)
 //! f0 = F0/m
 //! ```
@@ -16,16 +16,16 @@
 //!
 //! ```text
 //! if omega != omega_n:
-//!     x(t) = f0*cos(omega*t)/(-omega^2 + omega_n^2) - f0*cos(omega_n*t)/(-omega^2 + omega_n^2) + g/omega_n^2 - g*cos(omega_n*t)/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f0*cos(omega*t)/(omega_n^2 - omega^2) + g/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - f0*cos(omega_n*t)/(omega_n^2 - omega^2) - g*cos(omega_n*t)/omega_n^2
 //! if omega = omega_n:
-//!     x(t) = f0*t*sin(omega_n*t)/(2*omega_n) + g/omega_n^2 - g*cos(omega_n*t)/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t)
+//!     x(t) = f0*t*sin(omega_n*t)/(2*omega_n) + g/omega_n^2 + v0*sin(omega_n*t)/omega_n + x0*cos(omega_n*t) - g*cos(omega_n*t)/omega_n^2
 //! ```
 //!
 //! With the values of the file (x in m, t in s):
 //!
 //! ```text
 //! omega_n = 10 rad/s
-//! x(t) = cos(5*t)/15 - 4943*cos(10*t)/30000 + 981/10000
+//! x(t) = cos(5*t)/15 + 981/10000 - 4943*cos(10*t)/30000
 //! ```
 //!
 //! [`position`] and [`velocity`] evaluate this response; [`position_with`] and
@@ -37,7 +37,7 @@ pub const NATURAL_FREQUENCY: f64 = 10.0;
 /// The position x(t), in m, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x(t) = cos(5*t)/15 - 4943*cos(10*t)/30000 + 981/10000
+/// x(t) = cos(5*t)/15 + 981/10000 - 4943*cos(10*t)/30000
 /// ```
 pub fn position(t: f64) -> f64 {
     let cos_1 = (5.0 * t).cos();
@@ -48,7 +48,7 @@ pub fn position(t: f64) -> f64 {
 /// The velocity x'(t), in m/s, at time `t` in s, with the values of the file:
 ///
 /// ```text
-/// x'(t) = -sin(5*t)/3 + 4943*sin(10*t)/3000
+/// x'(t) = 4943*sin(10*t)/3000 - sin(5*t)/3
 /// ```
 pub fn velocity(t: f64) -> f64 {
     let sin_1 = (5.0 * t).sin();

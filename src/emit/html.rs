@@ -63,7 +63,7 @@ pub const RESONANCE_TOLERANCE: f64 = 1e-9;
 
 /// Renders `index.html` for a derivation.
 pub fn index_html(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
-    templates.render(TEMPLATE, &page(d))
+    super::in_reading_order(d, || templates.render(TEMPLATE, &page(d)))
 }
 
 // ---------------------------------------------------------------------------------------

@@ -36,8 +36,10 @@ pub const PLOT_SAMPLES: usize = 601;
 
 /// The worked example, with the numerical check run here.
 pub fn worked_example_checked(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
-    let memo = StepRows::new(d);
-    worked_example_with_check(d, templates, super::numerical_check(d).as_ref(), &memo)
+    super::in_reading_order(d, || {
+        let memo = StepRows::new(d);
+        worked_example_with_check(d, templates, super::numerical_check(d).as_ref(), &memo)
+    })
 }
 
 /// The worked example with the outcome of the numerical check (absent without numbers): a
@@ -48,13 +50,15 @@ pub(crate) fn worked_example_with_check(
     check: Option<&Result<Report, String>>,
     memo: &StepRows,
 ) -> Result<String, EmitError> {
-    let (report, verify_error) = match check {
-        Some(Ok(r)) => (Some(r), None),
-        Some(Err(e)) => (None, Some(e.clone())),
-        None => (None, None),
-    };
-    let ctx = WorkedExample::new(d, report, verify_error, memo, templates.cases);
-    templates.render(WORKED_TEMPLATE, &ctx)
+    super::in_reading_order(d, || {
+        let (report, verify_error) = match check {
+            Some(Ok(r)) => (Some(r), None),
+            Some(Err(e)) => (None, Some(e.clone())),
+            None => (None, None),
+        };
+        let ctx = WorkedExample::new(d, report, verify_error, memo, templates.cases);
+        templates.render(WORKED_TEMPLATE, &ctx)
+    })
 }
 
 /// The worked example as a complete LaTeX document; the verification section appears when a
@@ -64,31 +68,37 @@ pub fn worked_example(
     templates: &Templates,
     report: Option<&Report>,
 ) -> Result<String, EmitError> {
-    let ctx = WorkedExample::new(d, report, None, &StepRows::new(d), templates.cases);
-    templates.render(WORKED_TEMPLATE, &ctx)
+    super::in_reading_order(d, || {
+        let ctx = WorkedExample::new(d, report, None, &StepRows::new(d), templates.cases);
+        templates.render(WORKED_TEMPLATE, &ctx)
+    })
 }
 
 /// The step log as a LaTeX fragment (needs `amsmath`).
 pub fn steps_fragment(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
-    let memo = StepRows::new(d);
-    templates.render(STEPS_TEMPLATE, &StepLogCtx::new(d, Target::Latex, &memo))
+    super::in_reading_order(d, || {
+        let memo = StepRows::new(d);
+        templates.render(STEPS_TEMPLATE, &StepLogCtx::new(d, Target::Latex, &memo))
+    })
 }
 
 /// [`steps_fragment`] with the embedded templates; should they fail (a bug), the plain-text
 /// log as LaTeX comments after the error.
 pub fn steps_latex(d: &Derivation) -> String {
-    match Templates::new().and_then(|t| steps_fragment(d, &t)) {
-        Ok(s) => s,
-        Err(e) => {
-            let mut out = format!("% error: {e}\n");
-            for line in super::steps_text(d).lines() {
-                out.push_str("% ");
-                out.push_str(line);
-                out.push('\n');
+    super::in_reading_order(d, || {
+        match Templates::new().and_then(|t| steps_fragment(d, &t)) {
+            Ok(s) => s,
+            Err(e) => {
+                let mut out = format!("% error: {e}\n");
+                for line in super::steps_text(d).lines() {
+                    out.push_str("% ");
+                    out.push_str(line);
+                    out.push('\n');
+                }
+                out
             }
-            out
         }
-    }
+    })
 }
 
 /// The name of the worked-example template.

@@ -11,7 +11,7 @@ pub(super) const STEPS_TEMPLATE: &str = "markdown/steps.md.tera";
 
 /// Renders `steps.md`.
 pub fn steps_document(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
-    steps_document_with(d, templates, &StepRows::new(d))
+    super::in_reading_order(d, || steps_document_with(d, templates, &StepRows::new(d)))
 }
 
 /// [`steps_document`] with rows that other artifacts of `d` may already have printed.

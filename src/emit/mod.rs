@@ -145,22 +145,30 @@ pub(crate) fn template_error(name: &str, e: &tera::Error) -> EmitError {
     }
 }
 
+/// Runs `f` with the reading order of `d`'s names installed for the display printers, so
+/// that every artifact prints a product as the file writes it (`m g l sin θ`).
+pub(crate) fn in_reading_order<R>(d: &Derivation, f: impl FnOnce() -> R) -> R {
+    crate::print::with_reading_order(&d.model.reading_order(), f)
+}
+
 /// The derivation as pretty JSON (deterministic: the structs serialise in field order).
 pub fn json(d: &Derivation) -> String {
-    let mut s =
-        serde_json::to_string_pretty(d).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
-    s.push('\n');
-    s
+    in_reading_order(d, || {
+        let mut s =
+            serde_json::to_string_pretty(d).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+        s.push('\n');
+        s
+    })
 }
 
 /// The steps as Markdown (the same text as `steps.md`).
 pub fn steps_markdown(d: &Derivation) -> String {
-    markdown::steps_markdown(d)
+    in_reading_order(d, || markdown::steps_markdown(d))
 }
 
 /// The steps as a LaTeX fragment.
 pub fn steps_latex(d: &Derivation) -> String {
-    latex_doc::steps_latex(d)
+    in_reading_order(d, || latex_doc::steps_latex(d))
 }
 
 /// The numerical check of a derivation with numbers (`None` without them); its failure is
@@ -192,12 +200,14 @@ pub fn text_artifacts(
     templates: &Templates,
     check: Option<&Result<crate::verify::Report, String>>,
 ) -> Result<TextArtifacts, EmitError> {
-    let memo = latex_doc::StepRows::new(d);
-    Ok(TextArtifacts {
-        json: json(d),
-        solution_rs: solution_rs(d, templates)?,
-        worked_example: latex_doc::worked_example_with_check(d, templates, check, &memo)?,
-        steps_md: markdown::steps_document_with(d, templates, &memo)?,
+    in_reading_order(d, || {
+        let memo = latex_doc::StepRows::new(d);
+        Ok(TextArtifacts {
+            json: json(d),
+            solution_rs: solution_rs(d, templates)?,
+            worked_example: latex_doc::worked_example_with_check(d, templates, check, &memo)?,
+            steps_md: markdown::steps_document_with(d, templates, &memo)?,
+        })
     })
 }
 
@@ -206,33 +216,35 @@ pub fn render_all(
     d: &Derivation,
     templates: &Templates,
 ) -> Result<Vec<(String, Vec<u8>)>, EmitError> {
-    // One numerical check serves the worked example's table and the plot's markers.
-    let check = numerical_check(d);
-    let text = text_artifacts(d, templates, check.as_ref())?;
-    let mut artifacts = vec![
-        ("derivation.json".to_string(), text.json.into_bytes()),
-        ("solution.rs".to_string(), text.solution_rs.into_bytes()),
-        (
-            "worked_example.tex".to_string(),
-            text.worked_example.into_bytes(),
-        ),
-        ("steps.md".to_string(), text.steps_md.into_bytes()),
-        (
-            "response.svg".to_string(),
-            plot::response_artifact(d, check.as_ref())?,
-        ),
-        (
-            "index.html".to_string(),
-            html::index_html(d, templates)?.into_bytes(),
-        ),
-    ];
-    if d.damping.is_some() {
-        artifacts.push((
-            "frequency_response.svg".to_string(),
-            frequency_response_svg(d)?.into_bytes(),
-        ));
-    }
-    Ok(artifacts)
+    in_reading_order(d, || {
+        // One numerical check serves the worked example's table and the plot's markers.
+        let check = numerical_check(d);
+        let text = text_artifacts(d, templates, check.as_ref())?;
+        let mut artifacts = vec![
+            ("derivation.json".to_string(), text.json.into_bytes()),
+            ("solution.rs".to_string(), text.solution_rs.into_bytes()),
+            (
+                "worked_example.tex".to_string(),
+                text.worked_example.into_bytes(),
+            ),
+            ("steps.md".to_string(), text.steps_md.into_bytes()),
+            (
+                "response.svg".to_string(),
+                plot::response_artifact(d, check.as_ref())?,
+            ),
+            (
+                "index.html".to_string(),
+                html::index_html(d, templates)?.into_bytes(),
+            ),
+        ];
+        if d.damping.is_some() {
+            artifacts.push((
+                "frequency_response.svg".to_string(),
+                frequency_response_svg(d)?.into_bytes(),
+            ));
+        }
+        Ok(artifacts)
+    })
 }
 
 /// Renders every artifact with `templates` (compile them once for many derivations) and

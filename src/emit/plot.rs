@@ -64,18 +64,20 @@ const DASH: (i32, i32) = (7, 5);
 /// to plot. Errors: a duration that is not a positive finite number, a response (or envelope)
 /// that cannot be evaluated or is not finite on `[0, duration]`, or a drawing failure.
 pub fn response_svg(d: &Derivation, samples: Option<&[(f64, f64)]>) -> Result<String, EmitError> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        if d.numeric.is_some() {
-            draw_response(&root, d, samples)?;
-        } else {
-            draw_nothing(&root, d)?;
+    super::in_reading_order(d, || {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+            root.fill(&WHITE).map_err(plot_error)?;
+            if d.numeric.is_some() {
+                draw_response(&root, d, samples)?;
+            } else {
+                draw_nothing(&root, d)?;
+            }
+            root.present().map_err(plot_error)?;
         }
-        root.present().map_err(plot_error)?;
-    }
-    Ok(svg)
+        Ok(svg)
+    })
 }
 
 /// `response.svg` as [`render_all`](super::render_all) writes it: with numbers, the markers
@@ -664,220 +666,114 @@ fn clip_above(points: &[(f64, f64)], y_max: f64) -> Vec<Vec<(f64, f64)>> {
 ///
 /// Errors: a derivation without damping, or a drawing failure.
 pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
-    if d.damping.is_none() {
-        return Err(EmitError::Plot(
-            "the frequency response is drawn for damped systems only".to_string(),
-        ));
-    }
-    let (zeta, ratios) = operating(d);
-    let r_top = ratios.iter().map(|p| p.0).fold(0.0, f64::max);
-    let r_max = if r_top > 2.4 {
-        (1.25 * r_top).ceil()
-    } else {
-        3.0
-    };
-    let sweep = crate::derive::sweep(d);
-    // Base excitation and unbalance: the derivation's own dimensionless quantities, the
-    // first above, the second (the force transmissibility) in place of the lag below.
-    let quantities: Vec<&crate::derive::FrequencyRatio> =
-        d.ratios.iter().flat_map(|r| &r.quantities).collect();
-    let ratio_curves = |q: &crate::derive::FrequencyRatio| {
-        let env: std::collections::BTreeMap<crate::expr::Symbol, f64> = d
-            .model
-            .values()
-            .iter()
-            .filter_map(|(s, v)| Some((s.clone(), v.eval_f64(&Default::default()).ok()?)))
-            .collect();
-        let formula = q.formula.clone();
-        let lag = |r: f64, z: f64| {
-            sweep
-                .as_ref()
-                .and_then(|s| s.magnification(r, z))
-                .map_or(f64::NAN, |p| p.1)
+    super::in_reading_order(d, || {
+        if d.damping.is_none() {
+            return Err(EmitError::Plot(
+                "the frequency response is drawn for damped systems only".to_string(),
+            ));
+        }
+        let (zeta, ratios) = operating(d);
+        let r_top = ratios.iter().map(|p| p.0).fold(0.0, f64::max);
+        let r_max = if r_top > 2.4 {
+            (1.25 * r_top).ceil()
+        } else {
+            3.0
         };
-        curves_of(zeta, r_max, &move |r, z| {
-            let mut env = env.clone();
-            env.insert(crate::expr::Symbol::new("r"), r);
-            env.insert(crate::expr::Symbol::new("zeta"), z);
-            let v = formula.eval_f64(&env).ok().filter(|v| v.is_finite())?;
-            Some((v, lag(r, z)))
-        })
-    };
-    let curves = match quantities.first() {
-        Some(q) => ratio_curves(q),
-        None => zeta_curves(zeta, r_max, sweep.as_ref()),
-    };
-    let lower_curves = quantities.get(1).map(|q| ratio_curves(q));
-    let ratios = match (&d.ratios, quantities.first()) {
-        (Some(fr), Some(q)) => fr
-            .ratio
-            .zip(q.value)
-            .map(|(r, v)| (r, v, ratios.first().map_or(f64::NAN, |p| p.2)))
-            .into_iter()
-            .collect(),
-        _ => ratios,
-    };
-    let varies = match (&sweep, zeta) {
-        (Some(s), Some(z)) => s.amplitude_varies(z),
-        _ => false,
-    };
-    let standard_peak = curves
-        .iter()
-        .filter(|c| c.color != SYSTEM_COLOR)
-        .flat_map(|c| c.points.iter().map(|p| p.1))
-        .fold(1.0, f64::max);
-    let peak = curves
-        .iter()
-        .flat_map(|c| c.points.iter().map(|p| p.1))
-        .fold(1.0, f64::max);
-    let m_max = 1.06 * peak.min(FR_PEAK_CAP * standard_peak);
-    // The driving frequencies, as the worked example states them: read off the numeric
-    // solution.
-    let points: Vec<(f64, f64, f64)> = ratios.iter().copied().filter(|p| p.1 <= m_max).collect();
-
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, FR_SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let body = root
-            .titled(
-                &format!("{}: frequency response", d.model.title),
-                (FONT, 24).into_font(),
-            )
-            .map_err(plot_error)?;
-        let (upper, lower) = body.split_vertically(FR_UPPER);
-        let r_decimals = decimals(&RangedCoordf64::from(0.0..r_max).key_points(X_LABELS));
-
-        // The magnification.
-        let m_decimals = decimals(&RangedCoordf64::from(0.0..m_max).key_points(Y_LABELS));
-        let mut chart = ChartBuilder::on(&upper)
-            .margin_left(10)
-            .margin_right(30)
-            .margin_top(10)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(0.0..r_max, 0.0..m_max)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("r = ω/ωₙ")
-            .y_desc(match quantities.first() {
-                Some(q) => ratio_label(&q.name),
-                None if varies => "X ωₙ²/f, f the drive at the file's ω".to_string(),
-                None => "magnification X ωₙ²/f".to_string(),
-            })
-            .x_labels(X_LABELS)
-            .y_labels(Y_LABELS)
-            .x_label_formatter(&|v| tick_label(*v, r_decimals))
-            .y_label_formatter(&|v| tick_label(*v, m_decimals))
-            .label_style((FONT, 17).into_font())
-            .axis_desc_style((FONT, 19).into_font())
-            .light_line_style(TRANSPARENT)
-            .bold_line_style(RGBColor(220, 220, 220))
-            .draw()
-            .map_err(plot_error)?;
-        for c in &curves {
-            let style = c.color.stroke_width(c.width);
-            let xy: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.1)).collect();
-            chart
-                .draw_series(
-                    clip_above(&xy, m_max)
-                        .into_iter()
-                        .map(move |run| PathElement::new(run, style)),
-                )
-                .map_err(plot_error)?
-                .label(c.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
-        }
-        if !points.is_empty() {
-            chart
-                .draw_series(
-                    points
-                        .iter()
-                        .map(|p| Circle::new((p.0, p.1), 6, BLACK.filled())),
-                )
-                .map_err(plot_error)?
-                .label("driving frequency")
-                .legend(|(x, y)| Circle::new((x + 12, y), 5, BLACK.filled()));
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .margin(12)
-            .label_font((FONT, 16).into_font())
-            .background_style(WHITE)
-            .border_style(RGBColor(180, 180, 180))
-            .draw()
-            .map_err(plot_error)?;
-
-        if let (Some(lower_curves), Some(q)) = (&lower_curves, quantities.get(1)) {
-            let top = lower_curves
+        let sweep = crate::derive::sweep(d);
+        // Base excitation and unbalance: the derivation's own dimensionless quantities, the
+        // first above, the second (the force transmissibility) in place of the lag below.
+        let quantities: Vec<&crate::derive::FrequencyRatio> =
+            d.ratios.iter().flat_map(|r| &r.quantities).collect();
+        let ratio_curves = |q: &crate::derive::FrequencyRatio| {
+            let env: std::collections::BTreeMap<crate::expr::Symbol, f64> = d
+                .model
+                .values()
                 .iter()
-                .flat_map(|c| c.points.iter().map(|p| p.1))
-                .fold(1.0, f64::max)
-                .min(FR_RATIO_CAP);
-            let y_max = 1.06 * top;
-            let y_decimals = decimals(&RangedCoordf64::from(0.0..y_max).key_points(Y_LABELS));
-            let mut chart = ChartBuilder::on(&lower)
+                .filter_map(|(s, v)| Some((s.clone(), v.eval_f64(&Default::default()).ok()?)))
+                .collect();
+            let formula = q.formula.clone();
+            let lag = |r: f64, z: f64| {
+                sweep
+                    .as_ref()
+                    .and_then(|s| s.magnification(r, z))
+                    .map_or(f64::NAN, |p| p.1)
+            };
+            curves_of(zeta, r_max, &move |r, z| {
+                let mut env = env.clone();
+                env.insert(crate::expr::Symbol::new("r"), r);
+                env.insert(crate::expr::Symbol::new("zeta"), z);
+                let v = formula.eval_f64(&env).ok().filter(|v| v.is_finite())?;
+                Some((v, lag(r, z)))
+            })
+        };
+        let curves = match quantities.first() {
+            Some(q) => ratio_curves(q),
+            None => zeta_curves(zeta, r_max, sweep.as_ref()),
+        };
+        let lower_curves = quantities.get(1).map(|q| ratio_curves(q));
+        let ratios = match (&d.ratios, quantities.first()) {
+            (Some(fr), Some(q)) => fr
+                .ratio
+                .zip(q.value)
+                .map(|(r, v)| (r, v, ratios.first().map_or(f64::NAN, |p| p.2)))
+                .into_iter()
+                .collect(),
+            _ => ratios,
+        };
+        let varies = match (&sweep, zeta) {
+            (Some(s), Some(z)) => s.amplitude_varies(z),
+            _ => false,
+        };
+        let standard_peak = curves
+            .iter()
+            .filter(|c| c.color != SYSTEM_COLOR)
+            .flat_map(|c| c.points.iter().map(|p| p.1))
+            .fold(1.0, f64::max);
+        let peak = curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(|p| p.1))
+            .fold(1.0, f64::max);
+        let m_max = 1.06 * peak.min(FR_PEAK_CAP * standard_peak);
+        // The driving frequencies, as the worked example states them: read off the numeric
+        // solution.
+        let points: Vec<(f64, f64, f64)> =
+            ratios.iter().copied().filter(|p| p.1 <= m_max).collect();
+
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, FR_SIZE).into_drawing_area();
+            root.fill(&WHITE).map_err(plot_error)?;
+            let body = root
+                .titled(
+                    &format!("{}: frequency response", d.model.title),
+                    (FONT, 24).into_font(),
+                )
+                .map_err(plot_error)?;
+            let (upper, lower) = body.split_vertically(FR_UPPER);
+            let r_decimals = decimals(&RangedCoordf64::from(0.0..r_max).key_points(X_LABELS));
+
+            // The magnification.
+            let m_decimals = decimals(&RangedCoordf64::from(0.0..m_max).key_points(Y_LABELS));
+            let mut chart = ChartBuilder::on(&upper)
                 .margin_left(10)
                 .margin_right(30)
-                .margin_top(20)
-                .margin_bottom(10)
+                .margin_top(10)
                 .x_label_area_size(50)
                 .y_label_area_size(80)
-                .build_cartesian_2d(0.0..r_max, 0.0..y_max)
+                .build_cartesian_2d(0.0..r_max, 0.0..m_max)
                 .map_err(plot_error)?;
             chart
                 .configure_mesh()
                 .x_desc("r = ω/ωₙ")
-                .y_desc(ratio_label(&q.name))
+                .y_desc(match quantities.first() {
+                    Some(q) => ratio_label(&q.name),
+                    None if varies => "X ωₙ²/f, f the drive at the file's ω".to_string(),
+                    None => "magnification X ωₙ²/f".to_string(),
+                })
                 .x_labels(X_LABELS)
                 .y_labels(Y_LABELS)
                 .x_label_formatter(&|v| tick_label(*v, r_decimals))
-                .y_label_formatter(&|v| tick_label(*v, y_decimals))
-                .label_style((FONT, 17).into_font())
-                .axis_desc_style((FONT, 19).into_font())
-                .light_line_style(TRANSPARENT)
-                .bold_line_style(RGBColor(220, 220, 220))
-                .draw()
-                .map_err(plot_error)?;
-            for c in lower_curves {
-                let style = c.color.stroke_width(c.width);
-                let xy: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.1)).collect();
-                chart
-                    .draw_series(
-                        clip_above(&xy, y_max)
-                            .into_iter()
-                            .map(move |run| PathElement::new(run, style)),
-                    )
-                    .map_err(plot_error)?;
-            }
-            if let (Some(r), Some(v)) = (d.ratios.as_ref().and_then(|x| x.ratio), q.value) {
-                chart
-                    .draw_series(std::iter::once(Circle::new((r, v), 6, BLACK.filled())))
-                    .map_err(plot_error)?;
-            }
-        }
-
-        // The phase.
-        if lower_curves.is_none() {
-            let mut chart = ChartBuilder::on(&lower)
-                .margin_left(10)
-                .margin_right(30)
-                .margin_top(20)
-                .margin_bottom(10)
-                .x_label_area_size(50)
-                .y_label_area_size(80)
-                .build_cartesian_2d(0.0..r_max, 0.0..180.0)
-                .map_err(plot_error)?;
-            chart
-                .configure_mesh()
-                .x_desc("r = ω/ωₙ")
-                .y_desc("lag φ − ψ (°)")
-                .x_labels(X_LABELS)
-                .y_labels(10)
-                .x_label_formatter(&|v| tick_label(*v, r_decimals))
-                .y_label_formatter(&|v| tick_label(*v, 0))
+                .y_label_formatter(&|v| tick_label(*v, m_decimals))
                 .label_style((FONT, 17).into_font())
                 .axis_desc_style((FONT, 19).into_font())
                 .light_line_style(TRANSPARENT)
@@ -885,24 +781,133 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
                 .draw()
                 .map_err(plot_error)?;
             for c in &curves {
+                let style = c.color.stroke_width(c.width);
+                let xy: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.1)).collect();
                 chart
-                    .draw_series(LineSeries::new(
-                        c.points.iter().map(|p| (p.0, p.2)),
-                        c.color.stroke_width(c.width),
-                    ))
-                    .map_err(plot_error)?;
+                    .draw_series(
+                        clip_above(&xy, m_max)
+                            .into_iter()
+                            .map(move |run| PathElement::new(run, style)),
+                    )
+                    .map_err(plot_error)?
+                    .label(c.label.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+            }
+            if !points.is_empty() {
+                chart
+                    .draw_series(
+                        points
+                            .iter()
+                            .map(|p| Circle::new((p.0, p.1), 6, BLACK.filled())),
+                    )
+                    .map_err(plot_error)?
+                    .label("driving frequency")
+                    .legend(|(x, y)| Circle::new((x + 12, y), 5, BLACK.filled()));
             }
             chart
-                .draw_series(
-                    points
-                        .iter()
-                        .map(|p| Circle::new((p.0, p.2), 6, BLACK.filled())),
-                )
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .margin(12)
+                .label_font((FONT, 16).into_font())
+                .background_style(WHITE)
+                .border_style(RGBColor(180, 180, 180))
+                .draw()
                 .map_err(plot_error)?;
+
+            if let (Some(lower_curves), Some(q)) = (&lower_curves, quantities.get(1)) {
+                let top = lower_curves
+                    .iter()
+                    .flat_map(|c| c.points.iter().map(|p| p.1))
+                    .fold(1.0, f64::max)
+                    .min(FR_RATIO_CAP);
+                let y_max = 1.06 * top;
+                let y_decimals = decimals(&RangedCoordf64::from(0.0..y_max).key_points(Y_LABELS));
+                let mut chart = ChartBuilder::on(&lower)
+                    .margin_left(10)
+                    .margin_right(30)
+                    .margin_top(20)
+                    .margin_bottom(10)
+                    .x_label_area_size(50)
+                    .y_label_area_size(80)
+                    .build_cartesian_2d(0.0..r_max, 0.0..y_max)
+                    .map_err(plot_error)?;
+                chart
+                    .configure_mesh()
+                    .x_desc("r = ω/ωₙ")
+                    .y_desc(ratio_label(&q.name))
+                    .x_labels(X_LABELS)
+                    .y_labels(Y_LABELS)
+                    .x_label_formatter(&|v| tick_label(*v, r_decimals))
+                    .y_label_formatter(&|v| tick_label(*v, y_decimals))
+                    .label_style((FONT, 17).into_font())
+                    .axis_desc_style((FONT, 19).into_font())
+                    .light_line_style(TRANSPARENT)
+                    .bold_line_style(RGBColor(220, 220, 220))
+                    .draw()
+                    .map_err(plot_error)?;
+                for c in lower_curves {
+                    let style = c.color.stroke_width(c.width);
+                    let xy: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.1)).collect();
+                    chart
+                        .draw_series(
+                            clip_above(&xy, y_max)
+                                .into_iter()
+                                .map(move |run| PathElement::new(run, style)),
+                        )
+                        .map_err(plot_error)?;
+                }
+                if let (Some(r), Some(v)) = (d.ratios.as_ref().and_then(|x| x.ratio), q.value) {
+                    chart
+                        .draw_series(std::iter::once(Circle::new((r, v), 6, BLACK.filled())))
+                        .map_err(plot_error)?;
+                }
+            }
+
+            // The phase.
+            if lower_curves.is_none() {
+                let mut chart = ChartBuilder::on(&lower)
+                    .margin_left(10)
+                    .margin_right(30)
+                    .margin_top(20)
+                    .margin_bottom(10)
+                    .x_label_area_size(50)
+                    .y_label_area_size(80)
+                    .build_cartesian_2d(0.0..r_max, 0.0..180.0)
+                    .map_err(plot_error)?;
+                chart
+                    .configure_mesh()
+                    .x_desc("r = ω/ωₙ")
+                    .y_desc("lag φ − ψ (°)")
+                    .x_labels(X_LABELS)
+                    .y_labels(10)
+                    .x_label_formatter(&|v| tick_label(*v, r_decimals))
+                    .y_label_formatter(&|v| tick_label(*v, 0))
+                    .label_style((FONT, 17).into_font())
+                    .axis_desc_style((FONT, 19).into_font())
+                    .light_line_style(TRANSPARENT)
+                    .bold_line_style(RGBColor(220, 220, 220))
+                    .draw()
+                    .map_err(plot_error)?;
+                for c in &curves {
+                    chart
+                        .draw_series(LineSeries::new(
+                            c.points.iter().map(|p| (p.0, p.2)),
+                            c.color.stroke_width(c.width),
+                        ))
+                        .map_err(plot_error)?;
+                }
+                chart
+                    .draw_series(
+                        points
+                            .iter()
+                            .map(|p| Circle::new((p.0, p.2), 6, BLACK.filled())),
+                    )
+                    .map_err(plot_error)?;
+            }
+            root.present().map_err(plot_error)?;
         }
-        root.present().map_err(plot_error)?;
-    }
-    Ok(svg)
+        Ok(svg)
+    })
 }
 
 /// A quantity's name as plain text for an axis: `F_T/(Y*k)` → `F_T/(Y k)`, Greek names and

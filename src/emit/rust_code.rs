@@ -55,8 +55,10 @@ const ITEM_NAMES: &[&str] = &[
 
 /// Renders `solution.rs` for a derivation.
 pub fn solution_rs(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
-    let context = context(d)?;
-    templates.render(TEMPLATE, &context)
+    super::in_reading_order(d, || {
+        let context = context(d)?;
+        templates.render(TEMPLATE, &context)
+    })
 }
 
 /// Everything the template needs, already printed.

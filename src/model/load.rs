@@ -208,6 +208,34 @@ fn plain_rates(system: &System, prescribed: &[Prescribed]) -> Vec<Expr> {
 }
 
 /// `[A-Za-z_][A-Za-z0-9_]*`, the identifiers of the expression language.
+/// The parameters in the order the file first writes them in the system's expressions (a
+/// balance's terms before its inertia), then the others in declaration order.
+fn written_order(source: &str, system: &System, parameters: &[Parameter]) -> Vec<String> {
+    let terms = match system {
+        System::Balance { inertia, terms } => {
+            terms.iter().chain(std::iter::once(inertia)).collect()
+        }
+        System::Energy { .. } => system.terms(),
+    };
+    let mut out: Vec<String> = Vec::new();
+    let is_parameter = |w: &str| parameters.iter().any(|p| p.name == w);
+    for t in terms {
+        let text = source.get(t.span.start..t.span.end).unwrap_or("");
+        let words = text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'));
+        for w in words {
+            if is_parameter(w) && !out.iter().any(|o| o == w) {
+                out.push(w.to_string());
+            }
+        }
+    }
+    for p in parameters {
+        if !out.contains(&p.name) {
+            out.push(p.name.clone());
+        }
+    }
+    out
+}
+
 fn is_identifier(s: &str) -> bool {
     let mut chars = s.chars();
     chars
@@ -937,6 +965,7 @@ impl Checker<'_> {
                 })
             })
             .collect::<Option<Vec<_>>>()?;
+        let written_order = written_order(self.source, system.as_ref()?, &parameters);
         let coordinate = Coordinate {
             symbol: coord_symbol?,
             unit: coord_unit?,
@@ -956,6 +985,7 @@ impl Checker<'_> {
             initial_position: position?.0,
             initial_velocity: velocity?.0,
             rates: plain_rates(system.as_ref()?, &prescribed),
+            written_order,
             prescribed,
             drive: drive?,
             system: system?,

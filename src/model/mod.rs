@@ -310,6 +310,17 @@ pub enum System {
     },
 }
 
+impl Model {
+    /// The reading order for printing this model's expressions (see
+    /// [`crate::print::ReadingOrder`]).
+    pub fn reading_order(&self) -> crate::print::ReadingOrder {
+        crate::print::ReadingOrder {
+            coordinate: Some(self.coordinate.symbol.clone()),
+            names: self.written_order.clone(),
+        }
+    }
+}
+
 impl System {
     /// Every expression the file writes for the system, in file order: the inertia and the
     /// terms of a balance, or the energies and the generalised forces.
@@ -390,6 +401,12 @@ pub struct Model {
     /// when absent).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drive: Option<PeriodicDrive>,
+    /// The parameters in the order the file first writes them in the system's expressions
+    /// (the terms of a balance before its inertia), then the rest in declaration order: the
+    /// reading order of the names in printed products (`m g l sin θ` where the file writes
+    /// `-m*g*l*sin(theta)`).
+    #[serde(skip)]
+    pub written_order: Vec<String>,
 }
 
 /// A standard periodic waveform driving the system (`[drive]`): a force for a translation, a

@@ -15,12 +15,14 @@
 
 use super::names::{greek_latex, split_name};
 use super::prec::{bracketed, parenthesize, Brackets, Doc, Prec};
-use super::shape::{is_half, signed_terms, unit_root, Factor, Product};
+use super::shape::{
+    is_half, reading_order, signed_terms, unit_root, Factor, Product, ReadingOrder,
+};
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use num_bigint::BigInt;
 use num_traits::{One, Signed};
-use std::cmp::Reverse;
 use std::collections::BTreeSet;
+use std::rc::Rc;
 
 /// The settings table of the LaTeX printer.
 struct LatexSettings {
@@ -58,6 +60,8 @@ pub(crate) struct LatexPrinter {
     s: &'static LatexSettings,
     /// Names that appear with primes somewhere in what is printed.
     coordinates: BTreeSet<String>,
+    /// The reading order of the names, from the derivation being printed.
+    order: Rc<ReadingOrder>,
 }
 
 impl LatexPrinter {
@@ -71,6 +75,7 @@ impl LatexPrinter {
         LatexPrinter {
             s: &SETTINGS,
             coordinates,
+            order: reading_order(),
         }
     }
 
@@ -128,48 +133,13 @@ impl LatexPrinter {
 
     fn add(&self, terms: &[Expr]) -> Doc {
         let mut ordered: Vec<&Expr> = terms.iter().collect();
-        ordered.sort_by_cached_key(|t| self.term_key(t));
+        ordered.sort_by_cached_key(|t| self.order.term_key(t, &self.coordinates));
         let mut out = String::new();
         for (sign, p) in signed_terms(ordered) {
             out.push_str(sign);
             out.push_str(&parenthesize(self.product(&p), Prec::Mul, self.s.brackets));
         }
         Doc::new(out, Prec::Add)
-    }
-
-    /// Reading order of a term: derivatives of the coordinate by descending primes, then the
-    /// coordinate, then the rest; positive before negative; the constant last.
-    fn term_key(&self, t: &Expr) -> (u8, Reverse<u8>, bool, bool) {
-        let primes = if self.coordinates.is_empty() {
-            None
-        } else {
-            self.coordinate_primes(t)
-        };
-        let (group, order) = match primes {
-            Some(p) => (0, Reverse(p)),
-            None => (1, Reverse(0)),
-        };
-        // The sign `Product::of(t)` reads: that of its (last) numeric factor.
-        let negative = t
-            .factors()
-            .iter()
-            .rev()
-            .find_map(Expr::as_num)
-            .is_some_and(Signed::is_negative);
-        (group, order, negative, t.as_num().is_some())
-    }
-
-    /// The most primes of a coordinate in `e`, if one occurs.
-    fn coordinate_primes(&self, e: &Expr) -> Option<u8> {
-        match e.node() {
-            Node::Num(_) | Node::Pi => None,
-            Node::Sym(s) => self.coordinates.contains(s.name()).then_some(s.primes()),
-            Node::Add(cs) | Node::Mul(cs) => {
-                cs.iter().filter_map(|c| self.coordinate_primes(c)).max()
-            }
-            Node::Pow(b, x) => self.coordinate_primes(b).max(self.coordinate_primes(x)),
-            Node::Func(_, u) => self.coordinate_primes(u),
-        }
     }
 
     fn mul(&self, e: &Expr) -> Doc {
@@ -232,26 +202,8 @@ impl LatexPrinter {
         Doc::new(format!("{b}^{{{x}}}"), Prec::Pow)
     }
 
-    /// Display rank of a factor: numbers, π, parameters (plain before subscripted), sums and
-    /// other powers, time, the coordinate (by primes), exponentials, trigonometry: so a
-    /// coefficient reads before what it multiplies, `(g l m + k a^2) \theta`.
-    fn factor_rank(&self, f: &Factor) -> (u8, u8) {
-        match f.base.node() {
-            Node::Num(_) => (0, 0),
-            Node::Pi => (1, 0),
-            Node::Sym(s) if s.is_time() => (4, 0),
-            Node::Sym(s) if self.coordinates.contains(s.name()) => (5, s.primes()),
-            Node::Sym(s) => (2, u8::from(!split_name(s.name()).subs.is_empty())),
-            Node::Add(_) | Node::Mul(_) | Node::Pow(..) => (3, 0),
-            Node::Func(Func::Exp, _) => (6, 0),
-            Node::Func(..) => (7, 0),
-        }
-    }
-
     fn sorted<'a>(&self, fs: &'a [Factor]) -> Vec<&'a Factor> {
-        let mut out: Vec<&Factor> = fs.iter().collect();
-        out.sort_by_key(|f| self.factor_rank(f));
-        out
+        self.order.sorted(fs, &self.coordinates)
     }
 
     fn factor(&self, f: &Factor) -> Doc {
@@ -275,9 +227,9 @@ impl LatexPrinter {
 
     /// A product without a symbolic denominator: `\frac{3 \sqrt{2}}{4} x \cos\left(t\right)`.
     fn scaled(&self, p: &Product, num: &[&Factor]) -> Doc {
-        let (numeric, rest): (Vec<&Factor>, Vec<&Factor>) = num
-            .iter()
-            .partition(|f| self.factor_rank(f).0 <= 1 && !f.exp.contains_where(&|_| true));
+        let (numeric, rest): (Vec<&Factor>, Vec<&Factor>) = num.iter().partition(|f| {
+            self.order.factor_rank(f, &self.coordinates).0 <= 1 && !f.exp.contains_where(&|_| true)
+        });
         let mut parts: Vec<Doc> = Vec::new();
         let alone = numeric.is_empty() && (rest.is_empty() || !p.integer_coeff());
         let mut top = coefficient(&p.numer, alone);

@@ -19,12 +19,14 @@
 
 use super::names::{greek_letter, split_name};
 use super::prec::{bracketed, parenthesize, Brackets, Doc, Prec};
-use super::shape::{is_half, signed_terms, unit_root, Factor, Product};
+use super::shape::{
+    is_half, reading_order, signed_terms, unit_root, Factor, Product, ReadingOrder,
+};
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use num_bigint::BigInt;
 use num_traits::{One, Signed};
-use std::cmp::Reverse;
 use std::collections::BTreeSet;
+use std::rc::Rc;
 
 /// The settings table of the MathML printer.
 struct MathmlSettings {
@@ -85,6 +87,8 @@ pub(crate) struct MathmlPrinter {
     s: &'static MathmlSettings,
     /// Names that appear with primes somewhere in what is printed.
     coordinates: BTreeSet<String>,
+    /// The reading order of the names, from the derivation being printed.
+    order: Rc<ReadingOrder>,
 }
 
 impl MathmlPrinter {
@@ -100,6 +104,7 @@ impl MathmlPrinter {
         MathmlPrinter {
             s: &SETTINGS,
             coordinates,
+            order: reading_order(),
         }
     }
 
@@ -166,7 +171,7 @@ impl MathmlPrinter {
 
     fn add(&self, terms: &[Expr]) -> Doc {
         let mut ordered: Vec<&Expr> = terms.iter().collect();
-        ordered.sort_by_key(|t| self.term_key(t));
+        ordered.sort_by_cached_key(|t| self.order.term_key(t, &self.coordinates));
         let mut out = String::from("<mrow>");
         for (sign, p) in signed_terms(ordered) {
             out.push_str(match sign {
@@ -180,22 +185,6 @@ impl MathmlPrinter {
         }
         out.push_str("</mrow>");
         Doc::new(out, Prec::Add)
-    }
-
-    /// Reading order of a term: derivatives of the coordinate by descending primes, then the
-    /// coordinate, then the rest; positive before negative; the constant last.
-    fn term_key(&self, t: &Expr) -> (u8, Reverse<u8>, bool, bool) {
-        let primes = t
-            .symbols()
-            .into_iter()
-            .filter(|s| self.coordinates.contains(s.name()))
-            .map(|s| s.primes())
-            .max();
-        let (group, order) = match primes {
-            Some(p) => (0, Reverse(p)),
-            None => (1, Reverse(0)),
-        };
-        (group, order, Product::of(t).negative, t.as_num().is_some())
     }
 
     fn mul(&self, e: &Expr) -> Doc {
@@ -288,26 +277,8 @@ impl MathmlPrinter {
         Doc::new(format!("<mrow>{}{}</mrow>", self.s.minus, doc.text), prec)
     }
 
-    /// Display rank of a factor, the LaTeX printer's: numbers, π, parameters (plain before
-    /// subscripted), sums and other powers, time, the coordinate (by primes), exponentials,
-    /// trigonometry: so a coefficient reads before what it multiplies.
-    fn factor_rank(&self, f: &Factor) -> (u8, u8) {
-        match f.base.node() {
-            Node::Num(_) => (0, 0),
-            Node::Pi => (1, 0),
-            Node::Sym(s) if s.is_time() => (4, 0),
-            Node::Sym(s) if self.coordinates.contains(s.name()) => (5, s.primes()),
-            Node::Sym(s) => (2, u8::from(!split_name(s.name()).subs.is_empty())),
-            Node::Add(_) | Node::Mul(_) | Node::Pow(..) => (3, 0),
-            Node::Func(Func::Exp, _) => (6, 0),
-            Node::Func(..) => (7, 0),
-        }
-    }
-
     fn sorted<'a>(&self, fs: &'a [Factor]) -> Vec<&'a Factor> {
-        let mut out: Vec<&Factor> = fs.iter().collect();
-        out.sort_by_key(|f| self.factor_rank(f));
-        out
+        self.order.sorted(fs, &self.coordinates)
     }
 
     fn factor(&self, f: &Factor) -> Doc {
@@ -345,9 +316,9 @@ impl MathmlPrinter {
 
     /// A product without a symbolic denominator: `(3 √2 / 4) x cos(t)`.
     fn scaled(&self, p: &Product, num: &[&Factor]) -> Doc {
-        let (numeric, rest): (Vec<&Factor>, Vec<&Factor>) = num
-            .iter()
-            .partition(|f| self.factor_rank(f).0 <= 1 && !f.exp.has_symbols());
+        let (numeric, rest): (Vec<&Factor>, Vec<&Factor>) = num.iter().partition(|f| {
+            self.order.factor_rank(f, &self.coordinates).0 <= 1 && !f.exp.has_symbols()
+        });
         let mut parts: Vec<Doc> = Vec::new();
         let alone = numeric.is_empty() && (rest.is_empty() || !p.integer_coeff());
         let mut top = coefficient(&p.numer, alone);

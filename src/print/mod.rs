@@ -24,17 +24,20 @@ use crate::expr::Expr;
 
 pub use js::js_ident;
 pub use rust::rust_ident;
+pub use shape::{with_reading_order, OrderGuard, ReadingOrder};
 
 /// Plain text in the input language that re-parses to the same expression:
 /// `x'' + x*omega_n^2`, `204*t/25`, `sqrt(553)/5`, `-x*(r - 1)`.
 ///
 /// A sum keeps its canonical order with the constant moved to the end.
 pub fn text(e: &Expr) -> String {
-    text::TextPrinter::new().print(e).text
+    text::TextPrinter::for_expr(e).print(e).text
 }
 
-/// The length in bytes of [`text`], written into a buffer kept per thread instead of a new
-/// string (for comparing the printed lengths of candidate forms).
+/// The length in bytes of [`text`] in storage order (sums with their constant last, products
+/// as stored), written into a buffer kept per thread instead of a new string: for comparing
+/// the printed lengths of candidate forms in the derivation, which must not depend on the
+/// reading order its artifacts are displayed in.
 pub(crate) fn text_len(e: &Expr) -> usize {
     thread_local! {
         static BUFFER: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
@@ -42,8 +45,7 @@ pub(crate) fn text_len(e: &Expr) -> usize {
     BUFFER.with(|b| {
         let mut b = b.borrow_mut();
         b.clear();
-        text::TextPrinter::new().write_into(e, &mut b);
-        debug_assert_eq!(b.len(), text(e).len(), "printed length of {e:?}");
+        text::TextPrinter::in_storage_order().write_into(e, &mut b);
         b.len()
     })
 }

@@ -7,9 +7,10 @@
 //! everywhere. Nothing here builds or simplifies an expression: the only new values are the
 //! flipped exponents of denominator factors.
 
-use crate::expr::{Expr, Node, Rational};
+use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use num_bigint::BigInt;
 use num_traits::{One, Signed};
+use std::collections::BTreeSet;
 
 /// One factor of a product as `base ^ exp`, with `exp` never reading as negative.
 /// A factor that is not a power has `exp == 1`.
@@ -137,4 +138,137 @@ pub(crate) fn unit_root(exp: &Expr) -> Option<&BigInt> {
 /// True if `exp` is exactly `1/2`.
 pub(crate) fn is_half(exp: &Expr) -> bool {
     unit_root(exp).is_some_and(|n| *n == BigInt::from(2))
+}
+
+/// The reading order of one derivation's names, which the display printers (text, LaTeX,
+/// MathML) follow within a product: the file's parameters in the order the file first writes
+/// them in its system's expressions (`-m*g*l*sin(theta)` reads `m g l sin θ`), and the
+/// coordinate after them even where it has no primes (`k a^2 θ`). Installed for the
+/// printing of one derivation by [`with_reading_order`]; outside it every name but a primed
+/// one reads as a parameter, in storage order.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ReadingOrder {
+    /// The coordinate's name.
+    pub coordinate: Option<String>,
+    /// The file's parameters, in reading order.
+    pub names: Vec<String>,
+}
+
+thread_local! {
+    static ORDER: std::cell::RefCell<std::rc::Rc<ReadingOrder>> =
+        std::cell::RefCell::new(std::rc::Rc::default());
+}
+
+/// Runs `f` with `order` as the reading order of this thread's display printers, and
+/// restores the previous one afterwards (also when `f` unwinds).
+pub fn with_reading_order<R>(order: &ReadingOrder, f: impl FnOnce() -> R) -> R {
+    let _installed = order.install();
+    f()
+}
+
+/// Restores the reading order that [`ReadingOrder::install`] replaced, when dropped.
+#[must_use = "the order is in force only while the guard lives"]
+pub struct OrderGuard(std::rc::Rc<ReadingOrder>);
+
+impl Drop for OrderGuard {
+    fn drop(&mut self) {
+        let previous = std::mem::take(&mut self.0);
+        ORDER.with(|o| *o.borrow_mut() = previous);
+    }
+}
+
+impl ReadingOrder {
+    /// Makes this the reading order of this thread's display printers until the guard is
+    /// dropped.
+    pub fn install(&self) -> OrderGuard {
+        OrderGuard(ORDER.with(|o| o.replace(std::rc::Rc::new(self.clone()))))
+    }
+}
+
+/// The reading order in force on this thread.
+pub(crate) fn reading_order() -> std::rc::Rc<ReadingOrder> {
+    ORDER.with(|o| o.borrow().clone())
+}
+
+/// The names the derivation itself introduces for the standard form, in the order
+/// `2 ζ ω_n` reads; they come before the file's parameters.
+const RATES: [&str; 3] = ["zeta", "omega_n", "omega_d"];
+
+impl ReadingOrder {
+    /// True if `s` is the coordinate or one of its derivatives (any primed name is).
+    pub(crate) fn is_coordinate(&self, s: &Symbol, primed: &BTreeSet<String>) -> bool {
+        s.primes() > 0 || primed.contains(s.name()) || self.coordinate.as_deref() == Some(s.name())
+    }
+
+    /// The rank of a name among the factors that are names: in a derivation its rates, then
+    /// the file's parameters in reading order; then other names (plain before subscripted, in
+    /// storage order).
+    fn name_rank(&self, name: &str) -> (u8, usize) {
+        let derivation = self.coordinate.is_some();
+        if let Some(i) = RATES.iter().position(|r| *r == name).filter(|_| derivation) {
+            return (0, i);
+        }
+        if let Some(i) = self.names.iter().position(|n| n == name) {
+            return (1, i);
+        }
+        (
+            2 + u8::from(!super::names::split_name(name).subs.is_empty()),
+            0,
+        )
+    }
+
+    /// Display rank of a factor: numbers (and their radicals), π, names (by
+    /// [`ReadingOrder::name_rank`]), sums and other powers, time, the coordinate (by
+    /// primes), exponentials, trigonometry: so a coefficient reads before what it
+    /// multiplies, `(m g l + k a^2) θ`, `10 √6 t`.
+    pub(crate) fn factor_rank(&self, f: &Factor, primed: &BTreeSet<String>) -> (u8, u8, usize) {
+        match f.base.node() {
+            Node::Num(_) => (0, 0, 0),
+            Node::Pi => (1, 0, 0),
+            // The imaginary unit of a characteristic root, `±i ω_d`.
+            Node::Sym(s) if s.name() == "i" && s.primes() == 0 => (1, 1, 0),
+            Node::Sym(s) if s.is_time() => (4, 0, 0),
+            Node::Sym(s) if self.is_coordinate(s, primed) => (5, s.primes(), 0),
+            Node::Sym(s) => {
+                let (class, i) = self.name_rank(s.name());
+                (2, class, i)
+            }
+            Node::Add(_) | Node::Mul(_) | Node::Pow(..) => (3, 0, 0),
+            Node::Func(Func::Exp, _) => (6, 0, 0),
+            Node::Func(..) => (7, 0, 0),
+        }
+    }
+
+    /// The factors of a product in reading order (a stable sort: equal ranks keep storage
+    /// order).
+    pub(crate) fn sorted<'a>(
+        &self,
+        fs: &'a [Factor],
+        primed: &BTreeSet<String>,
+    ) -> Vec<&'a Factor> {
+        let mut out: Vec<&Factor> = fs.iter().collect();
+        out.sort_by_cached_key(|f| self.factor_rank(f, primed));
+        out
+    }
+
+    /// Reading order of a term of a sum: derivatives of the coordinate by descending primes,
+    /// then the coordinate, then the rest; positive before negative (`ω_n^2 - ω^2`); the
+    /// constant last.
+    pub(crate) fn term_key(
+        &self,
+        t: &Expr,
+        primed: &BTreeSet<String>,
+    ) -> (u8, std::cmp::Reverse<u8>, bool, bool) {
+        let primes = t
+            .symbols()
+            .into_iter()
+            .filter(|s| self.is_coordinate(s, primed))
+            .map(|s| s.primes())
+            .max();
+        let (group, order) = match primes {
+            Some(p) => (0, std::cmp::Reverse(p)),
+            None => (1, std::cmp::Reverse(0)),
+        };
+        (group, order, Product::of(t).negative, t.as_num().is_some())
+    }
 }

@@ -1,8 +1,10 @@
 //! The plain-text printer: the input language, so that parsing the output gives back the same
 //! canonical expression.
 //!
-//! Display choices: a sum keeps storage order with its constant moved to the end, and uses
-//! `a - b` for negative terms; a product collects negative powers into one denominator
+//! Display choices: sums and products read in the display printers' order (`shape::ReadingOrder`:
+//! the coordinate's derivatives first, positive terms before negative ones, the constant last;
+//! in a product the number, the parameters in the file's order, time, the coordinate, the
+//! functions), with `a - b` for negative terms; a product collects negative powers into one denominator
 //! (`3*x/(4*y^2)`); the power 1/2 is `sqrt(u)`. Unary minus is only ever printed at the start
 //! of a product, never after an operator, so the output needs nothing unusual from the grammar.
 //!
@@ -13,11 +15,15 @@
 //! generated expressions, fuzz inputs and every derivation's equations.
 
 use super::prec::{Doc, Prec};
-use super::shape::{constant_last, is_half, signed_terms, Factor, Product};
+use super::shape::{
+    constant_last, is_half, reading_order, signed_terms, Factor, Product, ReadingOrder,
+};
 use crate::expr::{Expr, Node, Rational};
 use num_bigint::BigInt;
 use num_traits::{One, Signed};
+use std::collections::BTreeSet;
 use std::fmt::Write;
+use std::rc::Rc;
 
 /// The spellings of the input language.
 struct TextSettings {
@@ -47,6 +53,14 @@ const SETTINGS: TextSettings = TextSettings {
 /// Prints expressions in the input language.
 pub(crate) struct TextPrinter {
     s: &'static TextSettings,
+    /// The reading order of the names, from the derivation being printed.
+    order: Rc<ReadingOrder>,
+    /// Names that appear with primes somewhere in what is printed (coordinates).
+    primed: BTreeSet<String>,
+    /// Storage order instead of reading order (with the constant of a sum last): the
+    /// printed length that the derivation compares candidate forms by, which must not
+    /// depend on how a derivation's artifacts are displayed.
+    storage: bool,
 }
 
 /// Brackets what was written to `out` from `start` if it binds more loosely than `min`;
@@ -75,7 +89,37 @@ fn int(out: &mut String, n: &BigInt) {
 impl TextPrinter {
     /// The printer with the input-language settings.
     pub(crate) fn new() -> TextPrinter {
-        TextPrinter { s: &SETTINGS }
+        TextPrinter {
+            s: &SETTINGS,
+            order: reading_order(),
+            primed: BTreeSet::new(),
+            storage: false,
+        }
+    }
+
+    /// The printer in storage order (see [`TextPrinter::storage`]).
+    pub(crate) fn in_storage_order() -> TextPrinter {
+        TextPrinter {
+            storage: true,
+            ..TextPrinter::new()
+        }
+    }
+
+    /// A printer for `e`: the names that appear with primes in it read as coordinates.
+    pub(crate) fn for_expr(e: &Expr) -> TextPrinter {
+        let primed = if e.symbols().iter().any(|s| s.primes() > 0) {
+            e.symbols()
+                .into_iter()
+                .filter(|s| s.primes() > 0)
+                .map(|s| s.name().to_string())
+                .collect()
+        } else {
+            BTreeSet::new()
+        };
+        TextPrinter {
+            primed,
+            ..TextPrinter::new()
+        }
     }
 
     /// The text of `e` with its precedence.
@@ -136,7 +180,13 @@ impl TextPrinter {
     }
 
     fn add(&self, terms: &[Expr], out: &mut String) -> Prec {
-        let ordered = constant_last(terms);
+        let ordered = if self.storage {
+            constant_last(terms)
+        } else {
+            let mut ordered: Vec<&Expr> = terms.iter().collect();
+            ordered.sort_by_cached_key(|t| self.order.term_key(t, &self.primed));
+            ordered
+        };
         for (sign, p) in signed_terms(ordered) {
             out.push_str(sign);
             let start = out.len();
@@ -180,6 +230,14 @@ impl TextPrinter {
     /// when that is a single sum: `x/(2*(a + b))` would re-parse as `x/(2*a + 2*b)`, because a
     /// number times a sum is distributed, so it is written `(1/2)*x/(a + b)` instead.
     fn product(&self, p: &Product, out: &mut String) -> Prec {
+        let (num, den) = if self.storage {
+            (p.num.iter().collect(), p.den.iter().collect())
+        } else {
+            (
+                self.order.sorted(&p.num, &self.primed),
+                self.order.sorted(&p.den, &self.primed),
+            )
+        };
         let lone_sum = p.den.len() == 1
             && p.den[0].exp.is_one()
             && matches!(p.den[0].base.node(), Node::Add(_));
@@ -202,7 +260,7 @@ impl TextPrinter {
                 int(out, &p.numer);
             }
         }
-        for (i, f) in p.num.iter().enumerate() {
+        for (i, f) in num.iter().enumerate() {
             if i > 0 || numer_part {
                 out.push_str(self.s.times);
             }
@@ -227,7 +285,7 @@ impl TextPrinter {
             if denom_part {
                 int(out, &p.denom);
             }
-            for (i, f) in p.den.iter().enumerate() {
+            for (i, f) in den.iter().enumerate() {
                 if i > 0 || denom_part {
                     out.push_str(self.s.times);
                 }
@@ -240,7 +298,7 @@ impl TextPrinter {
         };
 
         let leading_sum = !numer_part
-            && p.num
+            && num
                 .first()
                 .is_some_and(|f| f.exp.is_one() && matches!(f.base.node(), Node::Add(_)));
         match (p.negative, leading_sum) {

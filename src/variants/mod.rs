@@ -565,6 +565,7 @@ pub fn generate(
     }
     let base = crate::report::derive_source(file, source)?;
     let model = &base.model;
+    let _order = model.reading_order().install();
     let vary = varied(model);
     if vary.is_empty() {
         return Err(Failure {
