@@ -9,12 +9,14 @@ mod beats;
 mod damping;
 mod periodic;
 mod ratios;
+mod sketch;
 mod sweep;
 
 pub use beats::{Beats, Growth, BEATS_RELATIVE_DETUNING};
 pub use damping::{Damping, SteadyState};
 pub use periodic::{Fourier, FourierTerm};
 pub use ratios::{FrequencyRatio, FrequencyRatios, RatioKind};
+pub use sketch::{sketch, Sketch};
 pub use sweep::{sweep, Sweep, SweepPoint};
 
 use crate::expr::{Expr, Symbol};

@@ -15,12 +15,18 @@
 //! omega_n)` come from the plan; so do the forcing groups of the readouts (the drives with
 //! `k = 0` and a real part of `s` of 0 are `a cos(w t) + b sin(w t)` with `a - i b = c`).
 //!
-//! **The driving frequency.** The slider sets the parameter that makes up the first nonzero
-//! forcing frequency: that frequency must contain exactly one parameter with a value (`omega`,
-//! or `2*omega`, where the slider still sets `omega`). Without such a parameter (no forcing
+//! **The driving frequencies.** Each nonzero forcing frequency that contains exactly one
+//! parameter with a value (`omega`, or `2*omega`, where the slider still sets `omega`) makes
+//! that parameter a driving parameter, and each driving parameter has a slider of its own,
+//! labelled with its symbol, in the file's order of the parameters. Without one (no forcing
 //! frequency, a number, or a frequency of several parameters) there is no slider, and the
-//! page shows the file's response. The query `?NAME=VALUE`, with the driving parameter's name
-//! (`?omega=`, `?omega_b=`), sets the slider at load (clamped to its range).
+//! page shows the file's response. The query `?NAME=VALUE`, with a driving parameter's name
+//! (`?omega=`, `?omega_b=`; several combine, `?omega=9&omega_b=3`), sets its slider at load
+//! (clamped to its range).
+//!
+//! **The animation** draws the system's [`crate::derive::Sketch`]: the kind of system and a
+//! damper where there is one. A base-excited system's base moves with the prescribed motion,
+//! printed as the script's `$base`.
 //!
 //! **The readouts.** `#peak` is the largest `|q|` over the uniform grid of [`PAGE_SAMPLES`]
 //! points `t_i = duration * i / (PAGE_SAMPLES - 1)`. `#regime` compares the nonzero forcing
@@ -905,8 +911,12 @@ struct ExploreContext {
     q_text: String,
     /// The coordinate's unit, escaped (may be empty).
     unit: String,
-    /// The driving-frequency slider, if there is a driving parameter.
-    slider: Option<SliderContext>,
+    /// One slider per driving parameter (none without one).
+    sliders: Vec<SliderContext>,
+    /// The kind of system the animation draws (`SystemKind::name`: `horizontal`, ...).
+    sketch: &'static str,
+    /// The base's motion as plain text, escaped (`y(t)`; empty without one).
+    base_text: String,
     /// The generated script: the model's data and functions.
     script: ScriptContext,
     /// The number of grid points.
@@ -948,8 +958,13 @@ struct ScriptContext {
     q0: String,
     /// The initial velocity, a JavaScript expression.
     v0: String,
-    /// The key of the driving parameter, a string literal, or `null`.
-    drive: String,
+    /// The keys of the driving parameters, string literals.
+    drives: Vec<String>,
+    /// The kind of system the animation draws, a string literal.
+    sketch: String,
+    /// `$base($P, t)`: the prescribed motion that moves a base-excited system's base (the
+    /// first one; `0` without one).
+    base: JsFunction,
     /// The coordinate's name, a string literal.
     q: String,
     /// The coordinate's unit, a string literal.
@@ -1048,16 +1063,26 @@ fn explore(d: &Derivation) -> Result<ExploreContext, String> {
     let plan = Plan::of(d).ok_or_else(|| {
         "The forcing is not a sum of polynomials times sines and cosines of t, so the page cannot evaluate the response.".to_string()
     })?;
-    let drive = drive_param(d, &plan);
-    let script = script(d, x0, v0, drive.map(|(p, _)| p), plan_function(d, &plan)?);
-    let slider = slider(d, &plan, wn_value);
+    let drives = drive_params(d, &plan);
+    let sketch = crate::derive::sketch(d).kind.name();
+    let base = base_function(d)?;
+    let keys: Vec<&Parameter> = drives.iter().map(|(p, _)| *p).collect();
+    let script = script(d, x0, v0, &keys, sketch, base, plan_function(d, &plan)?);
+    let sliders = drives
+        .iter()
+        .filter_map(|(p, w)| slider(p, w, wn_value))
+        .collect();
     let unit = unit_text(&m.coordinate.unit);
     Ok(ExploreContext {
         motion: motion_word(m.coordinate.motion),
+        sketch,
+        base_text: m.prescribed.first().map_or(String::new(), |p| {
+            escape_html(&format!("{}(t)", plain_name(&p.name)))
+        }),
         q: inline(&q_mathml(&m.coordinate.symbol, 0)),
         q_text: escape_html(&plain_name(&m.coordinate.symbol)),
         unit,
-        slider,
+        sliders,
         script,
         samples: PAGE_SAMPLES,
         duration: number(duration),
@@ -1081,28 +1106,33 @@ fn frequencies(plan: &Plan) -> Vec<Expr> {
         .collect()
 }
 
-/// The driving parameter: the only parameter with a value in the first nonzero forcing
-/// frequency, with that frequency.
-fn drive_param<'a>(d: &'a Derivation, plan: &Plan) -> Option<(&'a Parameter, Expr)> {
+/// The driving parameters, in file order: for each nonzero forcing frequency, the only
+/// parameter with a value in it, with the first frequency it sets; each parameter once.
+fn drive_params<'a>(d: &'a Derivation, plan: &Plan) -> Vec<(&'a Parameter, Expr)> {
+    let mut out: Vec<(&Parameter, Expr)> = Vec::new();
     // A waveform's frequencies are all set by its period: no driving-frequency parameter.
     if d.model.drive.is_some() {
-        return None;
+        return out;
     }
-    let first = frequencies(plan).into_iter().next()?;
-    let in_freq = first.symbols();
-    let mut candidates = d
-        .model
-        .parameters
-        .iter()
-        .filter(|p| p.value.is_some() && in_freq.contains(&Symbol::new(&p.name)));
-    match (candidates.next(), candidates.next()) {
-        (Some(p), None) => Some((p, first)),
-        _ => None,
+    for w in frequencies(plan) {
+        let in_freq = w.symbols();
+        let mut candidates = d
+            .model
+            .parameters
+            .iter()
+            .filter(|p| p.value.is_some() && in_freq.contains(&Symbol::new(&p.name)));
+        if let (Some(p), None) = (candidates.next(), candidates.next()) {
+            if !out.iter().any(|(q, _)| q.name == p.name) {
+                out.push((p, w));
+            }
+        }
     }
+    // In the file's order of the parameters.
+    out.sort_by_key(|(p, _)| d.model.parameters.iter().position(|q| q.name == p.name));
+    out
 }
 
-fn slider(d: &Derivation, plan: &Plan, wn: &Expr) -> Option<SliderContext> {
-    let (p, first) = drive_param(d, plan)?;
+fn slider(p: &Parameter, first: &Expr, wn: &Expr) -> Option<SliderContext> {
     let w0 = p.value.as_ref().and_then(value)?;
     let wn = value(wn)?;
     let top = (2.0 * wn).max(1.25 * w0.abs());
@@ -1125,18 +1155,7 @@ fn slider(d: &Derivation, plan: &Plan, wn: &Expr) -> Option<SliderContext> {
 
 /// `$plan($P, $q0, $v0)`: the response plan with the parameters' values.
 fn plan_function(d: &Derivation, plan: &Plan) -> Result<JsFunction, String> {
-    let mut names = Names::default();
-    let mut params = Vec::new();
-    let mut rename: BTreeMap<Symbol, Expr> = BTreeMap::new();
-    for p in &d.model.parameters {
-        let sym = Symbol::new(&p.name);
-        let local = Symbol::new(&names.fresh(&js_ident(&sym)));
-        if local != sym {
-            rename.insert(sym, Expr::sym(local.clone()));
-        }
-        params.push((local, p.name.clone()));
-    }
-    let scope = Scope { params };
+    let (scope, rename) = param_scope(d);
     let mut reads = BTreeSet::new();
     let mut js = |e: &Expr| {
         let e = if rename.is_empty() {
@@ -1170,12 +1189,45 @@ fn plan_function(d: &Derivation, plan: &Plan) -> Result<JsFunction, String> {
     scope.function(value, reads)
 }
 
+/// `$base($P, t)`: the first prescribed motion, in the parameters' values (`0` without one).
+fn base_function(d: &Derivation) -> Result<JsFunction, String> {
+    let Some(motion) = d.model.prescribed.first() else {
+        return Ok(JsFunction {
+            lines: Vec::new(),
+            value: "0".to_string(),
+        });
+    };
+    let (scope, rename) = param_scope(d);
+    let e = motion.expr.subs(&rename);
+    let reads = e.symbols().into_iter().filter(|s| !s.is_time()).collect();
+    scope.function(print::js(&e), reads)
+}
+
+/// The parameter locals of a generated function, and the renaming of the parameters whose
+/// names are not JavaScript identifiers.
+fn param_scope(d: &Derivation) -> (Scope, BTreeMap<Symbol, Expr>) {
+    let mut names = Names::default();
+    let mut params = Vec::new();
+    let mut rename: BTreeMap<Symbol, Expr> = BTreeMap::new();
+    for p in &d.model.parameters {
+        let sym = Symbol::new(&p.name);
+        let local = Symbol::new(&names.fresh(&js_ident(&sym)));
+        if local != sym {
+            rename.insert(sym, Expr::sym(local.clone()));
+        }
+        params.push((local, p.name.clone()));
+    }
+    (Scope { params }, rename)
+}
+
 /// The script's context: the data of the model and its plan.
 fn script(
     d: &Derivation,
     x0: &Expr,
     v0: &Expr,
-    drive: Option<&Parameter>,
+    drives: &[&Parameter],
+    sketch: &str,
+    base: JsFunction,
     plan: JsFunction,
 ) -> ScriptContext {
     let m = &d.model;
@@ -1191,7 +1243,9 @@ fn script(
         defaults,
         q0: print::js(x0),
         v0: print::js(v0),
-        drive: drive.map_or("null".to_string(), |p| js_string(&p.name)),
+        drives: drives.iter().map(|p| js_string(&p.name)).collect(),
+        sketch: js_string(sketch),
+        base,
         q: js_string(&plain_name(&m.coordinate.symbol)),
         unit: js_string(&m.coordinate.unit),
         motion: js_string(motion_word(m.coordinate.motion)),
@@ -1280,9 +1334,9 @@ terms = [
         let html = page_of(SPRING_MASS);
         assert!(html.contains("<h1>Spring &amp; mass &lt;test&gt;</h1>"));
         assert!(
-            html.contains("id=\"omega-slider\" min=\"0\" max=\"20\" step=\"0.02\" value=\"8.16\"")
+            html.contains("id=\"omega-slider\" class=\"drive-slider\" data-key=\"omega\" min=\"0\" max=\"20\" step=\"0.02\" value=\"8.16\"")
         );
-        assert!(html.contains("drive: \"omega\","));
+        assert!(html.contains("drives: [\"omega\"],"));
         assert!(html.contains(
             "return { a1: 0, a0: k / m, x0: $q0, v0: $v0, drives: [{ c: [F0 / m, 0], s: [0, omega], k: 0 }] };"
         ));
@@ -1309,16 +1363,16 @@ terms = [
         assert!(html.contains("const v0 = $P[\"v0\"];"), "{html}");
         assert!(html.contains("a0: k / v0, x0: $q0, v0: $v0"), "{html}");
         assert!(html.contains("s: [0, wn]"), "{html}");
-        assert!(html.contains("id=\"omega-slider\""));
+        assert!(html.contains("id=\"wn-slider\""));
     }
 
     #[test]
     fn a_frequency_of_a_multiple_of_a_parameter_still_gets_a_slider() {
         let src = SPRING_MASS.replace("F0*cos(omega*t)", "F0*sin(2*omega*t)");
         let html = page_of(&src);
-        assert!(html.contains("drive: \"omega\","));
+        assert!(html.contains("drives: [\"omega\"],"));
         assert!(html.contains("s: [0, 2 * omega]"), "{html}");
-        assert!(!html.contains("id=\"to-resonance\""));
+        assert!(!html.contains("id=\"omega-to-resonance\""));
     }
 
     #[test]
@@ -1330,7 +1384,7 @@ terms = [
                 "w2 = { value = \"1\", unit = \"rad/s\" }\n[initial]",
             );
         let html = page_of(&src);
-        assert!(html.contains("drive: null,"), "{html}");
+        assert!(html.contains("drives: [],"), "{html}");
         assert!(!html.contains("id=\"omega-slider\""));
         assert!(html.contains("s: [0, omega + w2]"), "{html}");
     }
@@ -1350,12 +1404,95 @@ terms = [
         assert!(html.contains("id=\"omega-slider\""), "{html}");
         assert!(html.contains("return { a1: c / m, a0: k / m, x0: $q0, v0: $v0,"));
         // The animation draws the damper, and an undamped page has none.
-        assert!(html.contains("id=\"damper-rod\""));
-        assert!(!page_of(SPRING_MASS).contains("id=\"damper-rod\""));
+        assert!(html.contains("id=\"damper\""));
+        assert!(!page_of(SPRING_MASS).contains("id=\"damper\""));
         // The coordinate in the scene's SVG text is plain text, not MathML.
         assert!(
             html.contains("text-anchor=\"middle\">x = 0</text>"),
             "{html}"
         );
+    }
+
+    /// The scene of the page draws the system's kind: the elements that only that kind has.
+    #[test]
+    fn the_scene_draws_each_kind() {
+        let kinds = [
+            (
+                "horizontal",
+                ["id=\"mass\"", "id=\"spring\"", "id=\"force-line\""],
+            ),
+            (
+                "vertical",
+                ["id=\"ceiling\"", "id=\"static-line\"", "id=\"mass\""],
+            ),
+            (
+                "pendulum",
+                ["id=\"pendulum\"", "id=\"motor\"", "id=\"anim-scale\""],
+            ),
+            (
+                "torsional",
+                ["id=\"disk\"", "id=\"disk-mark\"", "id=\"shaft\""],
+            ),
+            ("base", ["id=\"base\"", "id=\"ground\"", "id=\"spring\""]),
+            (
+                "unbalance",
+                ["id=\"eccentric\"", "id=\"rotor\"", "id=\"ground\""],
+            ),
+        ];
+        let only = [
+            "ceiling",
+            "pendulum",
+            "disk",
+            "base",
+            "eccentric",
+            "force-line",
+        ];
+        for (kind, ids) in kinds {
+            let src = SPRING_MASS.replace("title = ", &format!("sketch = \"{kind}\"\ntitle = "));
+            let html = page_of(&src);
+            assert!(html.contains(&format!("data-sketch=\"{kind}\"")), "{kind}");
+            assert!(html.contains(&format!("sketch: \"{kind}\",")), "{kind}");
+            for id in ids {
+                assert!(html.contains(id), "{kind}: {id}");
+            }
+            // The elements of the other kinds are absent (the force arrow belongs to the
+            // translations that are not base-excited).
+            for id in only {
+                let own = ids.iter().any(|i| *i == format!("id=\"{id}\""))
+                    || (id == "force-line" && matches!(kind, "vertical" | "unbalance"));
+                assert_eq!(html.contains(&format!("id=\"{id}\"")), own, "{kind}: {id}");
+            }
+        }
+    }
+
+    /// Each driving-frequency parameter has its own labelled slider and link key.
+    #[test]
+    fn several_drives_have_one_slider_each() {
+        let src = SPRING_MASS
+            .replace(
+                "  { label = \"applied force\", expr = \"F0*cos(omega*t)\" },",
+                "  { label = \"applied force\", expr = \"F0*cos(omega*t)\" },\n  { label = \"second force\", expr = \"F0*sin(omega_b*t)\" },",
+            )
+            .replace(
+                "[initial]",
+                "omega_b = { value = \"3\", unit = \"rad/s\" }\n[initial]",
+            );
+        let html = page_of(&src);
+        assert!(html.contains("drives: [\"omega\", \"omega_b\"],"), "{html}");
+        for key in ["omega", "omega_b"] {
+            assert!(html.contains(&format!("id=\"{key}-slider\"")), "{key}");
+            assert!(
+                html.contains(&format!(
+                    "<label for=\"{key}-slider\">Driving frequency <math"
+                )),
+                "{key}"
+            );
+            assert!(
+                html.contains(&format!("<code>?{key}=VALUE</code>")),
+                "{key}"
+            );
+            assert!(html.contains(&format!("id=\"{key}-value\"")), "{key}");
+        }
+        assert!(html.contains("File's values"));
     }
 }

@@ -11,7 +11,7 @@ use super::raw::RawInitialValue;
 use super::raw::{RawBalance, RawEnergy, RawFile, RawParameter, RawPrescribed, RawTerm, Text};
 use super::raw::{RawDrive, RawExercise, RawVary};
 use super::{Approximation, Coordinate, Given, Model, Motion, Parameter, Prescribed, System, Term};
-use super::{Ask, Exercise, PeriodicDrive, Quantity, Vary, VaryValues};
+use super::{Ask, Exercise, PeriodicDrive, Quantity, SystemKind, Vary, VaryValues};
 use crate::expr::{EvalError, Expr, Rational, Symbol};
 use crate::fourier::Waveform;
 use crate::parse::MAX_HARMONICS;
@@ -819,6 +819,7 @@ impl Checker<'_> {
         let title = self.title(raw.title.as_ref());
         let duration = self.duration(raw.duration.as_ref());
         let approximation = self.approximation(raw.approximation.as_ref());
+        let sketch = self.sketch(raw.sketch.as_ref());
 
         let mut entries: Vec<(Spanned<String>, Spanned<RawParameter>)> =
             raw.parameters.unwrap_or_default().into_iter().collect();
@@ -949,6 +950,7 @@ impl Checker<'_> {
             title: title?,
             duration: duration?,
             approximation: approximation?,
+            sketch: sketch?,
             coordinate,
             parameters,
             initial_position_given: position.as_ref()?.1.clone(),
@@ -1129,6 +1131,37 @@ impl Checker<'_> {
                 None
             }
         }
+    }
+
+    /// The `sketch` key: `None` when it is wrong, `Some(None)` when absent.
+    fn sketch(&mut self, s: Option<&Spanned<String>>) -> Option<Option<SystemKind>> {
+        let Some(s) = s else {
+            return Some(None);
+        };
+        if let Some(kind) = SystemKind::from_name(s.get_ref()) {
+            return Some(Some(kind));
+        }
+        let names: Vec<String> = SystemKind::NAMES
+            .iter()
+            .map(|(n, _)| format!("\"{n}\""))
+            .collect();
+        self.push(
+            ModelError::at(
+                span_of(s),
+                format!("unknown sketch `{}`", s.get_ref()),
+                "unknown sketch",
+            )
+            .with_help(
+                match closest(s.get_ref(), SystemKind::NAMES.iter().map(|(n, _)| *n)) {
+                    Some(best) => format!(
+                        "did you mean \"{best}\"? sketch is one of {}",
+                        names.join(", ")
+                    ),
+                    None => format!("sketch is one of {}", names.join(", ")),
+                },
+            ),
+        );
+        None
     }
 
     /// A parameter's name and unit (its value comes later, once all names are known).

@@ -37,6 +37,60 @@ pub enum Approximation {
     SmallAngle,
 }
 
+/// What kind of system a file describes, for its pictures (the page's animation and the
+/// worked example's sketch): the optional top-level key `sketch`, or what
+/// `derive::sketch` infers.
+/// Serialised as its name in the file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum SystemKind {
+    /// `"horizontal"`: a mass on a spring, sliding horizontally.
+    #[serde(rename = "horizontal")]
+    HorizontalSpringMass,
+    /// `"vertical"`: a mass hanging from a spring, its weight shifting the equilibrium.
+    #[serde(rename = "vertical")]
+    VerticalSpringMass,
+    /// `"pendulum"`: a mass on a rod swinging about a pivot under gravity.
+    #[serde(rename = "pendulum")]
+    Pendulum,
+    /// `"torsional"`: a disk on an elastic shaft.
+    #[serde(rename = "torsional")]
+    TorsionalDisk,
+    /// `"base"`: a mass on a spring (and damper) whose base moves.
+    #[serde(rename = "base")]
+    BaseExcited,
+    /// `"unbalance"`: a machine on its mounts with a rotating eccentric mass.
+    #[serde(rename = "unbalance")]
+    RotatingUnbalance,
+}
+
+impl SystemKind {
+    /// Every kind with its name in the file, in the order of the documentation.
+    pub const NAMES: [(&'static str, SystemKind); 6] = [
+        ("horizontal", SystemKind::HorizontalSpringMass),
+        ("vertical", SystemKind::VerticalSpringMass),
+        ("pendulum", SystemKind::Pendulum),
+        ("torsional", SystemKind::TorsionalDisk),
+        ("base", SystemKind::BaseExcited),
+        ("unbalance", SystemKind::RotatingUnbalance),
+    ];
+
+    /// The kind's name in the file (`"vertical"`).
+    pub fn name(self) -> &'static str {
+        Self::NAMES
+            .iter()
+            .find(|(_, k)| *k == self)
+            .map_or("horizontal", |(n, _)| n)
+    }
+
+    /// The kind that a file's name stands for.
+    pub fn from_name(name: &str) -> Option<SystemKind> {
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, k)| *k)
+    }
+}
+
 /// The generalised coordinate.
 #[derive(Clone, Debug, Serialize)]
 pub struct Coordinate {
@@ -360,6 +414,10 @@ pub struct Model {
     pub duration: f64,
     /// The approximation asked for.
     pub approximation: Approximation,
+    /// The top-level `sketch` key: the kind of system to draw, where inference cannot tell
+    /// (left out of the JSON when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sketch: Option<SystemKind>,
     /// The coordinate.
     pub coordinate: Coordinate,
     /// The parameters, in file order.

@@ -16,6 +16,8 @@ pub(super) struct RawFile {
     pub title: Option<Spanned<String>>,
     pub duration: Option<Spanned<f64>>,
     pub approximation: Option<Spanned<String>>,
+    /// The picture of the system, where it cannot be inferred.
+    pub sketch: Option<Spanned<String>>,
     pub coordinate: Option<Spanned<RawCoordinate>>,
     /// In the order `toml` hands them out, which is not always file order: sort by key span.
     pub parameters: Option<IndexMap<Spanned<String>, Spanned<RawParameter>>>,
