@@ -27,6 +27,9 @@ pub struct Sketch {
     pub kind: SystemKind,
     /// True when the equation of motion has a damping term: a damper is drawn.
     pub damper: bool,
+    /// True when gravity acts on the system (a term uses an acceleration parameter): for a
+    /// hanging mass the static equilibrium is marked.
+    pub gravity: bool,
     /// True when the file's `sketch` key chose the kind (false: inferred).
     pub given: bool,
 }
@@ -34,14 +37,15 @@ pub struct Sketch {
 /// The picture of a derivation's system.
 pub fn sketch(d: &Derivation) -> Sketch {
     let damper = !d.eom.damping.is_zero();
+    let gravity = has_gravity(&d.model);
     if let Some(kind) = d.model.sketch {
         return Sketch {
             kind,
             damper,
+            gravity,
             given: true,
         };
     }
-    let gravity = has_gravity(&d.model);
     let kind = match d.model.coordinate.motion {
         Motion::Rotation if gravity => SystemKind::Pendulum,
         Motion::Rotation => SystemKind::TorsionalDisk,
@@ -63,6 +67,7 @@ pub fn sketch(d: &Derivation) -> Sketch {
     Sketch {
         kind,
         damper,
+        gravity,
         given: false,
     }
 }

@@ -1517,6 +1517,8 @@ struct VerifyCtx {
 /// Everything the worked-example template reads.
 #[derive(Debug, Serialize)]
 struct WorkedExample {
+    /// The picture of the system beside the problem statement.
+    sketch: SketchCtx,
     /// A `[drive]` waveform: its series, the plot of the truncated drive and the response's
     /// harmonics.
     fourier: Option<FourierCtx>,
@@ -2000,6 +2002,38 @@ fn first_step(d: &Derivation, stage: Stage, rule: Rule) -> Option<(usize, &Step)
         .map(|(i, s)| (i + 1, s))
 }
 
+/// The TikZ sketch of the system (`derive::sketch`): the template draws one per kind.
+#[derive(Debug, Serialize)]
+struct SketchCtx {
+    /// The kind's name in the file (`vertical`, ...).
+    kind: &'static str,
+    /// A damper is drawn.
+    damper: bool,
+    /// The static equilibrium of a hanging mass is marked.
+    gravity: bool,
+    /// The coordinate, LaTeX.
+    q: String,
+    /// The base's motion, LaTeX (`y(t)`; empty without one).
+    base: String,
+}
+
+impl SketchCtx {
+    fn new(d: &Derivation) -> SketchCtx {
+        let s = crate::derive::sketch(d);
+        SketchCtx {
+            kind: s.kind.name(),
+            damper: s.damper,
+            gravity: s.gravity,
+            q: sym_latex(&d.model.coordinate.symbol, 0),
+            base: d
+                .model
+                .prescribed
+                .first()
+                .map_or(String::new(), |p| format!("{}(t)", latex(&Expr::var(&p.name)))),
+        }
+    }
+}
+
 impl WorkedExample {
     fn new(
         d: &Derivation,
@@ -2226,6 +2260,7 @@ impl WorkedExample {
             .map(|s| latex(&Expr::var(s)))
             .collect();
         WorkedExample {
+            sketch: SketchCtx::new(d),
             fourier: fourier_ctx(d),
             title: escape_latex(&m.title),
             file: escape_latex(&m.file),
