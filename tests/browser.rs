@@ -329,7 +329,7 @@ fn check_case(dom: &str, name: &str, c: &Case) {
     // A file without an `omega` has no case that sets it (its slider, if any, is checked by
     // the peak).
     if c.omega.is_finite() {
-        let omega = number(dom, "omega", &what);
+        let omega = number(dom, "omega-value", &what);
         assert!(
             (omega - c.omega).abs() <= 1e-9 * c.omega.abs(),
             "{what}: #omega {omega}, expected {}",
@@ -452,6 +452,17 @@ fn cases(name: &str) -> Vec<Case> {
 /// script never finishes gives a DOM without `data-ready`, so `check_ran` fails on it. With
 /// `screenshot`, the same run saves a picture of the first page, which fills the window.
 fn dump_pages(browser: &str, urls: &[String], screenshot: Option<&Path>) -> Vec<String> {
+    dump_pages_after(browser, urls, screenshot, "")
+}
+
+/// [`dump_pages`], running `action` (JavaScript statements, with the frame's document as
+/// `doc`) on each page once its script has finished, before its document is copied.
+fn dump_pages_after(
+    browser: &str,
+    urls: &[String],
+    screenshot: Option<&Path>,
+    action: &str,
+) -> Vec<String> {
     let tmp = tempfile::tempdir().expect("harness directory");
     let mut html = String::from(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><style>body { margin: 0; } iframe { display: block; border: 0; } textarea { display: none; }</style></head><body>\n",
@@ -465,10 +476,11 @@ fn dump_pages(browser: &str, urls: &[String], screenshot: Option<&Path>) -> Vec<
     for i in 0..urls.len() {
         html.push_str(&format!("<textarea id=\"dom-{i}\"></textarea>\n"));
     }
+    html.push_str(&format!(
+        "<script>\n\"use strict\";\nfunction act(doc) {{\n{action}\n}}\n"
+    ));
     html.push_str(
-        r#"<script>
-"use strict";
-const copied = new Set();
+        r#"const copied = new Set();
 function poll() {
   const frames = document.querySelectorAll("iframe");
   frames.forEach(function (frame, i) {
@@ -476,6 +488,7 @@ function poll() {
     const doc = frame.contentDocument;
     const root = doc && doc.documentElement;
     if (root && root.getAttribute("data-ready") === "true") {
+      act(doc);
       document.getElementById("dom-" + i).textContent = root.outerHTML;
       copied.add(i);
     }
@@ -631,7 +644,7 @@ fn query_is_clamped_and_invalid_values_are_ignored() {
     let dom = &doms[1];
     check_ran(dom, "spring_mass?omega=abc");
     assert!(text_of(dom, "status").is_some_and(|s| s.starts_with("Ignored")));
-    assert_eq!(number(dom, "omega", "?omega=abc"), 8.16);
+    assert_eq!(number(dom, "omega-value", "?omega=abc"), 8.16);
 }
 
 #[test]
@@ -822,7 +835,97 @@ fn the_link_key_is_the_parameters_name() {
         None,
     );
     check_ran(&doms[0], "?omega_b=9.5");
-    assert_eq!(number(&doms[0], "omega", "?omega_b=9.5"), 9.5);
+    assert_eq!(number(&doms[0], "omega_b-value", "?omega_b=9.5"), 9.5);
     check_ran(&doms[1], "?omega=9.5");
-    assert_eq!(number(&doms[1], "omega", "?omega=9.5"), 8.16);
+    assert_eq!(number(&doms[1], "omega_b-value", "?omega=9.5"), 8.16);
+    assert!(text_of(&doms[1], "status").is_some_and(|s| s.starts_with("Ignored ?omega=9.5")));
+}
+
+/// The vertical spring of `derivations/vertical_spring.toml` with a second harmonic force
+/// at its own frequency `omega_b` (issue #19): two sliders, with `omega` and `omega_b` set to
+/// `w` and `wb`.
+fn two_drives(w: &str, wb: &str) -> String {
+    let (_, text) = source("vertical_spring");
+    let text = text
+        .replace("name = \"vertical_spring\"", "name = \"two_drives\"")
+        .replace(
+            "omega = { value = \"5\",",
+            &format!("omega_b = {{ value = \"{wb}\", unit = \"rad/s\", about = \"second driving frequency\" }}\nomega = {{ value = \"{w}\","),
+        )
+        .replace(
+            "  { label = \"applied force\", expr = \"F0*cos(omega*t)\" },",
+            "  { label = \"applied force\", expr = \"F0*cos(omega*t)\" },\n  { label = \"second force\", expr = \"F0*sin(omega_b*t)/2\" },",
+        );
+    assert!(text.contains("omega_b*t") && text.contains("omega_b = {"));
+    text
+}
+
+/// With two drives the page has two labelled sliders, each moving its own drive: the link
+/// keys set either or both, and moving one slider changes its own parameter only. Each
+/// state's peak is `harmonic::evaluate`'s for the file with those values.
+#[test]
+fn two_drives_have_a_slider_each() {
+    let Some(browser) = skip() else {
+        return;
+    };
+    let path = "two_drives.toml";
+    let root = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser-two-drives");
+    let _ = std::fs::remove_dir_all(&root);
+    let templates = harmonic::emit::Templates::new().expect("templates");
+    let dir = harmonic::emit::write_all(&derive(path, &two_drives("5", "3")), &templates, &root)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let page = dir.join("index.html");
+    let html = std::fs::read_to_string(&page).expect("the page");
+    for key in ["omega", "omega_b"] {
+        assert!(html.contains(&format!("id=\"{key}-slider\"")), "{key}");
+        assert!(
+            html.contains(&format!("<code>?{key}=VALUE</code>")),
+            "{key}"
+        );
+    }
+    // The states: the file's, each key alone, both keys, and the second slider moved.
+    let states = [
+        ("", "5", "3"),
+        ("?omega=7", "7", "3"),
+        ("?omega_b=9.5", "5", "9.5"),
+        ("?omega=7&omega_b=9.5", "7", "9.5"),
+    ];
+    let mut urls: Vec<String> = states.iter().map(|(q, _, _)| file_url(&page, q)).collect();
+    let doms = dump_pages(browser, &urls, None);
+    for ((query, w, wb), dom) in states.iter().zip(&doms) {
+        check_ran(dom, query);
+        assert_eq!(
+            number(dom, "omega-value", query),
+            w.parse::<f64>().unwrap(),
+            "{query}"
+        );
+        assert_eq!(
+            number(dom, "omega_b-value", query),
+            wb.parse::<f64>().unwrap(),
+            "{query}"
+        );
+        let expected = peak(&derive(path, &two_drives(w, wb)));
+        let got = number(dom, "peak", query);
+        assert!(
+            (got - expected).abs() <= 1e-6 * expected,
+            "{query}: #peak {got}, evaluate {expected}"
+        );
+    }
+    // Moving the second slider (an input event, as a drag gives) sets omega_b alone.
+    urls.truncate(1);
+    let moved = dump_pages_after(
+        browser,
+        &urls,
+        None,
+        r#"const s = doc.getElementById("omega_b-slider"); s.value = "9.5"; s.dispatchEvent(new Event("input"));"#,
+    );
+    check_ran(&moved[0], "omega_b moved");
+    assert_eq!(number(&moved[0], "omega-value", "moved"), 5.0);
+    assert_eq!(number(&moved[0], "omega_b-value", "moved"), 9.5);
+    let expected = peak(&derive(path, &two_drives("5", "9.5")));
+    let got = number(&moved[0], "peak", "moved");
+    assert!(
+        (got - expected).abs() <= 1e-6 * expected,
+        "moved: #peak {got}, evaluate {expected}"
+    );
 }

@@ -2025,11 +2025,9 @@ impl SketchCtx {
             damper: s.damper,
             gravity: s.gravity,
             q: sym_latex(&d.model.coordinate.symbol, 0),
-            base: d
-                .model
-                .prescribed
-                .first()
-                .map_or(String::new(), |p| format!("{}(t)", latex(&Expr::var(&p.name)))),
+            base: d.model.prescribed.first().map_or(String::new(), |p| {
+                format!("{}(t)", latex(&Expr::var(&p.name)))
+            }),
         }
     }
 }
