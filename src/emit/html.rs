@@ -903,8 +903,6 @@ fn lagrange_label(name: &str, q: &str) -> Option<String> {
 /// The slider, the readouts, the plot and the animation.
 #[derive(Debug, Serialize)]
 struct ExploreContext {
-    /// `translation` or `rotation`.
-    motion: &'static str,
     /// The coordinate, inline MathML.
     q: String,
     /// The coordinate as plain text, escaped (for SVG text, which shows no MathML).
@@ -969,8 +967,6 @@ struct ScriptContext {
     q: String,
     /// The coordinate's unit, a string literal.
     unit: String,
-    /// The motion, a string literal.
-    motion: String,
     /// The duration, a number.
     duration: String,
     /// The number of grid points.
@@ -1074,7 +1070,6 @@ fn explore(d: &Derivation) -> Result<ExploreContext, String> {
         .collect();
     let unit = unit_text(&m.coordinate.unit);
     Ok(ExploreContext {
-        motion: motion_word(m.coordinate.motion),
         sketch,
         base_text: m.prescribed.first().map_or(String::new(), |p| {
             escape_html(&format!("{}(t)", plain_name(&p.name)))
@@ -1088,13 +1083,6 @@ fn explore(d: &Derivation) -> Result<ExploreContext, String> {
         duration: number(duration),
         damped: !d.eom.damping.is_zero(),
     })
-}
-
-fn motion_word(motion: Motion) -> &'static str {
-    match motion {
-        Motion::Translation => "translation",
-        Motion::Rotation => "rotation",
-    }
 }
 
 /// The nonzero forcing frequencies of the plan, in order.
@@ -1248,7 +1236,6 @@ fn script(
         base,
         q: js_string(&plain_name(&m.coordinate.symbol)),
         unit: js_string(&m.coordinate.unit),
-        motion: js_string(motion_word(m.coordinate.motion)),
         duration: number(m.duration),
         samples: PAGE_SAMPLES,
         beats: number(BEATS_RELATIVE_DETUNING),
