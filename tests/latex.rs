@@ -901,3 +901,40 @@ fn symbolic_parameters_give_a_symbolic_document() {
         eprintln!("SKIPPED the pdflatex part of symbolic_parameters_give_a_symbolic_document: pdflatex is not installed");
     }
 }
+
+/// The worked example's sketch of each kind of system (`derive::sketch`), with and without a
+/// damper, set by the file's `sketch` key: the figure says which it draws, and each compiles
+/// without an overfull line. The bundled files (compiled above) are drawn as what they are.
+#[test]
+fn every_sketch_compiles_with_and_without_a_damper() {
+    let mut documents = Vec::new();
+    for (file, damper) in [("spring_mass", false), ("damped_light", true)] {
+        let source = std::fs::read_to_string(derivations_dir().join(format!("{file}.toml")))
+            .expect("the file");
+        for (kind, _) in harmonic::model::SystemKind::NAMES {
+            let with = source.replacen(
+                "\n[coordinate]",
+                &format!("\nsketch = \"{kind}\"\n\n[coordinate]"),
+                1,
+            );
+            assert_ne!(with, source);
+            let doc = tex(&derive_text(file, &with));
+            let comment = format!(
+                "% The system: {kind}{}\n\\begin{{tikzpicture}}",
+                if damper { ", with a damper" } else { "" }
+            );
+            assert!(doc.contains(&comment), "{file} as {kind}: {comment}");
+            documents.push((format!("{file}_{kind}"), doc));
+        }
+    }
+    let vertical = tex(&example("vertical_spring"));
+    assert!(vertical.contains("% The system: vertical, its static equilibrium marked\n"));
+    assert!(vertical.contains("{static\\\\equilibrium}"));
+    if !pdflatex_available() {
+        eprintln!(
+            "SKIPPED every_sketch_compiles_with_and_without_a_damper: pdflatex is not installed"
+        );
+        return;
+    }
+    in_parallel(&documents, |(name, source)| compile(name, source));
+}
