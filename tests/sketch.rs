@@ -29,6 +29,7 @@ const EXPECTED: &[(&str, SystemKind, bool)] = {
         ("cantilever", HorizontalSpringMass, false), // a beam's tip mass: no gravity term
         ("cos_squared", HorizontalSpringMass, false),
         ("damped_critical", HorizontalSpringMass, true),
+        ("decaying_drive", HorizontalSpringMass, false), // a spring-mass shaken by a fading force
         ("damped_light", HorizontalSpringMass, true),
         ("damped_over", HorizontalSpringMass, true),
         ("damped_pendulum", Pendulum, true),
