@@ -29,12 +29,12 @@ const EXPECTED: &[(&str, SystemKind, bool)] = {
         ("cantilever", HorizontalSpringMass, false), // a beam's tip mass: no gravity term
         ("cos_squared", HorizontalSpringMass, false),
         ("damped_critical", HorizontalSpringMass, true),
-        ("decaying_drive", HorizontalSpringMass, false), // a spring-mass shaken by a fading force
         ("damped_light", HorizontalSpringMass, true),
         ("damped_over", HorizontalSpringMass, true),
         ("damped_pendulum", Pendulum, true),
         ("damped_pendulum_energy", Pendulum, true), // gravity in the potential energy
         ("damped_resonance", HorizontalSpringMass, true),
+        ("decaying_drive", HorizontalSpringMass, false), // a spring-mass shaken by a fading force
         ("exponential_push", HorizontalSpringMass, true),
         ("pulse", HorizontalSpringMass, true),
         ("ramp", HorizontalSpringMass, false),
