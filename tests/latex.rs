@@ -366,8 +366,8 @@ fn damped_worked_examples() {
                 &regime_sentence,
                 // The split, the steady state, amplitude and phase, the magnification.
                 r"\subsection*{Transient and steady state}",
-                r"x_{\mathrm{transient}} &=",
-                r"x_{\mathrm{steady}} &=",
+                r"x_{\mathrm{transient}} &\approx",
+                r"x_{\mathrm{steady}} &\approx",
                 r"\section*{Steady-state amplitude and phase}",
                 r"~\mathrm{rad} = ",
                 r"the drive at this frequency is $f \cos\left(\omega t - \psi\right)$ per unit inertia",
@@ -937,4 +937,29 @@ fn every_sketch_compiles_with_and_without_a_damper() {
         return;
     }
     in_parallel(&documents, |(name, source)| compile(name, source));
+}
+
+/// What is too long for a page is left to the step log, and says so: the symbolic constants
+/// and response of a fading drive (`decaying_drive`), and, with the numbers, an exact
+/// particular solution over `π` polynomials (`damped_pendulum`), shown by its decimals. The
+/// decimals are those of the exact coefficients shown just above it.
+#[test]
+fn long_forms_are_left_to_the_step_log() {
+    let doc = tex(&example("decaying_drive"));
+    let general = &doc[..doc.find(r"\section*{With the numbers}").expect("numbers")];
+    assert!(general.contains("Written out it is long"), "{general}");
+    assert!(
+        !general.contains(r"\\ A_{1} &="),
+        "the long constants are not shown"
+    );
+    let doc = tex(&example("damped_pendulum"));
+    let numbers = &doc[doc.find(r"\section*{With the numbers}").expect("numbers")..];
+    let x2 = number_after(numbers, r"X_{2} &= ");
+    let row = &numbers[numbers.find(r"\theta_{p} \approx ").expect("decimal x_p")..];
+    let shown: f64 = row[r"\theta_{p} \approx ".len()..]
+        .split_whitespace()
+        .next()
+        .and_then(|s| s.parse().ok())
+        .expect("a coefficient");
+    assert_eq!(shown, x2, "the sine coefficient is X_2");
 }

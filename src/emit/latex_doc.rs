@@ -1435,6 +1435,27 @@ fn fit_constants(rows: &mut [Row], equations: &[Equation]) {
     }
 }
 
+/// The most lines an exact expression of time gets in the worked example's numbers.
+const MAX_EXACT_LINES: usize = 2;
+
+/// With the numbers, an expression of time whose exact coefficients would take more than
+/// [`MAX_EXACT_LINES`] lines (a particular solution over `400 π^2 - 553`) is shown with its
+/// coefficients as decimals; the exact form is in the step log.
+fn fit_responses(rows: &mut [Row], equations: &[Equation]) {
+    for (r, e) in rows.iter_mut().zip(equations) {
+        if r.lines.len() <= MAX_EXACT_LINES {
+            continue;
+        }
+        if let Some(dec) = decimal_response(&e.rhs) {
+            let (lines, whole) = equation_lines(&r.lhs, "\\approx", &dec);
+            r.rel = "\\approx";
+            r.rhs_read = dec;
+            r.lines = lines;
+            r.whole = whole;
+        }
+    }
+}
+
 /// The widest `lhs = constant` line shown exactly (in the units of [`visual_width`]).
 const CONSTANT_WIDTH: f64 = LINE_WIDTH - 10.0;
 
@@ -1467,6 +1488,7 @@ fn case_ctx(
     steps: &[(usize, &Step)],
     case: Option<&Case>,
     view: CaseView,
+    numeric: bool,
     memo: &StepRows,
 ) -> CaseCtx {
     let cite = view == CaseView::Full;
@@ -1488,6 +1510,9 @@ fn case_ctx(
             let mut step = step_ctx(*i, s, Target::Latex, cite, memo);
             if view != CaseView::Full {
                 fit_constants(&mut step.rows, &s.equations);
+            }
+            if numeric {
+                fit_responses(&mut step.rows, &s.equations);
             }
             if view == CaseView::DampedGeneral && s.rule == Rule::InitialConditions {
                 // The two equations for A_1 and A_2, not their long solution.
@@ -1860,17 +1885,21 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
         .as_ref()
         .and_then(|z| z.zeta_value.as_ref())
         .and_then(value)?;
-    // Each part exactly, then with decimal coefficients.
+    // Each part with decimal coefficients: its exact terms are those of the total response
+    // just above.
     let split = first_step(d, Stage::Numeric, Rule::SteadyState)
         .map(|(_, s)| {
-            let mut out = Vec::new();
-            for e in s.equations.iter().filter(|e| e.lhs != Expr::var("X")) {
-                out.push(row(e));
-                if let Some(dec) = decimal_response(&e.rhs) {
-                    out.push(Row::new(String::new(), "\\approx", dec, None));
-                }
-            }
-            out
+            s.equations
+                .iter()
+                .filter(|e| e.lhs != Expr::var("X"))
+                .map(|e| {
+                    let exact = row(e);
+                    match decimal_response(&e.rhs) {
+                        Some(dec) => Row::new(exact.lhs, "\\approx", dec, None),
+                        None => exact,
+                    }
+                })
+                .collect()
         })
         .unwrap_or_default();
     let frequencies: Vec<SteadyFreqCtx> = d
@@ -2238,7 +2267,7 @@ impl WorkedExample {
                     .filter(|(_, s)| s.condition.is_some() && s.condition == c.condition)
                     .copied()
                     .collect();
-                case_ctx(&steps, Some(c), general_view, memo)
+                case_ctx(&steps, Some(c), general_view, false, memo)
             })
             .collect::<Vec<_>>();
         // With a single unconditional case, its steps carry no condition.
@@ -2248,7 +2277,13 @@ impl WorkedExample {
                 .filter(|(_, s)| !matches!(s.rule, Rule::Homogeneous | Rule::Check))
                 .copied()
                 .collect();
-            vec![case_ctx(&steps, d.general.first(), general_view, memo)]
+            vec![case_ctx(
+                &steps,
+                d.general.first(),
+                general_view,
+                false,
+                memo,
+            )]
         } else {
             general
         };
@@ -2297,19 +2332,32 @@ impl WorkedExample {
                 ),
                 None => (None, None),
             };
-            NumericCtx {
-                case: case_ctx(&steps, Some(case), numeric_view, memo),
-                response: Row::new(
-                    format!("{}(t)", sym_latex(q, 0)),
-                    "=",
-                    latex(&case.response),
-                    response_step
-                        .and_then(|(_, s)| s.cites)
-                        .filter(|_| cite)
-                        .map(escape_latex),
+            let response = Row::new(
+                format!("{}(t)", sym_latex(q, 0)),
+                "=",
+                latex(&case.response),
+                response_step
+                    .and_then(|(_, s)| s.cites)
+                    .filter(|_| cite)
+                    .map(escape_latex),
+            );
+            let response_decimal = decimal_response(&case.response)
+                .map(|dec| Row::new(format!("{}(t)", sym_latex(q, 0)), "\\approx", dec, None));
+            // An exact response longer than a few lines is shown by its decimals alone.
+            let (response, response_decimal) = match response_decimal {
+                Some(dec) if response.lines.len() > MAX_EXACT_LINES + 1 => (
+                    Row {
+                        tag: response.tag,
+                        ..dec
+                    },
+                    None,
                 ),
-                response_decimal: decimal_response(&case.response)
-                    .map(|dec| Row::new(format!("{}(t)", sym_latex(q, 0)), "\\approx", dec, None)),
+                other => (response, other),
+            };
+            NumericCtx {
+                case: case_ctx(&steps, Some(case), numeric_view, true, memo),
+                response,
+                response_decimal,
                 peak,
                 peak_time,
                 x0: x0.map(constant_latex).unwrap_or_default(),
