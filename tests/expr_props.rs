@@ -263,3 +263,86 @@ proptest! {
         taylor_error_has_order(&r, &[Symbol::new("x"), Symbol::new("theta")], &[a, b], n)?;
     }
 }
+
+/// A point with every variable positive, for the rules that assume positive symbols.
+fn positive_point() -> impl Strategy<Value = [f64; 3]> {
+    [0.1f64..2.0, 0.1f64..2.0, 0.1f64..2.0]
+}
+
+/// The rules keep the value where both sides are defined.
+fn keeps_value(e: &Expr, f: &Expr, p: &[f64; 3]) -> Result<(), TestCaseError> {
+    let (Ok(v), Ok(w)) = (e.eval_f64(&env(p)), f.eval_f64(&env(p))) else {
+        return Ok(());
+    };
+    if v.is_finite() && v.abs() < 1e4 && w.is_finite() {
+        prop_assert!(close(v, w), "{e} -> {f}: {v} vs {w}");
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// Rules `one-fraction`, `factor` and `collect` (alone and together) keep the value.
+    #[test]
+    fn display_fraction_rules_keep_the_value(r in raw(), p in point()) {
+        let e = r.build();
+        let x = [Symbol::new("x")];
+        for f in [
+            e.over_one_denominator(),
+            e.factor_shorter(),
+            e.collect_by(&x),
+            e.display_fraction(&x),
+            e.expand().display_fraction(&[Symbol::new("y"), Symbol::new("theta")]),
+        ] {
+            keeps_value(&e, &f, &p)?;
+        }
+    }
+
+    /// `factor` finds the square of a random polynomial, and it is the same value.
+    #[test]
+    fn factor_finds_squares(a in raw(), b in raw(), p in point()) {
+        let q = Expr::add([a.build(), b.build()]).expand();
+        let sq = Expr::powi(&q, 2).expand();
+        let f = sq.factor_shorter();
+        keeps_value(&sq, &f, &p)?;
+        prop_assert!(harmonic::expr::display_size(&f) <= harmonic::expr::display_size(&sq));
+    }
+
+    /// Rule `radical-squares` keeps the value when the symbols it is told are positive are.
+    #[test]
+    fn radical_squares_keep_the_value(
+        r in raw(),
+        s in raw(),
+        k in 1i64..50,
+        p in positive_point(),
+    ) {
+        let positive = |_: &Symbol| true;
+        // A radicand with a square factor to take out.
+        let u = Expr::mul([Expr::int(k), Expr::powi(&s.build(), 2), r.build()]).expand();
+        for x in [Expr::ratio(1, 2), Expr::ratio(3, 2), Expr::ratio(-1, 2), Expr::ratio(2, 3)] {
+            let e = Expr::mul([Expr::var("y"), Expr::pow(u.clone(), x)]);
+            keeps_value(&e, &e.pull_radical_squares(&positive), &p)?;
+        }
+        let e = Expr::sqrt(Expr::mul([Expr::powi(&Expr::var("x"), 2), r.build()]).expand());
+        keeps_value(&e, &e.pull_radical_squares(&positive), &p)?;
+        // Nothing is taken out of a symbol not known positive (it may be negative).
+        let none = |_: &Symbol| false;
+        let f = e.pull_radical_squares(&none);
+        keeps_value(&e, &f, &[-p[0], p[1], p[2]])?;
+    }
+
+    /// Rule `combine-radicals` keeps the value when all bases but one are positive.
+    #[test]
+    fn combine_radicals_keep_the_value(r in raw(), k in 2i64..30, p in point()) {
+        let positive = |_: &Symbol| false;
+        let e = Expr::mul([
+            Expr::sqrt(Expr::int(k)),
+            Expr::sqrt(r.build()),
+            Expr::var("y"),
+        ]);
+        keeps_value(&e, &e.combine_radicals(&positive), &p)?;
+        let e = Expr::mul([Expr::pow(Expr::int(k), Expr::ratio(1, 3)), Expr::pow(r.build(), Expr::ratio(1, 3))]);
+        keeps_value(&e, &e.combine_radicals(&positive), &p)?;
+    }
+}

@@ -754,7 +754,11 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     }
     let omega_n = solve::natural_frequency(&omega_n_squared);
     let omega_n_value = omega_n_sq_value.as_ref().map(solve::natural_frequency);
-    let mut nf = vec![Equation::new(omega_n_sym.clone(), omega_n.clone())];
+    // As shown, with its radicals combined: sqrt(3*E*I/(l^3*m)), not sqrt(3)*sqrt(E*I/(l^3*m)).
+    let mut nf = vec![Equation::new(
+        omega_n_sym.clone(),
+        omega_n.combine_radicals(&|_| false),
+    )];
     if let Some(v) = &omega_n_value {
         if v != &omega_n {
             nf.push(Equation::new(omega_n_sym.clone(), v.clone()));

@@ -24,11 +24,13 @@ mod eval;
 mod fraction;
 mod number;
 mod ops;
+mod simplify;
 mod small;
 
 pub use eval::{Compiled, EvalError, Scalar};
 pub use number::{parse_decimal, NumberError};
 pub use ops::{OpError, Polynomial};
+pub use simplify::{display_size, Positive};
 pub(crate) use small::{rat_add, rat_mul, rat_sub};
 
 use num_bigint::BigInt;

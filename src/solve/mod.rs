@@ -269,6 +269,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         // The unknown coefficients are numbered through the case: X_1, X_2, ... (one index).
         let mut unknowns_used = 0;
         let mut forcing_terms = Vec::new();
+        let mut shown_terms = Vec::new();
         for (i, g) in groups.iter().enumerate() {
             let mut g = g.clone();
             let reason = matches[i].reason.clone();
@@ -318,24 +319,27 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 reason,
             });
             let forcing = group_expr(&g);
-            let xp =
+            let (xp, shown) =
                 particular_for_group(p, &g, &forcing, s, groups.len(), &mut unknowns_used, log)?;
             forcing_terms.push(forcing);
             particular_terms.push(xp);
+            shown_terms.push(shown);
         }
         let particular = Expr::add(particular_terms);
+        // As shown: each coefficient one simplified fraction times its function.
+        let shown_particular = Expr::add(shown_terms);
         if groups.len() > 1 {
             log.push(
                 Rule::ParticularSolution,
                 "By linearity the particular solution is the sum of those for each forcing frequency.",
-                vec![Equation::new(Expr::var(&format!("{}_p", p.coordinate)), particular.clone())],
+                vec![Equation::new(Expr::var(&format!("{}_p", p.coordinate)), shown_particular.clone())],
             );
         }
         let total = Expr::add([homogeneous.clone(), particular.clone()]);
         log.push_cited(
             Rule::TotalSolution,
             "The equation is linear, so the total solution is the homogeneous solution plus the particular solution.",
-            vec![Equation::new(Expr::var(&p.coordinate), total.clone())],
+            vec![Equation::new(Expr::var(&p.coordinate), Expr::add([homogeneous.clone(), shown_particular]))],
             cite(p, if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" })
                 .filter(|_| module_form),
         );
@@ -371,7 +375,11 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             .map(|(u, v)| Equation::new(Expr::sym(u.clone()), v.clone()))
             .collect();
         let mut ic_eqs = vec![eq_pos, eq_vel];
-        ic_eqs.extend(constants.iter().cloned());
+        ic_eqs.extend(
+            constants
+                .iter()
+                .map(|c| Equation::new(c.lhs.clone(), c.rhs.display_fraction(&[]))),
+        );
         log.push_cited(
             Rule::InitialConditions,
             sentence![
@@ -440,7 +448,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 vec![],
             );
             let forcing = group_expr(&g);
-            let xp = particular_for_group(
+            let (xp, _) = particular_for_group(
                 p,
                 &g,
                 &forcing,
@@ -779,7 +787,10 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, Sentence, Option<
             None,
         ),
         Regime::Overdamped => {
-            let root = Expr::sqrt(Expr::sub(&Expr::powi(&decay, 2), &Expr::powi(wn, 2)).together());
+            // omega_n is positive: sqrt(omega_n^2 zeta^2 - omega_n^2) = omega_n sqrt(zeta^2 - 1).
+            let positive = |s: &Symbol| wn.as_sym() == Some(s);
+            let root = Expr::sqrt(Expr::sub(&Expr::powi(&decay, 2), &Expr::powi(wn, 2)).together())
+                .pull_radical_squares(&positive);
             let r1 = Expr::add([decay.clone(), root.clone()]);
             let r2 = Expr::sub(&decay, &root);
             (
@@ -874,7 +885,7 @@ fn particular_for_group(
     ngroups: usize,
     unknowns_used: &mut usize,
     log: &mut StepLog,
-) -> Result<Expr, SolveError> {
+) -> Result<(Expr, Expr), SolveError> {
     let degree = g.coeffs.keys().map(|(k, _)| *k).max().unwrap_or(0);
     let kinds: &[Trig] = if g.freq.is_zero() {
         &[Trig::Cos]
@@ -986,9 +997,16 @@ fn particular_for_group(
         })
         .collect();
     let values = linear::solve_linear(&equations, &unknowns)?;
+    // As shown: each coefficient over one denominator, factored where shorter, its numerator
+    // collected by the forcing's amplitudes.
+    let amplitudes = amplitude_symbols(g);
+    let shown: Vec<Expr> = values
+        .iter()
+        .map(|v| v.display_fraction(&amplitudes))
+        .collect();
     let eqs: Vec<Equation> = unknowns
         .iter()
-        .zip(&values)
+        .zip(&shown)
         .map(|(u, v)| Equation::new(Expr::sym(u.clone()), v.clone()))
         .collect();
     log.push_cited(
@@ -999,13 +1017,39 @@ fn particular_for_group(
     );
     let map: BTreeMap<Symbol, Expr> = unknowns.into_iter().zip(values).collect();
     let xp = guess.subs(&map).expand();
+    let shown_xp = Expr::add(
+        basis
+            .iter()
+            .zip(shown)
+            .map(|(&(k, kind), c)| Expr::mul([c, basis_function(k, kind, &g.rate, &g.freq)]))
+            .collect::<Vec<_>>(),
+    );
+    debug_assert!(
+        Expr::sub(&shown_xp, &xp).is_identically_zero(),
+        "shown particular solution {shown_xp:?}"
+    );
     log.push_cited(
         Rule::ParticularSolution,
         "The particular solution for this forcing.",
-        vec![Equation::new(Expr::var(&xp_name), xp.clone())],
+        vec![Equation::new(Expr::var(&xp_name), shown_xp.clone())],
         cite_for(p, g, if s > 0 { "(18), (19)" } else { "(7)" }),
     );
-    Ok(xp)
+    Ok((xp, shown_xp))
+}
+
+/// The symbols that are a forcing coefficient of the group on their own (times a number):
+/// the amplitudes that a shown coefficient's numerator is collected by.
+fn amplitude_symbols(g: &Group) -> Vec<Symbol> {
+    let mut out: Vec<Symbol> = Vec::new();
+    for c in g.coeffs.values() {
+        let (_, rest) = c.split_coeff();
+        if let Some(s) = rest.as_sym() {
+            if !out.contains(s) {
+                out.push(s.clone());
+            }
+        }
+    }
+    out
 }
 
 fn group_expr(g: &Group) -> Expr {
