@@ -420,32 +420,76 @@ fn poly_sqrt(p: &[Term]) -> Option<Vec<Term>> {
     None
 }
 
-/// A polynomial as its content times the rest, the rest as a square where it is one.
-fn factored(ts: &[Term]) -> Expr {
+/// `c` and `k` with `e = c k` for a rational `c` and one of the `known` sums `k`.
+fn known_multiple(e: &Expr, known: &[Expr]) -> Option<(Rational, Expr)> {
+    if known.is_empty() || !matches!(e.node(), Node::Add(_)) {
+        return None;
+    }
+    let ex = e.expand();
+    let lead = |x: &Expr| x.terms().iter().find(|t| t.as_num().is_none()).cloned();
+    let (ec, erest) = lead(&ex)?.split_coeff();
+    for k in known {
+        let kx = k.expand();
+        if kx.terms().len() != ex.terms().len() {
+            continue;
+        }
+        let Some(kl) = kx.terms().iter().find(|t| t.split_coeff().1 == erest).cloned() else {
+            continue;
+        };
+        let c = &ec / kl.split_coeff().0;
+        if Expr::mul([Expr::num(c.clone()), kx]) == ex {
+            return Some((c, k.clone()));
+        }
+    }
+    None
+}
+
+/// A polynomial as its content times the rest, the rest as a square where it is one (or as
+/// a multiple of a `known` sum).
+fn factored(ts: &[Term], known: &[Expr]) -> (Rational, Expr) {
     let (c, m) = content(ts);
     let rest = divide(ts, &c, &m);
-    let outside = Expr::mul([Expr::num(c), mono_expr(&m)]);
-    let inner = match poly_sqrt(&rest) {
-        Some(q) => Expr::powi(&poly_expr(&q), 2),
-        None => {
-            let neg: Vec<Term> = rest
-                .iter()
-                .map(|t| Term {
-                    c: -t.c.clone(),
-                    m: t.m.clone(),
-                })
-                .collect();
-            match poly_sqrt(&neg) {
-                Some(q) => Expr::neg(&Expr::powi(&poly_expr(&q), 2)),
-                None => poly_expr(&rest),
-            }
-        }
-    };
-    Expr::mul([outside, inner])
+    let outside = mono_expr(&m);
+    if let Some((k, form)) = known_multiple(&poly_expr(&rest), known) {
+        return (c * k, Expr::mul([outside, form]));
+    }
+    if let Some(q) = poly_sqrt(&rest) {
+        return (c, Expr::mul([outside, Expr::powi(&poly_expr(&q), 2)]));
+    }
+    let neg: Vec<Term> = rest
+        .iter()
+        .map(|t| Term {
+            c: -t.c.clone(),
+            m: t.m.clone(),
+        })
+        .collect();
+    if let Some(q) = poly_sqrt(&neg) {
+        return (-c, Expr::mul([outside, Expr::powi(&poly_expr(&q), 2)]));
+    }
+    (c, Expr::mul([outside, poly_expr(&rest)]))
+}
+
+/// A number times a factored form (the number stays apart from a sum where another factor
+/// is there to keep it).
+fn times(c: Rational, fs: Vec<Expr>) -> Expr {
+    let mut all = vec![Expr::num(c)];
+    all.extend(fs);
+    Expr::mul(all)
+}
+
+/// The content of the polynomial times its rest collected by `syms`.
+fn content_collected(ts: &[Term], syms: &[Symbol], known: &[Expr]) -> Option<Expr> {
+    let (c, m) = content(ts);
+    if c.is_one() && m.is_empty() {
+        return None;
+    }
+    let rest = divide(ts, &c, &m);
+    let inner = collected(&rest, syms, known)?;
+    Some(times(c, vec![mono_expr(&m), inner]))
 }
 
 /// The terms grouped by their powers of `syms`, each cofactor [`factored`].
-fn collected(ts: &[Term], syms: &[Symbol]) -> Option<Expr> {
+fn collected(ts: &[Term], syms: &[Symbol], known: &[Expr]) -> Option<Expr> {
     let keys: Vec<Expr> = syms.iter().map(|s| Expr::sym(s.clone())).collect();
     let mut groups: BTreeMap<Vec<i64>, Vec<Term>> = BTreeMap::new();
     for t in ts {
@@ -471,8 +515,9 @@ fn collected(ts: &[Term], syms: &[Symbol]) -> Option<Expr> {
                     .zip(powers)
                     .map(|(k, &e)| Expr::powi(k, e))
                     .collect();
-                fs.push(factored(rest));
-                Expr::mul(fs)
+                let (c, f) = factored(rest, known);
+                fs.push(f);
+                times(c, fs)
             })
             .collect::<Vec<_>>(),
     ))
@@ -483,29 +528,55 @@ impl Expr {
     /// content times the rest (the rest as a square where it is one), the sum as written and
     /// its expansion; in a product or power, each sum factor so. Anything else is unchanged.
     pub fn factor_shorter(&self) -> Expr {
-        self.collect_by(&[])
+        self.collect_with(&[], &[])
     }
 
     /// Rule `collect` (with rule `factor`): as [`factor_shorter`](Expr::factor_shorter), with
     /// the terms grouped by their powers of `syms` as one more candidate, preferred on a tie.
     pub fn collect_by(&self, syms: &[Symbol]) -> Expr {
+        self.collect_with(syms, &[])
+    }
+
+    /// [`collect_by`](Expr::collect_by), with a sum (or a cofactor) that is a rational
+    /// multiple of one of the `known` sums written as that multiple of it: the forms already
+    /// shown (`(omega_n^2 - omega^2)^2 + (2 zeta omega_n omega)^2`) are recognised in their
+    /// expansions.
+    pub fn collect_with(&self, syms: &[Symbol], known: &[Expr]) -> Expr {
         match self.node() {
             Node::Add(_) => {
                 let Some(ts) = poly_of(self) else {
                     return self.clone();
                 };
                 let mut candidates = Vec::new();
-                if let Some(c) = collected(&ts, syms) {
+                if let Some(c) = collected(&ts, syms, known) {
                     candidates.push(c);
                 }
-                candidates.push(factored(&ts));
+                if let Some(c) = content_collected(&ts, syms, known) {
+                    candidates.push(c);
+                }
+                let (c, f) = factored(&ts, known);
+                candidates.push(times(c, vec![f]));
+                // As written, with the sums in its terms tidied.
+                candidates.push(Expr::add(
+                    self.terms()
+                        .iter()
+                        .map(|t| match t.node() {
+                            Node::Mul(_) | Node::Pow(..) => t.collect_with(syms, known),
+                            _ => t.clone(),
+                        })
+                        .collect::<Vec<_>>(),
+                ));
                 candidates.push(self.clone());
                 candidates.push(self.expand());
                 shortest(candidates)
             }
-            Node::Mul(fs) => Expr::mul(fs.iter().map(|f| f.collect_by(syms)).collect::<Vec<_>>()),
+            Node::Mul(fs) => Expr::mul(
+                fs.iter()
+                    .map(|f| f.collect_with(syms, known))
+                    .collect::<Vec<_>>(),
+            ),
             Node::Pow(b, x) if matches!(b.node(), Node::Add(_)) => {
-                Expr::pow(b.collect_by(syms), x.clone())
+                Expr::pow(b.collect_with(syms, known), x.clone())
             }
             _ => self.clone(),
         }
@@ -515,16 +586,35 @@ impl Expr {
     /// denominator, its numerator and the bases of its denominator each factored (the
     /// numerator also collected by `syms`) where that is shorter.
     pub fn display_fraction(&self, syms: &[Symbol]) -> Expr {
+        self.display_fraction_with(syms, &[])
+    }
+
+    /// [`display_fraction`](Expr::display_fraction) with the `known` sums recognised (see
+    /// [`collect_with`](Expr::collect_with)); a base of the denominator that is `c` times a
+    /// known sum is that sum, `c` going to the numerator.
+    pub fn display_fraction_with(&self, syms: &[Symbol], known: &[Expr]) -> Expr {
         if self.as_num().is_some() {
             return self.clone();
         }
         let (n, d) = frac(self);
-        let n = n.collect_by(syms);
+        let mut num = vec![n.collect_with(syms, known)];
         let mut den = vec![Expr::num(Rational::from_integer(d.k.clone()))];
         for (b, e) in &d.bases {
-            den.push(Expr::powi(&b.collect_by(syms), *e));
+            let (c, m) = poly_of(b)
+                .map(|ts| content(&ts))
+                .unwrap_or_else(|| (Rational::one(), Mono::new()));
+            let primitive = poly_of(b).map(|ts| poly_expr(&divide(&ts, &c, &m)));
+            match primitive.and_then(|p| known_multiple(&p, known)) {
+                Some((k, form)) => {
+                    // b = c m k form: the number to the numerator, the rest below.
+                    num.push(Expr::powi(&Expr::num(&c * &k), -*e));
+                    den.push(Expr::powi(&mono_expr(&m), *e));
+                    den.push(Expr::powi(&form, *e));
+                }
+                None => den.push(Expr::powi(&b.collect_with(syms, known), *e)),
+            }
         }
-        Expr::div(&n, &Expr::mul(den))
+        Expr::div(&Expr::mul(num), &Expr::mul(den))
     }
 }
 

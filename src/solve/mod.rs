@@ -339,7 +339,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         log.push_cited(
             Rule::TotalSolution,
             "The equation is linear, so the total solution is the homogeneous solution plus the particular solution.",
-            vec![Equation::new(Expr::var(&p.coordinate), Expr::add([homogeneous.clone(), shown_particular]))],
+            vec![Equation::new(Expr::var(&p.coordinate), Expr::add([homogeneous.clone(), shown_particular.clone()]))],
             cite(p, if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" })
                 .filter(|_| module_form),
         );
@@ -361,6 +361,22 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         // The given value on the left, so that a long right side breaks into lines.
         let eq_pos = Equation::new(p.x0.clone(), x_at0);
         let eq_vel = Equation::new(p.v0.clone(), v_at0);
+        // As shown: the terms free of the constants as one fraction, its denominator written
+        // as the particular solution shows it, the numerator collected by the amplitudes and
+        // the initial values.
+        let known = shown_denominators(&shown_particular);
+        let mut syms: Vec<Symbol> = groups.iter().flat_map(amplitude_symbols).collect();
+        syms.extend([&p.x0, &p.v0].into_iter().filter_map(|e| e.as_sym().cloned()));
+        let shown_ic = |e: &Expr| -> Expr {
+            let (with, free): (Vec<Expr>, Vec<Expr>) = e
+                .terms()
+                .iter()
+                .cloned()
+                .partition(|t| t.contains(&Symbol::new("A_1")) || t.contains(&Symbol::new("A_2")));
+            let mut terms = with;
+            terms.push(Expr::add(free).display_fraction_with(&syms, &known));
+            Expr::add(terms)
+        };
         let unknowns = [Symbol::new("A_1"), Symbol::new("A_2")];
         let sol = linear::solve_linear(
             &[
@@ -374,11 +390,14 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             .zip(&sol)
             .map(|(u, v)| Equation::new(Expr::sym(u.clone()), v.clone()))
             .collect();
-        let mut ic_eqs = vec![eq_pos, eq_vel];
+        let mut ic_eqs: Vec<Equation> = [eq_pos, eq_vel]
+            .iter()
+            .map(|q| Equation::new(q.lhs.clone(), shown_ic(&q.rhs)))
+            .collect();
         ic_eqs.extend(
             constants
                 .iter()
-                .map(|c| Equation::new(c.lhs.clone(), c.rhs.display_fraction(&[]))),
+                .map(|c| Equation::new(c.lhs.clone(), c.rhs.display_fraction_with(&syms, &known))),
         );
         log.push_cited(
             Rule::InitialConditions,
@@ -1035,6 +1054,23 @@ fn particular_for_group(
         cite_for(p, g, if s > 0 { "(18), (19)" } else { "(7)" }),
     );
     Ok((xp, shown_xp))
+}
+
+/// The sums in the denominators of the terms of `e` (the forms a shown result is written in).
+fn shown_denominators(e: &Expr) -> Vec<Expr> {
+    let mut out: Vec<Expr> = Vec::new();
+    for t in e.terms() {
+        for f in t.factors() {
+            let (b, x) = f.split_pow();
+            if matches!(b.node(), Node::Add(_))
+                && x.as_num().is_some_and(num_traits::Signed::is_negative)
+                && !out.contains(&b)
+            {
+                out.push(b);
+            }
+        }
+    }
+    out
 }
 
 /// The symbols that are a forcing coefficient of the group on their own (times a number):
