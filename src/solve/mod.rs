@@ -73,6 +73,16 @@ pub struct Problem {
 }
 
 impl Problem {
+    /// `e` as shown: with `omega_n` taken out of radicals when it is a symbol (it is
+    /// positive), so that `sqrt(omega_n^2 zeta^2 - omega_n^2)` reads `omega_n sqrt(zeta^2 - 1)`.
+    /// The algebra keeps `e` as it is.
+    pub fn shown(&self, e: &Expr) -> Expr {
+        match self.omega_n.as_sym() {
+            Some(wn) => e.pull_radical_squares(&|s: &Symbol| s == wn),
+            None => e.clone(),
+        }
+    }
+
     /// An undamped problem with no fixed regime.
     pub fn undamped(coordinate: &str, omega_n: Expr, forcing: Expr, x0: Expr, v0: Expr) -> Problem {
         Problem {
@@ -210,10 +220,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     log.push_cited(
         Rule::Homogeneous,
         text,
-        vec![Equation::new(
-            Expr::sym(q.derivative(0)),
-            homogeneous.clone(),
-        )],
+        vec![Equation::new(Expr::sym(q.derivative(0)), p.shown(&homogeneous))],
         homogeneous_cite,
     );
 
@@ -339,7 +346,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         log.push_cited(
             Rule::TotalSolution,
             "The equation is linear, so the total solution is the homogeneous solution plus the particular solution.",
-            vec![Equation::new(Expr::var(&p.coordinate), Expr::add([homogeneous.clone(), shown_particular.clone()]))],
+            vec![Equation::new(Expr::var(&p.coordinate), p.shown(&Expr::add([homogeneous.clone(), shown_particular.clone()])))],
             cite(p, if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" })
                 .filter(|_| module_form),
         );
@@ -392,12 +399,12 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             .collect();
         let mut ic_eqs: Vec<Equation> = [eq_pos, eq_vel]
             .iter()
-            .map(|q| Equation::new(q.lhs.clone(), shown_ic(&q.rhs)))
+            .map(|q| Equation::new(q.lhs.clone(), p.shown(&shown_ic(&q.rhs))))
             .collect();
         ic_eqs.extend(
             constants
                 .iter()
-                .map(|c| Equation::new(c.lhs.clone(), c.rhs.display_fraction_with(&syms, &known))),
+                .map(|c| Equation::new(c.lhs.clone(), p.shown(&c.rhs).display_fraction_with(&syms, &known))),
         );
         log.push_cited(
             Rule::InitialConditions,
@@ -424,7 +431,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         log.push_cited(
             Rule::Response,
             "Substituting the constants gives the total response.",
-            vec![Equation::new(Expr::var(&p.coordinate), response.clone())],
+            vec![Equation::new(Expr::var(&p.coordinate), p.shown(&response))],
             cite(p, response_citation(&groups, &resonant)).filter(|_| module_form),
         );
         cases.push(Case {
@@ -806,10 +813,7 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, Sentence, Option<
             None,
         ),
         Regime::Overdamped => {
-            // omega_n is positive: sqrt(omega_n^2 zeta^2 - omega_n^2) = omega_n sqrt(zeta^2 - 1).
-            let positive = |s: &Symbol| wn.as_sym() == Some(s);
-            let root = Expr::sqrt(Expr::sub(&Expr::powi(&decay, 2), &Expr::powi(wn, 2)).together())
-                .pull_radical_squares(&positive);
+            let root = Expr::sqrt(Expr::sub(&Expr::powi(&decay, 2), &Expr::powi(wn, 2)).together());
             let r1 = Expr::add([decay.clone(), root.clone()]);
             let r2 = Expr::sub(&decay, &root);
             (
@@ -819,7 +823,7 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, Sentence, Option<
                 ]),
                 opening(
                     "two real negative roots",
-                    Formula::rel(r.clone(), Op::Eq, Operand::PlusMinus(decay.clone(), root)),
+                    Formula::rel(r.clone(), Op::Eq, Operand::PlusMinus(decay.clone(), p.shown(&root))),
                 )
                 .and(", so the homogeneous solution is a sum of two decaying exponentials")
                 .extend(constants),
