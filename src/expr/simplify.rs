@@ -173,10 +173,14 @@ fn frac(e: &Expr) -> (Expr, Den) {
             }
             Some(n) if n < 0 => {
                 let (nb, db) = frac(b);
+                if nb.is_zero() {
+                    // An undefined power of 0 stays as it is.
+                    return (e.clone(), Den::one());
+                }
                 let (up, den) = into_den(&nb, -n);
                 (Expr::mul([up, Expr::powi(&db.to_expr(), -n)]), den)
             }
-            _ if x.as_num().is_some_and(Signed::is_negative) => {
+            _ if x.as_num().is_some_and(Signed::is_negative) && !b.is_zero() => {
                 let mut den = Den::one();
                 den.bases.insert(Expr::pow(e.clone(), Expr::int(-1)), 1);
                 (Expr::one(), den)
@@ -275,6 +279,10 @@ fn content(ts: &[Term]) -> (Rational, Mono) {
         num = num.gcd(t.c.numer());
         den = den.lcm(t.c.denom());
     }
+    if num.is_zero() {
+        // Only zero coefficients (a sum that expands to 0): nothing to take out.
+        num = BigInt::one();
+    }
     let mut c = Rational::new(num, den);
     if ts.iter().all(|t| t.c.is_negative()) {
         c = -c;
@@ -371,7 +379,7 @@ fn poly_sqrt(p: &[Term]) -> Option<Vec<Term>> {
         ts.iter().max_by(|a, b| grlex(&a.m, &b.m)).cloned()
     };
     let first = lead(p)?;
-    let c = rational_sqrt(&first.c)?;
+    let c = rational_sqrt(&first.c).filter(|c| !c.is_zero())?;
     let mut m = Mono::new();
     for (x, e) in &first.m {
         if e % 2 != 0 {
@@ -614,8 +622,43 @@ impl Expr {
                 None => den.push(Expr::powi(&b.collect_with(syms, known), *e)),
             }
         }
-        Expr::div(&Expr::mul(num), &Expr::mul(den))
+        cancel_numeric_content(&Expr::div(&Expr::mul(num), &Expr::mul(den)))
     }
+}
+
+/// A product with the numeric content of each sum factor (`100 pi^2 - 200` has 100) moved
+/// to its coefficient, where the contents of the numerator and the denominator cancel (a
+/// number times a lone sum is distributed again: canonical forms keep no such product).
+fn cancel_numeric_content(e: &Expr) -> Expr {
+    let Node::Mul(fs) = e.node() else { return e.clone() };
+    let mut coeff = Rational::one();
+    let mut out = Vec::with_capacity(fs.len() + 1);
+    for f in fs {
+        let (b, x) = f.split_pow();
+        let k = small_int(&x);
+        let ts = match (b.node(), k) {
+            (Node::Add(_), Some(_)) => poly_of(&b),
+            _ => None,
+        };
+        match (ts, k) {
+            (Some(ts), Some(k)) => {
+                let (c, _) = content(&ts);
+                let prim: Vec<Expr> = b
+                    .terms()
+                    .iter()
+                    .map(|t| Expr::mul([Expr::num(c.recip()), t.clone()]))
+                    .collect();
+                coeff *= num_traits::pow::Pow::pow(&c, k as i32);
+                out.push(Expr::powi(&Expr::add(prim), k));
+            }
+            _ => match f.as_num() {
+                Some(q) => coeff *= q,
+                None => out.push(f.clone()),
+            },
+        }
+    }
+    out.insert(0, Expr::num(coeff));
+    Expr::mul(out)
 }
 
 // ---------------------------------------------------------------------------------------
