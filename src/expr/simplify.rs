@@ -657,6 +657,18 @@ fn cancel_numeric_content(e: &Expr) -> Expr {
             },
         }
     }
+    // An integer coefficient reads better: the coefficient's denominator goes back into the
+    // first sum of the denominator (`(1/40) (a)/(b)` is `a/(40 b)`).
+    if !coeff.is_integer() {
+        let d = Expr::num(Rational::from_integer(coeff.denom().clone()));
+        if let Some(f) = out.iter_mut().find(|f| {
+            let (b, x) = f.split_pow();
+            matches!(b.node(), Node::Add(_)) && x == Expr::int(-1)
+        }) {
+            *f = Expr::pow(Expr::mul([d, f.split_pow().0]), Expr::int(-1));
+            coeff = Rational::from_integer(coeff.numer().clone());
+        }
+    }
     out.insert(0, Expr::num(coeff));
     Expr::mul(out)
 }
