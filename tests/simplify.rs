@@ -34,9 +34,18 @@ fn one_fraction() {
 
 #[test]
 fn factor() {
-    same(e("omega^4 + 2*omega^2*omega_n^2 + omega_n^4").factor_shorter(), "(omega^2 + omega_n^2)^2");
-    same(e("-f0*omega^2 + f0*omega_n^2").factor_shorter(), "f0*(omega_n^2 - omega^2)");
-    same(e("4*a^2 - 12*a*b + 9*b^2").factor_shorter(), "(2*a - 3*b)^2");
+    same(
+        e("omega^4 + 2*omega^2*omega_n^2 + omega_n^4").factor_shorter(),
+        "(omega^2 + omega_n^2)^2",
+    );
+    same(
+        e("-f0*omega^2 + f0*omega_n^2").factor_shorter(),
+        "f0*(omega_n^2 - omega^2)",
+    );
+    same(
+        e("4*a^2 - 12*a*b + 9*b^2").factor_shorter(),
+        "(2*a - 3*b)^2",
+    );
     same(e("-x^2 - 2*x - 1").factor_shorter(), "-(x + 1)^2");
     // Not a square, and shorter as written.
     let s = "(omega_n^2 - omega^2)^2 + 4*zeta^2*omega^2*omega_n^2";
@@ -59,9 +68,18 @@ fn radical_squares() {
     let r = e("sqrt(omega_n^2*zeta^2 - omega_n^2)");
     same(r.pull_radical_squares(&wn), "omega_n*sqrt(zeta^2 - 1)");
     // omega_n may be negative as far as the core knows: nothing comes out.
-    same(r.pull_radical_squares(&none), "sqrt(omega_n^2*zeta^2 - omega_n^2)");
-    same(e("sqrt(12*x^2 + 12)").pull_radical_squares(&none), "2*sqrt(3*x^2 + 3)");
-    same(e("(8*a^3*b - 8*a^3)^(1/3)").pull_radical_squares(&|s: &Symbol| s.name() == "a"), "2*a*(b - 1)^(1/3)");
+    same(
+        r.pull_radical_squares(&none),
+        "sqrt(omega_n^2*zeta^2 - omega_n^2)",
+    );
+    same(
+        e("sqrt(12*x^2 + 12)").pull_radical_squares(&none),
+        "2*sqrt(3*x^2 + 3)",
+    );
+    same(
+        e("(8*a^3*b - 8*a^3)^(1/3)").pull_radical_squares(&|s: &Symbol| s.name() == "a"),
+        "2*a*(b - 1)^(1/3)",
+    );
 }
 
 #[test]
@@ -70,7 +88,10 @@ fn combine_radicals() {
     let c = e("sqrt(3)*sqrt(E*I/(l^3*m))").combine_radicals(&none);
     assert_eq!(c.to_string(), "sqrt(3*E*I/(l^3*m))");
     // Two bases of unknown sign stay apart (sqrt(-1)*sqrt(-1) is not sqrt(1)).
-    assert_eq!(e("sqrt(x)*sqrt(y)").combine_radicals(&none).to_string(), "sqrt(x)*sqrt(y)");
+    assert_eq!(
+        e("sqrt(x)*sqrt(y)").combine_radicals(&none).to_string(),
+        "sqrt(x)*sqrt(y)"
+    );
 }
 
 /// The equations of every step of `rule` in the file's derivation.
@@ -81,7 +102,12 @@ fn shown(file: &str, rule: Rule) -> Vec<Vec<(Expr, Expr)>> {
         .steps()
         .iter()
         .filter(|s| s.rule == rule)
-        .map(|s| s.equations.iter().map(|q| (q.lhs.clone(), q.rhs.clone())).collect())
+        .map(|s| {
+            s.equations
+                .iter()
+                .map(|q| (q.lhs.clone(), q.rhs.clone()))
+                .collect()
+        })
         .collect()
 }
 
@@ -93,7 +119,11 @@ fn has_step(steps: &[Vec<(Expr, Expr)>], want: &[(&str, &str)]) {
         "no step shows {want:?}; the steps show:\n{}",
         steps
             .iter()
-            .map(|s| s.iter().map(|(l, r)| format!("  {l} = {r}")).collect::<Vec<_>>().join("\n"))
+            .map(|s| s
+                .iter()
+                .map(|(l, r)| format!("  {l} = {r}"))
+                .collect::<Vec<_>>()
+                .join("\n"))
             .collect::<Vec<_>>()
             .join("\n--\n")
     );
@@ -126,8 +156,14 @@ fn critically_damped_coefficients_are_factored_and_collected() {
     has_step(
         &steps,
         &[
-            ("X_1", &format!("(f_2*(omega_n^2 - omega^2) - 2*f_1*omega*omega_n)/{den}")),
-            ("X_2", &format!("(f_1*(omega_n^2 - omega^2) + 2*f_2*omega*omega_n)/{den}")),
+            (
+                "X_1",
+                &format!("(f_2*(omega_n^2 - omega^2) - 2*f_1*omega*omega_n)/{den}"),
+            ),
+            (
+                "X_2",
+                &format!("(f_1*(omega_n^2 - omega^2) + 2*f_2*omega*omega_n)/{den}"),
+            ),
         ],
     );
     let steps = shown("derivations/damped_critical.toml", Rule::ParticularSolution);
@@ -167,7 +203,10 @@ fn decaying_drive_coefficients_are_one_fraction() {
 
 #[test]
 fn natural_frequency_is_one_radical() {
-    let steps = shown("tests/fixtures/simplify/cantilever_symbolic.toml", Rule::NaturalFrequency);
+    let steps = shown(
+        "tests/fixtures/simplify/cantilever_symbolic.toml",
+        Rule::NaturalFrequency,
+    );
     let printed: Vec<String> = steps[0].iter().map(|(l, r)| format!("{l} = {r}")).collect();
     assert_eq!(printed[0], "omega_n = sqrt(3*E*I/(l^3*m))");
 }

@@ -37,10 +37,13 @@ const MAX_POWER: i64 = 64;
 /// The most terms a polynomial may have for the perfect-square test.
 const MAX_SQUARE_TERMS: usize = 64;
 
-/// A size of an expression for choosing between equal forms: the number of its nodes.
+/// A size of an expression for choosing between equal forms: the number of its nodes, a
+/// number counting one more for every ten bits of its numerator and denominator (about three
+/// digits).
 pub fn display_size(e: &Expr) -> usize {
     match e.node() {
-        Node::Num(_) | Node::Pi | Node::Sym(_) => 1,
+        Node::Num(q) => 1 + ((q.numer().bits() + q.denom().bits()) / 10) as usize,
+        Node::Pi | Node::Sym(_) => 1,
         Node::Add(cs) | Node::Mul(cs) => 1 + cs.iter().map(display_size).sum::<usize>(),
         Node::Pow(b, x) => 1 + display_size(b) + display_size(x),
         Node::Func(_, u) => 1 + display_size(u),
@@ -307,10 +310,7 @@ fn divide(ts: &[Term], c: &Rational, m: &Mono) -> Vec<Term> {
                 }
             }
             q.retain(|_, e| *e != 0);
-            Term {
-                c: &t.c / c,
-                m: q,
-            }
+            Term { c: &t.c / c, m: q }
         })
         .collect()
 }
@@ -326,7 +326,10 @@ fn grlex(a: &Mono, b: &Mono) -> std::cmp::Ordering {
         atoms.sort();
         atoms.dedup();
         for x in atoms {
-            let (ea, eb) = (a.get(x).copied().unwrap_or(0), b.get(x).copied().unwrap_or(0));
+            let (ea, eb) = (
+                a.get(x).copied().unwrap_or(0),
+                b.get(x).copied().unwrap_or(0),
+            );
             if ea != eb {
                 return ea.cmp(&eb);
             }
@@ -375,9 +378,8 @@ fn poly_sqrt(p: &[Term]) -> Option<Vec<Term>> {
     if p.len() < 3 || p.len() > MAX_SQUARE_TERMS {
         return None;
     }
-    let lead = |ts: &[Term]| -> Option<Term> {
-        ts.iter().max_by(|a, b| grlex(&a.m, &b.m)).cloned()
-    };
+    let lead =
+        |ts: &[Term]| -> Option<Term> { ts.iter().max_by(|a, b| grlex(&a.m, &b.m)).cloned() };
     let first = lead(p)?;
     let c = rational_sqrt(&first.c).filter(|c| !c.is_zero())?;
     let mut m = Mono::new();
@@ -441,7 +443,12 @@ fn known_multiple(e: &Expr, known: &[Expr]) -> Option<(Rational, Expr)> {
         if kx.terms().len() != ex.terms().len() {
             continue;
         }
-        let Some(kl) = kx.terms().iter().find(|t| t.split_coeff().1 == erest).cloned() else {
+        let Some(kl) = kx
+            .terms()
+            .iter()
+            .find(|t| t.split_coeff().1 == erest)
+            .cloned()
+        else {
             continue;
         };
         let c = &ec / kl.split_coeff().0;
@@ -509,7 +516,10 @@ fn collected(ts: &[Term], syms: &[Symbol], known: &[Expr]) -> Option<Expr> {
         for k in &keys {
             m.remove(k);
         }
-        groups.entry(powers).or_default().push(Term { c: t.c.clone(), m });
+        groups
+            .entry(powers)
+            .or_default()
+            .push(Term { c: t.c.clone(), m });
     }
     if groups.len() == ts.len() {
         return None;
@@ -630,7 +640,9 @@ impl Expr {
 /// to its coefficient, where the contents of the numerator and the denominator cancel (a
 /// number times a lone sum is distributed again: canonical forms keep no such product).
 fn cancel_numeric_content(e: &Expr) -> Expr {
-    let Node::Mul(fs) = e.node() else { return e.clone() };
+    let Node::Mul(fs) = e.node() else {
+        return e.clone();
+    };
     let mut coeff = Rational::one();
     let mut out = Vec::with_capacity(fs.len() + 1);
     for f in fs {

@@ -220,7 +220,10 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
     log.push_cited(
         Rule::Homogeneous,
         text,
-        vec![Equation::new(Expr::sym(q.derivative(0)), p.shown(&homogeneous))],
+        vec![Equation::new(
+            Expr::sym(q.derivative(0)),
+            p.shown(&homogeneous),
+        )],
         homogeneous_cite,
     );
 
@@ -373,15 +376,20 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         // the initial values.
         let known = shown_denominators(&shown_particular);
         let mut syms: Vec<Symbol> = groups.iter().flat_map(amplitude_symbols).collect();
-        syms.extend([&p.x0, &p.v0].into_iter().filter_map(|e| e.as_sym().cloned()));
+        syms.extend(
+            [&p.x0, &p.v0]
+                .into_iter()
+                .filter_map(|e| e.as_sym().cloned()),
+        );
         let shown_ic = |e: &Expr| -> Expr {
-            let (with, free): (Vec<Expr>, Vec<Expr>) = e
-                .terms()
-                .iter()
-                .cloned()
-                .partition(|t| t.contains(&Symbol::new("A_1")) || t.contains(&Symbol::new("A_2")));
+            let (with, free): (Vec<Expr>, Vec<Expr>) =
+                e.terms().iter().cloned().partition(|t| {
+                    t.contains(&Symbol::new("A_1")) || t.contains(&Symbol::new("A_2"))
+                });
             let mut terms = with;
-            terms.push(Expr::add(free).display_fraction_with(&syms, &known));
+            terms.push(not_much_longer(Expr::add(free), |e| {
+                e.display_fraction_with(&syms, &known)
+            }));
             Expr::add(terms)
         };
         let unknowns = [Symbol::new("A_1"), Symbol::new("A_2")];
@@ -401,11 +409,12 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             .iter()
             .map(|q| Equation::new(q.lhs.clone(), p.shown(&shown_ic(&q.rhs))))
             .collect();
-        ic_eqs.extend(
-            constants
-                .iter()
-                .map(|c| Equation::new(c.lhs.clone(), p.shown(&c.rhs).display_fraction_with(&syms, &known))),
-        );
+        ic_eqs.extend(constants.iter().map(|c| {
+            Equation::new(
+                c.lhs.clone(),
+                not_much_longer(p.shown(&c.rhs), |e| e.display_fraction_with(&syms, &known)),
+            )
+        }));
         log.push_cited(
             Rule::InitialConditions,
             sentence![
@@ -823,7 +832,11 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, Sentence, Option<
                 ]),
                 opening(
                     "two real negative roots",
-                    Formula::rel(r.clone(), Op::Eq, Operand::PlusMinus(decay.clone(), p.shown(&root))),
+                    Formula::rel(
+                        r.clone(),
+                        Op::Eq,
+                        Operand::PlusMinus(decay.clone(), p.shown(&root)),
+                    ),
                 )
                 .and(", so the homogeneous solution is a sum of two decaying exponentials")
                 .extend(constants),
@@ -1058,6 +1071,33 @@ fn particular_for_group(
         cite_for(p, g, if s > 0 { "(18), (19)" } else { "(7)" }),
     );
     Ok((xp, shown_xp))
+}
+
+/// `shown(e)`, unless `e`'s terms have more than one sum in their denominators (terms of
+/// several frequencies: one denominator would multiply theirs, and its numerator would be far
+/// longer than the sum, as for the harmonics of a periodic drive) or it is more than a
+/// quarter longer than `e`.
+fn not_much_longer(e: Expr, shown: impl Fn(&Expr) -> Expr) -> Expr {
+    let sums = e
+        .terms()
+        .iter()
+        .flat_map(|t| t.factors().iter().map(Expr::split_pow))
+        .filter(|(b, x)| {
+            matches!(b.node(), Node::Add(_))
+                && x.as_num()
+                    .is_some_and(|q| q.is_integer() && num_traits::Signed::is_negative(q))
+        })
+        .map(|(b, _)| b)
+        .collect::<std::collections::BTreeSet<Expr>>();
+    if sums.len() > 1 {
+        return e;
+    }
+    let s = shown(&e);
+    if 4 * crate::expr::display_size(&s) <= 5 * crate::expr::display_size(&e) {
+        s
+    } else {
+        e
+    }
 }
 
 /// The sums in the denominators of the terms of `e` (the forms a shown result is written in).
