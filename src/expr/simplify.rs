@@ -143,7 +143,7 @@ fn small_int(x: &Expr) -> Option<i64> {
 /// its factors go below, its sign and the denominator of its coefficient stay above.
 fn into_den(n: &Expr, k: i64) -> (Expr, Den) {
     let (c, rest) = n.split_coeff();
-    let mut up = Rational::from_integer(BigInt::from(c.denom().clone()));
+    let mut up = Rational::from_integer(c.denom().clone());
     if c.is_negative() && k % 2 != 0 {
         up = -up;
     }
