@@ -73,6 +73,16 @@ pub struct Problem {
 }
 
 impl Problem {
+    /// `e` as shown: with `omega_n` taken out of radicals when it is a symbol (it is
+    /// positive), so that `sqrt(omega_n^2 zeta^2 - omega_n^2)` reads `omega_n sqrt(zeta^2 - 1)`.
+    /// The algebra keeps `e` as it is.
+    pub fn shown(&self, e: &Expr) -> Expr {
+        match self.omega_n.as_sym() {
+            Some(wn) => e.pull_radical_squares(&|s: &Symbol| s == wn),
+            None => e.clone(),
+        }
+    }
+
     /// An undamped problem with no fixed regime.
     pub fn undamped(coordinate: &str, omega_n: Expr, forcing: Expr, x0: Expr, v0: Expr) -> Problem {
         Problem {
@@ -212,7 +222,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         text,
         vec![Equation::new(
             Expr::sym(q.derivative(0)),
-            homogeneous.clone(),
+            p.shown(&homogeneous),
         )],
         homogeneous_cite,
     );
@@ -269,6 +279,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         // The unknown coefficients are numbered through the case: X_1, X_2, ... (one index).
         let mut unknowns_used = 0;
         let mut forcing_terms = Vec::new();
+        let mut shown_terms = Vec::new();
         for (i, g) in groups.iter().enumerate() {
             let mut g = g.clone();
             let reason = matches[i].reason.clone();
@@ -318,24 +329,27 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 reason,
             });
             let forcing = group_expr(&g);
-            let xp =
+            let (xp, shown) =
                 particular_for_group(p, &g, &forcing, s, groups.len(), &mut unknowns_used, log)?;
             forcing_terms.push(forcing);
             particular_terms.push(xp);
+            shown_terms.push(shown);
         }
         let particular = Expr::add(particular_terms);
+        // As shown: each coefficient one simplified fraction times its function.
+        let shown_particular = Expr::add(shown_terms);
         if groups.len() > 1 {
             log.push(
                 Rule::ParticularSolution,
                 "By linearity the particular solution is the sum of those for each forcing frequency.",
-                vec![Equation::new(Expr::var(&format!("{}_p", p.coordinate)), particular.clone())],
+                vec![Equation::new(Expr::var(&format!("{}_p", p.coordinate)), shown_particular.clone())],
             );
         }
         let total = Expr::add([homogeneous.clone(), particular.clone()]);
         log.push_cited(
             Rule::TotalSolution,
             "The equation is linear, so the total solution is the homogeneous solution plus the particular solution.",
-            vec![Equation::new(Expr::var(&p.coordinate), total.clone())],
+            vec![Equation::new(Expr::var(&p.coordinate), p.shown(&Expr::add([homogeneous.clone(), shown_particular.clone()])))],
             cite(p, if resonant.iter().any(|&r| r) { "(20)" } else { "(8), (9)" })
                 .filter(|_| module_form),
         );
@@ -357,6 +371,27 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         // The given value on the left, so that a long right side breaks into lines.
         let eq_pos = Equation::new(p.x0.clone(), x_at0);
         let eq_vel = Equation::new(p.v0.clone(), v_at0);
+        // As shown: the terms free of the constants as one fraction, its denominator written
+        // as the particular solution shows it, the numerator collected by the amplitudes and
+        // the initial values.
+        let known = shown_denominators(&shown_particular);
+        let mut syms: Vec<Symbol> = groups.iter().flat_map(amplitude_symbols).collect();
+        syms.extend(
+            [&p.x0, &p.v0]
+                .into_iter()
+                .filter_map(|e| e.as_sym().cloned()),
+        );
+        let shown_ic = |e: &Expr| -> Expr {
+            let (with, free): (Vec<Expr>, Vec<Expr>) =
+                e.terms().iter().cloned().partition(|t| {
+                    t.contains(&Symbol::new("A_1")) || t.contains(&Symbol::new("A_2"))
+                });
+            let mut terms = with;
+            terms.push(not_much_longer(Expr::add(free), |e| {
+                e.display_fraction_with(&syms, &known)
+            }));
+            Expr::add(terms)
+        };
         let unknowns = [Symbol::new("A_1"), Symbol::new("A_2")];
         let sol = linear::solve_linear(
             &[
@@ -370,8 +405,16 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
             .zip(&sol)
             .map(|(u, v)| Equation::new(Expr::sym(u.clone()), v.clone()))
             .collect();
-        let mut ic_eqs = vec![eq_pos, eq_vel];
-        ic_eqs.extend(constants.iter().cloned());
+        let mut ic_eqs: Vec<Equation> = [eq_pos, eq_vel]
+            .iter()
+            .map(|q| Equation::new(q.lhs.clone(), p.shown(&shown_ic(&q.rhs))))
+            .collect();
+        ic_eqs.extend(constants.iter().map(|c| {
+            Equation::new(
+                c.lhs.clone(),
+                not_much_longer(p.shown(&c.rhs), |e| e.display_fraction_with(&syms, &known)),
+            )
+        }));
         log.push_cited(
             Rule::InitialConditions,
             sentence![
@@ -397,7 +440,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
         log.push_cited(
             Rule::Response,
             "Substituting the constants gives the total response.",
-            vec![Equation::new(Expr::var(&p.coordinate), response.clone())],
+            vec![Equation::new(Expr::var(&p.coordinate), p.shown(&response))],
             cite(p, response_citation(&groups, &resonant)).filter(|_| module_form),
         );
         cases.push(Case {
@@ -440,7 +483,7 @@ pub fn solve(p: &Problem, log: &mut StepLog) -> Result<Vec<Case>, SolveError> {
                 vec![],
             );
             let forcing = group_expr(&g);
-            let xp = particular_for_group(
+            let (xp, _) = particular_for_group(
                 p,
                 &g,
                 &forcing,
@@ -789,7 +832,11 @@ fn homogeneous_solution(p: &Problem, regime: Regime) -> (Expr, Sentence, Option<
                 ]),
                 opening(
                     "two real negative roots",
-                    Formula::rel(r.clone(), Op::Eq, Operand::PlusMinus(decay.clone(), root)),
+                    Formula::rel(
+                        r.clone(),
+                        Op::Eq,
+                        Operand::PlusMinus(decay.clone(), p.shown(&root)),
+                    ),
                 )
                 .and(", so the homogeneous solution is a sum of two decaying exponentials")
                 .extend(constants),
@@ -874,7 +921,7 @@ fn particular_for_group(
     ngroups: usize,
     unknowns_used: &mut usize,
     log: &mut StepLog,
-) -> Result<Expr, SolveError> {
+) -> Result<(Expr, Expr), SolveError> {
     let degree = g.coeffs.keys().map(|(k, _)| *k).max().unwrap_or(0);
     let kinds: &[Trig] = if g.freq.is_zero() {
         &[Trig::Cos]
@@ -986,9 +1033,16 @@ fn particular_for_group(
         })
         .collect();
     let values = linear::solve_linear(&equations, &unknowns)?;
+    // As shown: each coefficient over one denominator, factored where shorter, its numerator
+    // collected by the forcing's amplitudes.
+    let amplitudes = amplitude_symbols(g);
+    let shown: Vec<Expr> = values
+        .iter()
+        .map(|v| v.display_fraction(&amplitudes))
+        .collect();
     let eqs: Vec<Equation> = unknowns
         .iter()
-        .zip(&values)
+        .zip(&shown)
         .map(|(u, v)| Equation::new(Expr::sym(u.clone()), v.clone()))
         .collect();
     log.push_cited(
@@ -999,13 +1053,83 @@ fn particular_for_group(
     );
     let map: BTreeMap<Symbol, Expr> = unknowns.into_iter().zip(values).collect();
     let xp = guess.subs(&map).expand();
+    let shown_xp = Expr::add(
+        basis
+            .iter()
+            .zip(shown)
+            .map(|(&(k, kind), c)| Expr::mul([c, basis_function(k, kind, &g.rate, &g.freq)]))
+            .collect::<Vec<_>>(),
+    );
+    debug_assert!(
+        Expr::sub(&shown_xp, &xp).is_identically_zero(),
+        "shown particular solution {shown_xp:?}"
+    );
     log.push_cited(
         Rule::ParticularSolution,
         "The particular solution for this forcing.",
-        vec![Equation::new(Expr::var(&xp_name), xp.clone())],
+        vec![Equation::new(Expr::var(&xp_name), shown_xp.clone())],
         cite_for(p, g, if s > 0 { "(18), (19)" } else { "(7)" }),
     );
-    Ok(xp)
+    Ok((xp, shown_xp))
+}
+
+/// `shown(e)`, unless `e`'s terms have more than one sum in their denominators (terms of
+/// several frequencies: one denominator would multiply theirs, and its numerator would be far
+/// longer than the sum, as for the harmonics of a periodic drive) or it is more than a
+/// quarter longer than `e`.
+fn not_much_longer(e: Expr, shown: impl Fn(&Expr) -> Expr) -> Expr {
+    let sums = e
+        .terms()
+        .iter()
+        .flat_map(|t| t.factors().iter().map(Expr::split_pow))
+        .filter(|(b, x)| {
+            matches!(b.node(), Node::Add(_))
+                && x.as_num()
+                    .is_some_and(|q| q.is_integer() && num_traits::Signed::is_negative(q))
+        })
+        .map(|(b, _)| b)
+        .collect::<std::collections::BTreeSet<Expr>>();
+    if sums.len() > 1 {
+        return e;
+    }
+    let s = shown(&e);
+    if 4 * crate::expr::display_size(&s) <= 5 * crate::expr::display_size(&e) {
+        s
+    } else {
+        e
+    }
+}
+
+/// The sums in the denominators of the terms of `e` (the forms a shown result is written in).
+fn shown_denominators(e: &Expr) -> Vec<Expr> {
+    let mut out: Vec<Expr> = Vec::new();
+    for t in e.terms() {
+        for f in t.factors() {
+            let (b, x) = f.split_pow();
+            if matches!(b.node(), Node::Add(_))
+                && x.as_num().is_some_and(num_traits::Signed::is_negative)
+                && !out.contains(&b)
+            {
+                out.push(b);
+            }
+        }
+    }
+    out
+}
+
+/// The symbols that are a forcing coefficient of the group on their own (times a number):
+/// the amplitudes that a shown coefficient's numerator is collected by.
+fn amplitude_symbols(g: &Group) -> Vec<Symbol> {
+    let mut out: Vec<Symbol> = Vec::new();
+    for c in g.coeffs.values() {
+        let (_, rest) = c.split_coeff();
+        if let Some(s) = rest.as_sym() {
+            if !out.contains(s) {
+                out.push(s.clone());
+            }
+        }
+    }
+    out
 }
 
 fn group_expr(g: &Group) -> Expr {
