@@ -955,11 +955,20 @@ fn long_forms_are_left_to_the_step_log() {
     let doc = tex(&example("damped_pendulum"));
     let numbers = &doc[doc.find(r"\section*{With the numbers}").expect("numbers")..];
     let x2 = number_after(numbers, r"X_{2} &= ");
-    let row = &numbers[numbers.find(r"\theta_{p} \approx ").expect("decimal x_p")..];
-    let shown: f64 = row[r"\theta_{p} \approx ".len()..]
+    let needle = r"\theta &\approx ";
+    let row = &numbers[numbers
+        .find(needle)
+        .expect("the total solution in decimals")..];
+    let shown: f64 = row[needle.len()..]
         .split_whitespace()
         .next()
         .and_then(|s| s.parse().ok())
         .expect("a coefficient");
     assert_eq!(shown, x2, "the sine coefficient is X_2");
+    // The homogeneous part stays one factor of its exponential.
+    let row = &row[..row.find(r"\end{split}").expect("one display")];
+    assert!(
+        row.contains(r"\left(A_{1} \sin") && row.contains(r"\right) e^{-0.5 t}"),
+        "{row}"
+    );
 }

@@ -845,7 +845,12 @@ pub(super) fn decimal_response(e: &Expr) -> Option<String> {
 /// A time-dependent factor: `sin(c t)` with `c` as a decimal, otherwise as printed.
 fn time_factor(f: &Expr, t: &Symbol) -> Option<String> {
     let Node::Func(func, arg) = f.node() else {
-        return Some(latex(f));
+        // A sum is one factor of the product: bracketed, or the terms after the first would
+        // lose the other factors (`(A_1 sin + A_2 cos) e^{-t/2}`).
+        return Some(match f.node() {
+            Node::Add(_) => format!("\\left({}\\right)", latex(f)),
+            _ => latex(f),
+        });
     };
     let mut c = 1.0;
     let mut has_t = false;
@@ -1712,12 +1717,15 @@ struct OtherCaseCtx {
     resonant: bool,
     /// The result.
     rows: Vec<Row>,
+    /// True when the particular solution is that of the case worked out (`rows` then hold
+    /// the homogeneous solution alone).
+    same_particular: bool,
 }
 
 impl OtherCaseCtx {
-    /// The short form of a fully built case.
-    fn of(case: &CaseCtx) -> OtherCaseCtx {
-        let rows_of = |rule: &str| {
+    /// The short form of a fully built case, beside the case `chosen` that is worked out.
+    fn of(case: &CaseCtx, chosen: &CaseCtx) -> OtherCaseCtx {
+        let rows_of = |case: &CaseCtx, rule: &str| {
             case.steps
                 .iter()
                 .rev()
@@ -1725,13 +1733,25 @@ impl OtherCaseCtx {
                 .map(|s| s.step.rows.clone())
                 .unwrap_or_default()
         };
-        let mut rows = rows_of("homogeneous");
-        rows.extend(rows_of("particular-solution"));
+        let particular = rows_of(case, "particular-solution");
+        let same_particular = !particular.is_empty()
+            && case.regime != "undamped"
+            && particular
+                .iter()
+                .map(|r| &r.rhs)
+                .eq(rows_of(chosen, "particular-solution")
+                    .iter()
+                    .map(|r| &r.rhs));
+        let mut rows = rows_of(case, "homogeneous");
+        if !same_particular {
+            rows.extend(particular);
+        }
         OtherCaseCtx {
             condition: case.condition.clone().unwrap_or_default(),
             regime: case.regime,
             resonant: case.resonant,
             rows,
+            same_particular,
         }
     }
 }
@@ -2296,7 +2316,10 @@ impl WorkedExample {
                 let selection = selection_latex(d, &d.general[i]);
                 let mut general = general;
                 let chosen = general.remove(i);
-                let others = general.iter().map(OtherCaseCtx::of).collect();
+                let others = general
+                    .iter()
+                    .map(|c| OtherCaseCtx::of(c, &chosen))
+                    .collect();
                 (vec![chosen], selection, others)
             }
             None => (general, None, Vec::new()),
