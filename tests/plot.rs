@@ -813,3 +813,33 @@ fn frequency_response_only_for_damped_systems() {
         }
     }
 }
+
+/// Readable at any scale (issue #19): an amplitude of about 4e-4 m (k = 250000 N/m, so the
+/// static deflection F0/k is 4e-4 m) still gets at least three distinct y tick labels, each a
+/// plain number that reads back to where it is drawn, and the curve's extremes lie within
+/// the labelled range.
+#[test]
+fn small_amplitudes_get_distinct_readable_tick_labels() {
+    let d = spring_mass("Small amplitude", "8.16", "0.0004", 10.0, Some("250000"));
+    let svg = render(&d, None);
+    let els = elements(&svg);
+    let labels: Vec<&str> = of_tag(&els, "text")
+        .into_iter()
+        .filter(|e| e.attr("text-anchor") == Some("end") && e.attr("transform").is_none())
+        .map(|e| e.text.as_str())
+        .collect();
+    let mut distinct = labels.clone();
+    distinct.sort();
+    distinct.dedup();
+    assert!(distinct.len() >= 3, "{labels:?}");
+    assert_eq!(distinct.len(), labels.len(), "repeated labels: {labels:?}");
+    for l in &labels {
+        let v: f64 = l.parse().unwrap_or_else(|_| panic!("{l:?} is not a number"));
+        assert!(v.abs() < 1e-2, "{l:?} is not at the scale of the motion");
+        assert!(l.len() <= 8, "{l:?} is too long to read");
+    }
+    let (_, y) = axes(&els);
+    let values: Vec<f64> = curve(&els).iter().map(|p| y.value(p.1)).collect();
+    let peak = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(peak > 1e-4 && peak < 1e-3, "peak {peak}");
+}
