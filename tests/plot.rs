@@ -834,7 +834,9 @@ fn small_amplitudes_get_distinct_readable_tick_labels() {
     assert!(distinct.len() >= 3, "{labels:?}");
     assert_eq!(distinct.len(), labels.len(), "repeated labels: {labels:?}");
     for l in &labels {
-        let v: f64 = l.parse().unwrap_or_else(|_| panic!("{l:?} is not a number"));
+        let v: f64 = l
+            .parse()
+            .unwrap_or_else(|_| panic!("{l:?} is not a number"));
         assert!(v.abs() < 1e-2, "{l:?} is not at the scale of the motion");
         assert!(l.len() <= 8, "{l:?} is too long to read");
     }
