@@ -1519,12 +1519,9 @@ fn case_ctx(
             if numeric {
                 fit_responses(&mut step.rows, &s.equations);
             }
-            if view == CaseView::DampedGeneral && s.rule == Rule::InitialConditions {
-                // The two equations for A_1 and A_2, not their long solution.
-                step.rows.truncate(2);
-            }
             let long = display_lines(&step.rows) > MAX_DISPLAY_LINES;
-            if long && s.rule == Rule::InitialConditions {
+            if s.rule == Rule::InitialConditions && (long || view == CaseView::DampedGeneral) {
+                // The two equations for A_1 and A_2, not their long solution.
                 step.rows.truncate(2);
             }
             CaseStep {

@@ -107,15 +107,12 @@ impl TextPrinter {
 
     /// A printer for `e`: the names that appear with primes in it read as coordinates.
     pub(crate) fn for_expr(e: &Expr) -> TextPrinter {
-        let primed = if e.symbols().iter().any(|s| s.primes() > 0) {
-            e.symbols()
-                .into_iter()
-                .filter(|s| s.primes() > 0)
-                .map(|s| s.name().to_string())
-                .collect()
-        } else {
-            BTreeSet::new()
-        };
+        let primed = e
+            .symbols()
+            .into_iter()
+            .filter(|s| s.primes() > 0)
+            .map(|s| s.name().to_string())
+            .collect();
         TextPrinter {
             primed,
             ..TextPrinter::new()
