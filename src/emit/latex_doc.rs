@@ -526,6 +526,31 @@ impl Serialize for Row {
 /// math each), that fits the text width of the worked example with room for a tag.
 const LINE_WIDTH: f64 = 60.0;
 
+/// Short rows of an aligned display, two to a line (`a &= b & c &= d`), where both fit the
+/// line with room between them; a row with a tag or broken into lines stands alone.
+fn pair_short_rows(rows: Vec<Row>) -> Vec<Row> {
+    let width = |r: &Row| visual_width(&r.lhs) + visual_width(&r.rhs_read) + 2.0;
+    let alone = |r: &Row| r.tag.is_some() || !r.lines.is_empty();
+    let mut out: Vec<Row> = Vec::with_capacity(rows.len());
+    let mut rows = rows.into_iter().peekable();
+    while let Some(first) = rows.next() {
+        let second = rows.next_if(|second| {
+            !alone(&first) && !alone(second) && width(&first) + width(second) + 8.0 <= LINE_WIDTH
+        });
+        out.push(match second {
+            Some(second) => Row {
+                rhs_read: format!(
+                    "{} & {} &{} {}",
+                    first.rhs_read, second.lhs, second.rel, second.rhs_read
+                ),
+                ..first
+            },
+            None => first,
+        });
+    }
+    out
+}
+
 /// A rough width of LaTeX math: a letter or digit counts 1, a binary operator with its
 /// spacing 1.6, a function name its letters, a fraction its wider part, a sub- or superscript
 /// 0.6 of its content. Good enough to decide where to break a long sum.
@@ -1305,6 +1330,8 @@ struct EomCtx {
     terms: Vec<LabelledTerm>,
     /// Lagrange: the derivatives of T and V (lhs is a LaTeX label).
     lagrange: Vec<Row>,
+    /// Rayleigh's dissipation function `D`, when the file gives one.
+    dissipation: Option<String>,
     /// `T`, LaTeX math.
     kinetic: String,
     /// `V`, LaTeX math.
@@ -1476,6 +1503,18 @@ fn constant_relation(lhs: &str, e: &Expr) -> String {
     }
 }
 
+/// A constant whose exact form is shown elsewhere, by its decimal: `= 0.01` where that is
+/// exact, `\approx 0.282429` otherwise.
+fn decimal_relation(e: &Expr) -> String {
+    if let Some(dec) = e.as_num().and_then(exact_decimal) {
+        return format!("= {dec}");
+    }
+    match value(e) {
+        Some(v) => format!("\\approx {}", decimal(v)),
+        None => format!("= {}", latex(e)),
+    }
+}
+
 /// How much of a case the worked example shows.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum CaseView {
@@ -1502,7 +1541,12 @@ fn case_ctx(
     let mut seen_particular = 0;
     let shown = |s: &Step| match view {
         CaseView::Full => true,
-        CaseView::DampedNumeric => s.rule != Rule::Substitute,
+        // The general case above already says why no forcing term resonates and what the
+        // guess is; with the numbers the coefficients follow at once.
+        CaseView::DampedNumeric => !matches!(
+            s.rule,
+            Rule::Substitute | Rule::ResonanceTest | Rule::GuessParticular
+        ),
         CaseView::DampedGeneral => !matches!(s.rule, Rule::Substitute | Rule::Response),
     };
     let steps = steps
@@ -1565,6 +1609,9 @@ struct NumericCtx {
     response: Row,
     /// The response with decimal coefficients, `q(t) \approx …`.
     response_decimal: Option<Row>,
+    /// True when `response` names the sum of the transient and the steady state, whose
+    /// decimals follow, because its exact form is too long.
+    split_below: bool,
     /// The largest |q| over the plotted time and when.
     peak: Option<String>,
     /// When the peak occurs.
@@ -1863,8 +1910,8 @@ struct SteadyFreqCtx {
     frequency: String,
     /// True for a constant force (frequency 0).
     zero: bool,
-    /// The coefficient of the cosine in the steady state: relation and value (`= exact
-    /// \approx decimal`, or the decimal alone when the exact form is too wide).
+    /// The coefficient of the cosine in the steady state, by its decimal (`\approx 0.282429`):
+    /// the particular solution above shows it exactly.
     cos_coefficient: String,
     /// The coefficient of the sine, likewise.
     sin_coefficient: String,
@@ -1930,8 +1977,9 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
             SteadyFreqCtx {
                 frequency: constant_latex(&st.frequency),
                 zero,
-                cos_coefficient: constant_relation("A_{s}", &st.cos_coefficient),
-                sin_coefficient: constant_relation("B_{s}", &st.sin_coefficient),
+                // The particular solution just above shows them exactly.
+                cos_coefficient: decimal_relation(&st.cos_coefficient),
+                sin_coefficient: decimal_relation(&st.sin_coefficient),
                 amplitude: constant_relation("X", &st.amplitude),
                 phase: decimal(st.phase),
                 phase_degrees: decimal(st.phase.to_degrees()),
@@ -2340,6 +2388,7 @@ impl WorkedExample {
                                 | Rule::Resonance
                                 | Rule::Response
                                 | Rule::SteadyState
+                                | Rule::FrequencyRatio
                         )
                 })
                 .map(|(i, s)| (i + 1, s))
@@ -2378,12 +2427,33 @@ impl WorkedExample {
                 case: case_ctx(&steps, Some(case), numeric_view, true, memo),
                 response,
                 response_decimal,
+                split_below: false,
                 peak,
                 peak_time,
                 x0: x0.map(constant_latex).unwrap_or_default(),
                 v0: v0.map(constant_latex).unwrap_or_default(),
             }
         });
+
+        // The transient and steady state below show the response's decimals, split; the
+        // total response then shows its exact form alone.
+        let steady = steady_ctx(d);
+        let mut numeric = numeric;
+        // A response too long for its exact form is already shown by its decimals; it is then
+        // named as the sum of the parts below instead of being written out twice.
+        if let (Some(n), Some(st)) = (numeric.as_mut(), steady.as_ref()) {
+            if !st.split.is_empty() {
+                n.response_decimal = None;
+                if n.response.rel == "\\approx" {
+                    let parts: Vec<&str> = st.split.iter().map(|r| r.lhs.as_str()).collect();
+                    n.response = Row {
+                        tag: n.response.tag.take(),
+                        ..Row::new(n.response.lhs.clone(), "=", parts.join(" + "), None)
+                    };
+                    n.split_below = true;
+                }
+            }
+        }
 
         let beats = d.beats.as_ref().map(|b| {
             let step = first_step(d, Stage::Numeric, Rule::Beats);
@@ -2471,7 +2541,7 @@ impl WorkedExample {
                 .iter()
                 .chain(&d.numeric)
                 .any(|c| c.frequencies.iter().any(|f| !f.rate.is_zero())),
-            steady: steady_ctx(d),
+            steady,
             ratios: ratios_ctx(d),
             plot,
             verification,
@@ -2529,6 +2599,13 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
     };
     let (mut kinetic, mut potential, mut generalised) =
         (String::new(), String::new(), String::new());
+    let dissipation = match &m.system {
+        System::Energy {
+            dissipation: Some(d),
+            ..
+        } => Some(latex(&d.expr)),
+        _ => None,
+    };
     let mut lagrange = Vec::new();
     if let Some((_, s)) = first_step(d, Stage::Model, Rule::Lagrange) {
         for e in &s.equations {
@@ -2551,11 +2628,13 @@ fn eom_ctx(d: &Derivation) -> EomCtx {
     let linear_cite = first_step(d, Stage::Model, Rule::EquationOfMotion)
         .and_then(|(_, s)| s.cites)
         .filter(|_| cites_module(d));
+    let lagrange = pair_short_rows(lagrange);
     EomCtx {
         acceleration: sym_latex(q, 2),
         inertia,
         terms,
         lagrange,
+        dissipation,
         kinetic,
         potential,
         generalised,
