@@ -529,13 +529,14 @@ fn pdflatex_available() -> bool {
 }
 
 /// Runs pdflatex on `source` in a fresh temporary directory; panics with the end of the log.
-fn compile(name: &str, source: &str) {
+/// Returns the number of pages.
+fn compile(name: &str, source: &str) -> usize {
     let dir = tempfile::tempdir().expect("temp dir");
-    compile_in(dir.path(), name, source);
+    compile_in(dir.path(), name, source)
 }
 
 /// [`compile`] in `dir`, leaving `name.pdf` there.
-fn compile_in(dir: &Path, name: &str, source: &str) {
+fn compile_in(dir: &Path, name: &str, source: &str) -> usize {
     let file = dir.join(format!("{name}.tex"));
     std::fs::write(&file, source).expect("write");
     let out = Command::new("pdflatex")
@@ -567,6 +568,13 @@ fn compile_in(dir: &Path, name: &str, source: &str) {
         !log.contains("Overfull \\hbox"),
         "{name}: an overfull line (text or equation wider than the page)"
     );
+    // "Output written on NAME.pdf (5 pages, 123456 bytes)."
+    log.split("Output written on")
+        .nth(1)
+        .and_then(|rest| rest.split('(').nth(1))
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{name}: no page count in the log"))
 }
 
 /// The response plot of a small amplitude (a rotating unbalance, |x| < 7e-4 m) has distinct,
@@ -649,9 +657,18 @@ fn pdflatex_compiles_every_worked_example() {
         return;
     }
     let mut documents = Vec::new();
+    // The page targets of the worked examples: an undamped system in at most 4 pages, a
+    // damped one under a single driving frequency in at most 5, the "Other cases" included.
+    let mut targets = Vec::new();
     for path in derivation_files() {
         let d = derive_file(&path);
         let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+        let target = match (&d.damping, d.steady.len()) {
+            (None, _) => Some(4),
+            (Some(_), 1) => Some(5),
+            (Some(_), _) => None,
+        };
+        targets.push((stem.clone(), target));
         let doc = tex(&d);
         // The committed worked example is this document, so compiling it here covers it.
         let committed = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -667,7 +684,42 @@ fn pdflatex_compiles_every_worked_example() {
         documents.push((format!("{stem}_steps"), wrap_fragment(&steps_latex(&d))));
         documents.push((stem, doc));
     }
-    in_parallel(&documents, |(name, source)| compile(name, source));
+    let pages = std::sync::Mutex::new(std::collections::BTreeMap::new());
+    in_parallel(&documents, |(name, source)| {
+        let n = compile(name, source);
+        pages.lock().expect("pages").insert(name.clone(), n);
+    });
+    let pages = pages.into_inner().expect("pages");
+    // The README lists the page counts: `| 4 | beats, cantilever, … |`.
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README.md");
+    let mut listed = std::collections::BTreeMap::new();
+    for line in readme.lines() {
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        if let [_, count, names, _] = cells.as_slice() {
+            if let Ok(count) = count.parse::<usize>() {
+                for name in names.split(", ") {
+                    let name = name.split(' ').next().unwrap_or_default();
+                    listed.insert(name.to_string(), count);
+                }
+            }
+        }
+    }
+    for (stem, target) in targets {
+        assert_eq!(
+            listed.get(&stem),
+            Some(&pages[&stem]),
+            "{stem}: the README's page count is not that of the compiled worked example"
+        );
+        let n = pages[&stem];
+        eprintln!("{stem}: {n} pages");
+        if let Some(target) = target {
+            assert!(
+                n <= target,
+                "{stem}: the worked example takes {n} pages, over its target of {target}"
+            );
+        }
+    }
 }
 
 /// The packages, classes and libraries that the LaTeX templates load, as the file names that
@@ -936,7 +988,9 @@ fn every_sketch_compiles_with_and_without_a_damper() {
         );
         return;
     }
-    in_parallel(&documents, |(name, source)| compile(name, source));
+    in_parallel(&documents, |(name, source)| {
+        compile(name, source);
+    });
 }
 
 /// What is too long for a page is left to the step log, and says so: the symbolic constants
@@ -971,4 +1025,56 @@ fn long_forms_are_left_to_the_step_log() {
         row.contains(r"\left(A_{1} \sin") && row.contains(r"\right) e^{-0.5 t}"),
         "{row}"
     );
+}
+
+/// A step the worked example gives a section of its own is not also listed among the steps
+/// with the numbers: the transmissibility of base excitation, and the normalised amplitude of
+/// an unbalance, are stated once.
+#[test]
+fn the_ratio_step_is_stated_once() {
+    let mut seen = 0;
+    for path in derivation_files() {
+        let doc = tex(&derive_file(&path));
+        let Some((_, after)) = doc
+            .split_once("\\subsection*{Transmissibility}\n\n")
+            .or_else(|| doc.split_once("\\subsection*{Normalised amplitude}\n\n"))
+        else {
+            continue;
+        };
+        seen += 1;
+        let opening: String = after.chars().take(60).collect();
+        let count = doc.matches(opening.as_str()).count();
+        assert_eq!(
+            count,
+            1,
+            "{}: {opening:?} appears {count} times",
+            path.display()
+        );
+    }
+    assert!(
+        seen >= 2,
+        "base excitation and unbalance have a ratio section"
+    );
+}
+
+/// With Rayleigh's dissipation function, the problem states D and Lagrange's equation has its
+/// term: the derivative dD/dq' that the worked example lists is not left unexplained.
+#[test]
+fn lagrange_states_the_dissipation_function() {
+    let d = example("damped_pendulum_energy");
+    let doc = tex(&d);
+    assert_contains_all(
+        &doc,
+        "damped_pendulum_energy",
+        &[
+            "has the kinetic and potential energies and the dissipation function",
+            r"  D &= ",
+            r"- \frac{\partial T}{\partial \theta} + \frac{\partial D}{\partial \dot{\theta}} + \frac{\partial V}{\partial \theta} = Q,",
+            r"\frac{\partial D}{\partial \dot{\theta}} &= c \dot{\theta}",
+        ],
+    );
+    // Without a dissipation function, neither appears.
+    let doc = tex(&example("spring_pendulum_energy"));
+    assert!(!doc.contains("dissipation function"));
+    assert!(!doc.contains(r"\partial D"));
 }

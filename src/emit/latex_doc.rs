@@ -1933,6 +1933,10 @@ struct SteadyFreqCtx {
     lag_degrees: String,
     /// True when the frequency is exactly the natural frequency.
     resonance: bool,
+    /// The row of the table that lists several frequencies: `omega`, `r`, `X`, `phi` (deg),
+    /// `f`, `psi` (deg), the magnification and the lag (deg), decimals (`f` and after are
+    /// empty without a forcing amplitude).
+    row: Vec<String>,
 }
 
 /// Points of the magnification curve in the worked example.
@@ -1992,6 +1996,25 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
                     .map(|f| constant_relation("f", f)),
                 forcing_phase_degrees: decimal(st.forcing_phase.to_degrees()),
                 resonance: &st.frequency == wn_expr,
+                row: {
+                    let mut row = vec![
+                        decimal(w),
+                        decimal(r),
+                        value(&st.amplitude).map(decimal).unwrap_or_default(),
+                        decimal(st.phase.to_degrees()),
+                    ];
+                    if let Some(f) = st.forcing_amplitude.as_ref().and_then(value) {
+                        row.extend([
+                            decimal(f),
+                            decimal(st.forcing_phase.to_degrees()),
+                            decimal(m),
+                            decimal(lag),
+                        ]);
+                    } else {
+                        row.extend(std::iter::repeat_n(String::new(), 4));
+                    }
+                    row
+                },
             }
         })
         .collect();
@@ -2710,6 +2733,7 @@ fn standard_ctx(d: &Derivation, values: &BTreeMap<Symbol, f64>) -> StandardCtx {
             r
         })
         .collect();
+    let amplitudes = pair_short_rows(amplitudes);
     StandardCtx {
         divisor: latex(&d.eom.inertia),
         equation,
