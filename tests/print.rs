@@ -440,6 +440,12 @@ fn products_read_in_the_files_order() {
         assert_eq!(text(&p("g*l*m*theta")), "m*g*l*theta");
         assert_eq!(latex(&p("g*l*m*theta")), r"m g l \theta");
         assert_eq!(text(&p("2*omega*omega_n*zeta")), "2*zeta*omega_n*omega");
+        // The coordinate inside a function does not put a negative term before the constant,
+        // but as a factor it still leads, and a constant forcing stays last.
+        assert_eq!(text(&p("m*g*l*(1 - cos(theta))")), "m*g*l*(1 - cos(theta))");
+        assert_eq!(latex(&p("1 - cos(theta)")), r"1 - \cos\left(\theta\right)");
+        assert_eq!(text(&p("5 - 100*theta")), "-100*theta + 5");
+        assert_eq!(text(&p("1 - sin(theta) + theta")), "theta - sin(theta) + 1");
     });
     // The order is restored afterwards.
     assert_eq!(text(&p("g*l*m*theta")), "g*l*m*theta");

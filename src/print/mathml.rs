@@ -170,8 +170,7 @@ impl MathmlPrinter {
     }
 
     fn add(&self, terms: &[Expr]) -> Doc {
-        let mut ordered: Vec<&Expr> = terms.iter().collect();
-        ordered.sort_by_cached_key(|t| self.order.term_key(t, &self.coordinates));
+        let ordered = self.order.sorted_terms(terms, &self.coordinates);
         let mut out = String::from("<mrow>");
         for (sign, p) in signed_terms(ordered) {
             out.push_str(match sign {

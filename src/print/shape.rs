@@ -251,6 +251,35 @@ impl ReadingOrder {
         out
     }
 
+    /// The terms of a sum in reading order ([`ReadingOrder::term_key`]), except that a
+    /// positive constant leads when every other term is negative and holds the coordinate
+    /// only inside a function: `1 - cos θ`, not `-cos θ + 1`.
+    pub(crate) fn sorted_terms<'a>(
+        &self,
+        terms: &'a [Expr],
+        primed: &BTreeSet<String>,
+    ) -> Vec<&'a Expr> {
+        let mut ordered: Vec<&Expr> = terms.iter().collect();
+        ordered.sort_by_cached_key(|t| self.term_key(t, primed));
+        if let Some((constant, rest)) = ordered.split_last() {
+            let leads = constant.as_num().is_some_and(|q| q.is_positive())
+                && !rest.is_empty()
+                && rest.iter().all(|t| {
+                    let p = Product::of(t);
+                    p.negative
+                        && !p.num.iter().chain(&p.den).any(|f| {
+                            f.base
+                                .as_sym()
+                                .is_some_and(|s| self.is_coordinate(s, primed))
+                        })
+                });
+            if leads {
+                ordered.rotate_right(1);
+            }
+        }
+        ordered
+    }
+
     /// Reading order of a term of a sum: derivatives of the coordinate by descending primes,
     /// then the coordinate, then the rest; positive before negative (`ω_n^2 - ω^2`); the
     /// constant last.

@@ -180,9 +180,7 @@ impl TextPrinter {
         let ordered = if self.storage {
             constant_last(terms)
         } else {
-            let mut ordered: Vec<&Expr> = terms.iter().collect();
-            ordered.sort_by_cached_key(|t| self.order.term_key(t, &self.primed));
-            ordered
+            self.order.sorted_terms(terms, &self.primed)
         };
         for (sign, p) in signed_terms(ordered) {
             out.push_str(sign);
