@@ -1,6 +1,6 @@
 //! Periodic drives given as a `[drive]` waveform (issue #24): the Fourier coefficients the
 //! derivation uses against a numerical quadrature of the waveform written here (with the
-//! conventions of the README), the response against a fourth-order Runge–Kutta integration of
+//! conventions of `docs/FORMAT.md`), the response against a fourth-order Runge–Kutta integration of
 //! the equation driven by the truncated series built here from the textbook coefficients
 //! (square wave: `(4 A/pi) sum_{n odd} sin(n omega_0 t)/n`), the same system derived a second
 //! way (Lagrange's equation, the drive as a generalised force), the amplitude of each harmonic
@@ -78,7 +78,7 @@ harmonics = {harmonics}
     )
 }
 
-/// The waveforms as the README defines them, for a peak value `a` and period `T`.
+/// The waveforms as `docs/FORMAT.md` defines them, for a peak value `a` and period `T`.
 fn square(a: f64, t: f64) -> f64 {
     let s = (t / T).rem_euclid(1.0);
     if s < 0.5 {
