@@ -1,6 +1,28 @@
 //! harmonic: a derivation engine for forced mechanical vibration.
 //!
-//! See `ARCHITECTURE.md` for the map of the modules and their invariants.
+//! A derivation file describes a single-degree-of-freedom system; [`derive_file`] derives its
+//! equation of motion and solves it exactly, recording every step. The [`Derivation`] holds
+//! the closed form, and [`evaluate`] gives the response and velocity at any times:
+//!
+//! ```
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let d = harmonic::derive_file("derivations/spring_mass.toml")?;
+//! let case = d.numeric.as_ref().expect("the file gives every number");
+//! println!("x(t) = {}", case.response);
+//! let rows = harmonic::evaluate(&d, &[0.0, 0.5])?;
+//! // The module's Eq. (12): x = sin(10 t)/1000 + 3125 cos(204 t/25)/10442 - 151029 cos(10 t)/522100.
+//! let t = 0.5_f64;
+//! let x = (10.0 * t).sin() / 1000.0 + 3125.0 * (8.16 * t).cos() / 10442.0
+//!     - 151029.0 * (10.0 * t).cos() / 522100.0;
+//! assert!((rows[1].1 - x).abs() < 1e-12);
+//! assert!((rows[0].1 - 0.01).abs() < 1e-12); // x(0) = x0
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! The emitters in [`emit`] turn a derivation into its artifacts, and [`verify`] checks the
+//! closed form against numerical integration. See `ARCHITECTURE.md` for the map of the
+//! modules and their invariants.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -25,6 +47,8 @@ pub mod response;
 pub mod variants;
 pub mod verify;
 
+pub use derive::Derivation;
+pub use report::{check_source, derive_file, derive_source, Failure};
 pub use response::evaluate;
 
 /// The steady state of the response with the file's numbers, as `harmonic eval

@@ -135,25 +135,6 @@ enum Command {
     },
 }
 
-fn read(path: &Path) -> Result<(String, String), Failure> {
-    let name = path.display().to_string();
-    match std::fs::read(path) {
-        Ok(bytes) if bytes.len() > harmonic::parse::MAX_INPUT_BYTES => Err(Failure::plain(
-            &name,
-            format!(
-                "the file is {} bytes; the limit is {} bytes",
-                bytes.len(),
-                harmonic::parse::MAX_INPUT_BYTES
-            ),
-        )),
-        Ok(bytes) => match String::from_utf8(bytes) {
-            Ok(s) => Ok((name, s)),
-            Err(_) => Err(Failure::plain(&name, "the file is not valid UTF-8")),
-        },
-        Err(e) => Err(Failure::plain(&name, format!("cannot read the file: {e}"))),
-    }
-}
-
 /// The command line as one line, and the span of the value of `--count` in it, for a report
 /// with a caret under a count that is refused.
 fn command_line_with_count() -> (String, Option<harmonic::parse::Span>) {
@@ -203,7 +184,7 @@ fn variants(file: &Path, count: &str, seed: u64, out: &Path) -> Result<(), Failu
             )],
         });
     };
-    let (name, src) = read(file)?;
+    let (name, src) = harmonic::report::read_file(file)?;
     let started = std::time::Instant::now();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let options = harmonic::variants::Options {
@@ -261,7 +242,7 @@ fn main() -> ExitCode {
 fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Check { file } => {
-            let (name, src) = read(&file)?;
+            let (name, src) = harmonic::report::read_file(&file)?;
             // Every refusal of `derive` is a refusal here: the derivation (without emitting
             // or verifying anything) takes well under a millisecond.
             let d = harmonic::report::derive_source(&name, &src)?;
@@ -272,7 +253,7 @@ fn run(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Steps { file, format } => {
-            let (name, src) = read(&file)?;
+            let (name, src) = harmonic::report::read_file(&file)?;
             let d = harmonic::report::derive_source(&name, &src)?;
             let out = match format {
                 StepsFormat::Text => harmonic::emit::steps_text(&d),
@@ -287,7 +268,7 @@ fn run(command: Command) -> Result<(), Failure> {
             at,
             steady_state,
         } => {
-            let (name, src) = read(&file)?;
+            let (name, src) = harmonic::report::read_file(&file)?;
             let d = harmonic::report::derive_source(&name, &src)?;
             if steady_state {
                 let steady = harmonic::steady_state(&d).map_err(|e| Failure::plain(&name, e))?;
@@ -318,7 +299,7 @@ fn run(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Verify { file, json } => {
-            let (name, src) = read(&file)?;
+            let (name, src) = harmonic::report::read_file(&file)?;
             let d = harmonic::report::derive_source(&name, &src)?;
             let report = harmonic::verify::verify(&d).map_err(|e| Failure::plain(&name, e))?;
             if json {
@@ -352,7 +333,7 @@ fn run(command: Command) -> Result<(), Failure> {
                 let [file] = files.as_slice() else {
                     return Err(Failure::plain("derive", "--json takes exactly one file"));
                 };
-                let (name, src) = read(file)?;
+                let (name, src) = harmonic::report::read_file(file)?;
                 let d = harmonic::report::derive_source(&name, &src)?;
                 println!("{}", harmonic::emit::json(&d));
                 return Ok(());
@@ -366,7 +347,7 @@ fn run(command: Command) -> Result<(), Failure> {
             let mut failures = Vec::new();
             let total = files.len();
             for (i, file) in files.iter().enumerate() {
-                let result = read(file)
+                let result = harmonic::report::read_file(file)
                     .and_then(|(name, src)| harmonic::report::derive_source(&name, &src))
                     .and_then(|d| {
                         harmonic::emit::write_all(&d, &templates, &out)

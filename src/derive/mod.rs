@@ -384,7 +384,7 @@ fn conversions(model: &Model) -> Option<Sentence> {
     Some(text.and("."))
 }
 
-/// [`derive`], taking the model (which the derivation keeps) rather than copying it.
+/// [`derive()`], taking the model (which the derivation keeps) rather than copying it.
 pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     let model = &owned;
     let mut log = StepLog::new();

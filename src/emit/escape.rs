@@ -71,7 +71,7 @@ const UNICODE: &[(char, &str)] = &[
 /// Escapes text for LaTeX text mode (also valid inside `\text{…}` in math mode).
 ///
 /// `\ & % $ # _ { } ~ ^` are escaped, `< > |` get their text commands (they print wrongly in
-/// some font encodings), the Unicode symbols of [`UNICODE`] are mapped, Latin letters with
+/// some font encodings), the Unicode symbols of `UNICODE` are mapped, Latin letters with
 /// accents are kept (the document uses T1 fonts with UTF-8 input), and any other character
 /// becomes `[U+XXXX]`. Control characters, newlines included, become spaces (a blank line
 /// would end a paragraph inside a heading or a table cell).

@@ -164,7 +164,7 @@ impl Expr {
     /// (`d_x d_y f`, never also `d_y d_x f`), and a branch stops where the derivative is 0.
     /// A variable the value does not contain costs one symbol test. There are
     /// `C(order + m, m)` multi-indices for `m` variables (4 for the small-angle approximation:
-    /// three variables to first order); beyond [`MAX_TAYLOR_DERIVATIVES`] the polynomial comes
+    /// three variables to first order); beyond `MAX_TAYLOR_DERIVATIVES` the polynomial comes
     /// from scaling every variable by one `eps` instead, which takes `order` derivatives.
     pub fn series(&self, vars: &[Symbol], order: u32) -> Result<Expr, OpError> {
         let present = vars.iter().filter(|v| self.contains(v)).count();

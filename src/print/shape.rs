@@ -252,8 +252,9 @@ impl ReadingOrder {
     }
 
     /// The terms of a sum in reading order ([`ReadingOrder::term_key`]), except that a
-    /// positive constant leads when every other term is negative and holds the coordinate
-    /// only inside a function: `1 - cos θ`, not `-cos θ + 1`.
+    /// positive constant leads when every other term is negative and has no factor that is
+    /// the coordinate (it may hold it inside a function or a bracket): `1 - cos θ`, not
+    /// `-cos θ + 1`; but `-100 x + 5` keeps the coordinate first.
     pub(crate) fn sorted_terms<'a>(
         &self,
         terms: &'a [Expr],

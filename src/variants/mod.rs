@@ -4,7 +4,7 @@
 //! numerical integration, and the asked quantities are read off that variant's derivation.
 //!
 //! The flow: [`generate`] loads the file, checks what is asked against the system, draws
-//! parameter sets ([`sample`]), derives and verifies them on every core (each thread loads the
+//! parameter sets (`sample`), derives and verifies them on every core (each thread loads the
 //! model itself: expressions are not shared between threads), keeps the first `count`
 //! sensible ones in the seeded order (so the result does not depend on the number of
 //! threads), and returns a [`VariantSet`] of plain numbers and printed formulas, from which
