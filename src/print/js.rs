@@ -11,12 +11,12 @@
 //! exponent form), and a rational coefficient is a bracketed quotient `(204 / 25)`, which is
 //! correctly rounded, as in the Rust printer.
 
-use super::names::greek_ascii;
-use super::prec::{bracketed, parenthesize, Doc, Prec, ROUND};
-use super::shape::{constant_last, is_half, signed_terms, Factor, Product};
-use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use super::code::{identifier, CodeTarget, IdentRules};
+use super::prec::Doc;
+use super::shape::is_half;
+use crate::expr::{Expr, Func, Symbol};
 use num_bigint::BigInt;
-use num_traits::{One, Signed, ToPrimitive};
+use num_traits::ToPrimitive;
 
 /// The settings table of the JavaScript printer.
 struct JsSettings {
@@ -28,11 +28,9 @@ struct JsSettings {
     sqrt: &'static str,
     /// A power.
     pow: &'static str,
-    /// Identifier suffixes for 1 and 2 time derivatives; more are `_d3`, `_d4`, ...
-    prime_suffixes: [&'static str; 2],
-    /// Names that cannot be bindings in strict-mode code, or that the printed code itself
-    /// needs (`Math`); a symbol named so gets a trailing underscore.
-    reserved: &'static [&'static str],
+    /// How a symbol is named: `$` is kept, and the reserved words are those that cannot be
+    /// bindings in strict-mode code, or that the printed code itself needs (`Math`).
+    idents: IdentRules,
 }
 
 const SETTINGS: JsSettings = JsSettings {
@@ -45,64 +43,67 @@ const SETTINGS: JsSettings = JsSettings {
     ],
     sqrt: "Math.sqrt",
     pow: "Math.pow",
-    prime_suffixes: ["_dot", "_ddot"],
-    reserved: &[
-        // Keywords and reserved words (strict mode included).
-        "await",
-        "break",
-        "case",
-        "catch",
-        "class",
-        "const",
-        "continue",
-        "debugger",
-        "default",
-        "delete",
-        "do",
-        "else",
-        "enum",
-        "export",
-        "extends",
-        "false",
-        "finally",
-        "for",
-        "function",
-        "if",
-        "implements",
-        "import",
-        "in",
-        "instanceof",
-        "interface",
-        "let",
-        "new",
-        "null",
-        "package",
-        "private",
-        "protected",
-        "public",
-        "return",
-        "static",
-        "super",
-        "switch",
-        "this",
-        "throw",
-        "true",
-        "try",
-        "typeof",
-        "var",
-        "void",
-        "while",
-        "with",
-        "yield",
-        // Not bindable in strict mode.
-        "arguments",
-        "eval",
-        // Globals the printed code reads or that would change meaning if shadowed.
-        "Infinity",
-        "Math",
-        "NaN",
-        "undefined",
-    ],
+    idents: IdentRules {
+        also_keep: &['$'],
+        prime_suffixes: ["_dot", "_ddot"],
+        reserved: &[
+            // Keywords and reserved words (strict mode included).
+            "await",
+            "break",
+            "case",
+            "catch",
+            "class",
+            "const",
+            "continue",
+            "debugger",
+            "default",
+            "delete",
+            "do",
+            "else",
+            "enum",
+            "export",
+            "extends",
+            "false",
+            "finally",
+            "for",
+            "function",
+            "if",
+            "implements",
+            "import",
+            "in",
+            "instanceof",
+            "interface",
+            "let",
+            "new",
+            "null",
+            "package",
+            "private",
+            "protected",
+            "public",
+            "return",
+            "static",
+            "super",
+            "switch",
+            "this",
+            "throw",
+            "true",
+            "try",
+            "typeof",
+            "var",
+            "void",
+            "while",
+            "with",
+            "yield",
+            // Not bindable in strict mode.
+            "arguments",
+            "eval",
+            // Globals the printed code reads or that would change meaning if shadowed.
+            "Infinity",
+            "Math",
+            "NaN",
+            "undefined",
+        ],
+    },
 };
 
 /// The largest magnitude whose integer literal is exact in a double (2^53).
@@ -118,65 +119,23 @@ impl JsPrinter {
     pub(crate) fn new() -> JsPrinter {
         JsPrinter { s: &SETTINGS }
     }
+}
 
-    /// The JavaScript text of `e` with its precedence.
-    pub(crate) fn print(&self, e: &Expr) -> Doc {
-        match e.node() {
-            Node::Num(q) => self.num(q),
-            Node::Pi => self.pi(),
-            Node::Sym(s) => self.sym(s),
-            Node::Add(ts) => self.add(ts),
-            Node::Mul(_) => self.mul(e),
-            Node::Pow(b, x) => self.pow(e, b, x),
-            Node::Func(f, u) => self.func(*f, u),
-        }
+impl CodeTarget for JsPrinter {
+    fn literal(&self, n: &BigInt) -> String {
+        literal(n)
     }
 
-    fn num(&self, q: &Rational) -> Doc {
-        let magnitude = if q.is_integer() {
-            Doc::atom(literal(&q.numer().abs()))
-        } else {
-            Doc::new(
-                format!("{} / {}", literal(&q.numer().abs()), literal(q.denom())),
-                Prec::Mul,
-            )
-        };
-        if q.is_negative() {
-            magnitude.negated()
-        } else {
-            magnitude
-        }
+    fn one(&self) -> &'static str {
+        "1"
     }
 
-    fn pi(&self) -> Doc {
-        Doc::atom(self.s.pi)
+    fn pi(&self) -> &'static str {
+        self.s.pi
     }
 
-    fn sym(&self, s: &Symbol) -> Doc {
-        Doc::atom(ident(self.s, s))
-    }
-
-    fn add(&self, terms: &[Expr]) -> Doc {
-        let ordered = constant_last(terms);
-        let mut out = String::new();
-        for (sign, p) in signed_terms(ordered) {
-            out.push_str(sign);
-            out.push_str(&parenthesize(self.product(&p), Prec::Mul, ROUND));
-        }
-        Doc::new(out, Prec::Add)
-    }
-
-    fn mul(&self, e: &Expr) -> Doc {
-        self.product(&Product::of(e))
-    }
-
-    fn pow(&self, e: &Expr, b: &Expr, x: &Expr) -> Doc {
-        let p = Product::of(e);
-        if p.den.is_empty() {
-            self.power(b, x)
-        } else {
-            self.product(&p)
-        }
+    fn ident(&self, s: &Symbol) -> String {
+        identifier(&self.s.idents, s)
     }
 
     fn func(&self, f: Func, u: &Expr) -> Doc {
@@ -189,73 +148,13 @@ impl JsPrinter {
         Doc::atom(format!("{name}({})", self.print(u).text))
     }
 
-    /// `base ^ exp` for an exponent that does not read as negative.
-    fn power(&self, base: &Expr, exp: &Expr) -> Doc {
-        if exp.is_one() {
-            return self.print(base);
-        }
+    fn raise(&self, base: &Expr, exp: &Expr) -> Doc {
         let b = self.print(base).text;
         if is_half(exp) {
             return Doc::atom(format!("{}({b})", self.s.sqrt));
         }
         let x = self.print(exp).text;
         Doc::atom(format!("{}({b}, {x})", self.s.pow))
-    }
-
-    fn factor(&self, f: &Factor) -> Doc {
-        bracketed(self.power(&f.base, &f.exp), Prec::Pow, ROUND)
-    }
-
-    /// `[-] [coefficient *] numerator [/ denominator]`, with a rational coefficient in
-    /// brackets: `(204 / 25) * t`, but `3 / (4 * x)` when nothing else is on top.
-    fn product(&self, p: &Product) -> Doc {
-        let mut num: Vec<Doc> = Vec::new();
-        let mut den: Vec<Doc> = Vec::new();
-        if p.integer_coeff() {
-            if !p.numer.is_one() || p.num.is_empty() {
-                num.push(Doc::atom(literal(&p.numer)));
-            }
-        } else if p.num.is_empty() {
-            num.push(Doc::atom(literal(&p.numer)));
-            den.push(Doc::atom(literal(&p.denom)));
-        } else {
-            num.push(Doc::atom(format!(
-                "({} / {})",
-                literal(&p.numer),
-                literal(&p.denom)
-            )));
-        }
-        num.extend(p.num.iter().map(|f| self.factor(f)));
-        den.extend(p.den.iter().map(|f| self.factor(f)));
-        let top = join(num);
-        let doc = match den.len() {
-            0 => top,
-            1 => {
-                let bottom = den.into_iter().next().map(|d| d.text).unwrap_or_default();
-                let top = parenthesize(top, Prec::Mul, ROUND);
-                Doc::new(format!("{top} / {bottom}"), Prec::Mul)
-            }
-            _ => {
-                let top = parenthesize(top, Prec::Mul, ROUND);
-                Doc::new(format!("{top} / ({})", join(den).text), Prec::Mul)
-            }
-        };
-        if p.negative {
-            doc.negated()
-        } else {
-            doc
-        }
-    }
-}
-
-fn join(parts: Vec<Doc>) -> Doc {
-    match parts.len() {
-        0 => Doc::atom("1"),
-        1 => parts.into_iter().next().unwrap_or_else(|| Doc::atom("1")),
-        _ => {
-            let texts: Vec<String> = parts.into_iter().map(|d| d.text).collect();
-            Doc::new(texts.join(" * "), Prec::Mul)
-        }
     }
 }
 
@@ -280,34 +179,7 @@ fn literal(n: &BigInt) -> String {
 /// `x_ddot`, three primes `x_d3`). A reserved word gets a trailing underscore (`class` gives
 /// `class_`, `Math` gives `Math_`).
 pub fn js_ident(sym: &Symbol) -> String {
-    ident(&SETTINGS, sym)
-}
-
-fn ident(s: &JsSettings, sym: &Symbol) -> String {
-    let mut out = String::new();
-    for c in sym.name().chars() {
-        if c.is_ascii_alphanumeric() || c == '_' || c == '$' {
-            out.push(c);
-        } else if let Some(name) = greek_ascii(c) {
-            out.push_str(name);
-        } else {
-            out.push('_');
-        }
-    }
-    let no_letter = !out.bytes().any(|b| b.is_ascii_alphabetic() || b == b'$');
-    if no_letter || out.starts_with(|c: char| c.is_ascii_digit()) {
-        out.insert_str(0, "v_");
-    }
-    match sym.primes() {
-        0 => {}
-        1 => out.push_str(s.prime_suffixes[0]),
-        2 => out.push_str(s.prime_suffixes[1]),
-        n => out.push_str(&format!("_d{n}")),
-    }
-    if s.reserved.contains(&out.as_str()) {
-        out.push('_');
-    }
-    out
+    identifier(&SETTINGS.idents, sym)
 }
 
 #[cfg(test)]

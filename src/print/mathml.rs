@@ -1,15 +1,8 @@
 //! The MathML printer: presentation markup that browsers display natively (MathML Core, as
 //! Chromium and Firefox implement it), laid out like the LaTeX printer's output.
 //!
-//! The display choices are the LaTeX printer's, so that the web page and the worked example
-//! read the same:
-//! - **Sums** read highest derivative first (terms with a derivative of a coordinate by
-//!   descending primes, then the rest), positive terms before negative ones, the constant last.
-//! - **Products** show the number first, then π and numeric radicals, then parameters (plain
-//!   names before subscripted ones), then bracketed sums and other powers, then time, then the
-//!   coordinate, then exponentials and trigonometric functions.
-//! - **Quotients** are `<mfrac>`; with a symbolic denominator, functions stand after the
-//!   fraction.
+//! The layout (reading order, coefficients, fractions) is [`MathTarget`]'s, shared with the
+//! LaTeX printer, so that the web page and the worked example read the same.
 //!
 //! Every fragment is exactly one element (a sequence is wrapped in `<mrow>`), so any fragment
 //! can be a child of `<msup>`, `<mfrac>` or `<msqrt>`. Juxtaposed factors are separated by an
@@ -17,14 +10,13 @@
 //! function name is followed by a function application (U+2061). Minus is U+2212. Text inside
 //! elements is escaped for XML (`& < > "`).
 
+use super::math::MathTarget;
 use super::names::{greek_letter, split_name};
-use super::prec::{bracketed, parenthesize, Brackets, Doc, Prec};
-use super::shape::{
-    is_half, reading_order, signed_terms, unit_root, Factor, Product, ReadingOrder,
-};
-use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use super::prec::{Brackets, Doc, Prec};
+use super::shape::{reading_order, ReadingOrder};
+use crate::expr::{Expr, Func, Rational, Symbol};
 use num_bigint::BigInt;
-use num_traits::{One, Signed};
+use num_traits::Signed;
 use std::collections::BTreeSet;
 use std::rc::Rc;
 
@@ -52,12 +44,6 @@ struct MathmlSettings {
     dot: &'static str,
     /// The accent for two time derivatives (two dots above).
     ddot: &'static str,
-    /// Put functions after the fraction when there is a symbolic denominator.
-    funcs_after_fraction: bool,
-    /// Print `sin(u)^2` as `sin² (u)`.
-    trig_power_on_name: bool,
-    /// Print a rational exponent as `3/2` rather than a fraction.
-    slash_exponents: bool,
 }
 
 const SETTINGS: MathmlSettings = MathmlSettings {
@@ -77,9 +63,6 @@ const SETTINGS: MathmlSettings = MathmlSettings {
     apply: "<mo>\u{2061}</mo>",
     dot: "<mo>˙</mo>",
     ddot: "<mo>¨</mo>",
-    funcs_after_fraction: true,
-    trig_power_on_name: true,
-    slash_exponents: true,
 };
 
 /// Prints expressions as MathML presentation markup.
@@ -107,38 +90,27 @@ impl MathmlPrinter {
             order: reading_order(),
         }
     }
+}
 
-    /// The MathML of `e` (one element) with its precedence.
-    pub(crate) fn print(&self, e: &Expr) -> Doc {
-        match e.node() {
-            Node::Num(q) => self.num(q),
-            Node::Pi => self.pi(),
-            Node::Sym(s) => self.sym(s),
-            Node::Add(ts) => self.add(ts),
-            Node::Mul(_) => self.mul(e),
-            Node::Pow(b, x) => self.pow(e, b, x),
-            Node::Func(f, u) => self.func(*f, u),
-        }
+impl MathTarget for MathmlPrinter {
+    fn order(&self) -> &ReadingOrder {
+        &self.order
     }
 
-    fn num(&self, q: &Rational) -> Doc {
-        let magnitude = if q.is_integer() {
-            Doc::atom(mn(&q.numer().abs()))
-        } else {
-            Doc::new(
-                format!("<mfrac>{}{}</mfrac>", mn(&q.numer().abs()), mn(q.denom())),
-                Prec::Mul,
-            )
-        };
-        if q.is_negative() {
-            self.negated(magnitude)
-        } else {
-            magnitude
-        }
+    fn coordinates(&self) -> &BTreeSet<String> {
+        &self.coordinates
     }
 
-    fn pi(&self) -> Doc {
-        Doc::atom(self.s.pi)
+    fn integer(&self, n: &BigInt) -> String {
+        mn(n)
+    }
+
+    fn frac(&self, top: &str, bottom: &str) -> String {
+        format!("<mfrac>{top}{bottom}</mfrac>")
+    }
+
+    fn pi(&self) -> &'static str {
+        self.s.pi
     }
 
     fn sym(&self, s: &Symbol) -> Doc {
@@ -169,36 +141,6 @@ impl MathmlPrinter {
         }
     }
 
-    fn add(&self, terms: &[Expr]) -> Doc {
-        let ordered = self.order.sorted_terms(terms, &self.coordinates);
-        let mut out = String::from("<mrow>");
-        for (sign, p) in signed_terms(ordered) {
-            out.push_str(match sign {
-                " + " => self.s.plus,
-                " - " => self.s.minus,
-                _ => "",
-            });
-            let doc = self.product(&p);
-            let brackets = self.brackets_for(&doc.text);
-            out.push_str(&parenthesize(doc, Prec::Mul, brackets));
-        }
-        out.push_str("</mrow>");
-        Doc::new(out, Prec::Add)
-    }
-
-    fn mul(&self, e: &Expr) -> Doc {
-        self.product(&Product::of(e))
-    }
-
-    fn pow(&self, e: &Expr, b: &Expr, x: &Expr) -> Doc {
-        let p = Product::of(e);
-        if p.den.is_empty() {
-            self.power(b, x)
-        } else {
-            self.product(&p)
-        }
-    }
-
     fn func(&self, f: Func, u: &Expr) -> Doc {
         let arg = self.print(u).text;
         let b = self.brackets_for(&arg);
@@ -211,79 +153,50 @@ impl MathmlPrinter {
         }
     }
 
-    /// `base ^ exp` for an exponent that does not read as negative.
-    fn power(&self, base: &Expr, exp: &Expr) -> Doc {
-        if exp.is_one() {
-            return self.print(base);
-        }
-        if let Some(n) = unit_root(exp) {
-            let radicand = self.print(base).text;
-            return if is_half(exp) {
-                Doc::atom(format!("<msqrt>{radicand}</msqrt>"))
-            } else {
-                Doc::atom(format!("<mroot>{radicand}{}</mroot>", mn(n)))
-            };
-        }
-        if let (Node::Func(f, u), Some(q)) = (base.node(), exp.as_num()) {
-            if let (Some(name), true) = (func_name(*f), self.s.trig_power_on_name) {
-                if q.is_integer() {
-                    let arg = self.print(u).text;
-                    let b = self.brackets_for(&arg);
-                    return Doc::atom(format!(
-                        "<mrow><msup><mi>{name}</mi>{}</msup>{}{}{arg}{}</mrow>",
-                        self.integer(q.numer()),
-                        self.s.apply,
-                        b.open,
-                        b.close
-                    ));
-                }
-            }
-        }
-        let doc = self.print(base);
-        let brackets = self.brackets_for(&doc.text);
-        let b = parenthesize(doc, Prec::Atom, brackets);
-        let x = match exp.as_num() {
-            Some(q) if self.s.slash_exponents && !q.is_integer() => {
-                let slash = format!(
-                    "<mrow>{}<mo>/</mo>{}</mrow>",
-                    mn(&q.numer().abs()),
-                    mn(q.denom())
-                );
-                if q.is_negative() {
-                    format!("<mrow>{}{slash}</mrow>", self.s.minus)
-                } else {
-                    slash
-                }
-            }
-            _ => self.print(exp).text,
-        };
-        Doc::new(format!("<msup>{b}{x}</msup>"), Prec::Pow)
-    }
-
-    /// An integer, with its sign as an operator.
-    fn integer(&self, n: &BigInt) -> String {
-        if n.is_negative() {
-            format!("<mrow>{}{}</mrow>", self.s.minus, mn(&n.abs()))
+    fn root(&self, radicand: &str, n: &BigInt, square: bool) -> Doc {
+        if square {
+            Doc::atom(format!("<msqrt>{radicand}</msqrt>"))
         } else {
-            mn(n)
+            Doc::atom(format!("<mroot>{radicand}{}</mroot>", mn(n)))
         }
     }
 
-    /// The fragment with a leading minus sign. A product stays a product (as in the shared
-    /// [`Doc::negated`]); anything tighter becomes a negation.
-    fn negated(&self, doc: Doc) -> Doc {
-        let prec = doc.prec.min(Prec::Neg);
-        Doc::new(format!("<mrow>{}{}</mrow>", self.s.minus, doc.text), prec)
+    fn trig_power(&self, f: Func, n: &BigInt, u: &Expr) -> Option<Doc> {
+        let name = func_name(f)?;
+        let arg = self.print(u).text;
+        let b = self.brackets_for(&arg);
+        Some(Doc::atom(format!(
+            "<mrow><msup><mi>{name}</mi>{}</msup>{}{}{arg}{}</mrow>",
+            self.signed_integer(n),
+            self.s.apply,
+            b.open,
+            b.close
+        )))
     }
 
-    fn sorted<'a>(&self, fs: &'a [Factor]) -> Vec<&'a Factor> {
-        self.order.sorted(fs, &self.coordinates)
+    fn superscript(&self, base: &str, exp: &str) -> Doc {
+        Doc::new(format!("<msup>{base}{exp}</msup>"), Prec::Pow)
     }
 
-    fn factor(&self, f: &Factor) -> Doc {
-        let doc = self.power(&f.base, &f.exp);
-        let brackets = self.brackets_for(&doc.text);
-        bracketed(doc, Prec::Pow, brackets)
+    fn slash(&self, q: &Rational) -> String {
+        let slash = format!(
+            "<mrow>{}<mo>/</mo>{}</mrow>",
+            mn(&q.numer().abs()),
+            mn(q.denom())
+        );
+        if q.is_negative() {
+            format!("<mrow>{}{slash}</mrow>", self.s.minus)
+        } else {
+            slash
+        }
+    }
+
+    fn sign(&self, sign: &'static str) -> &'static str {
+        match sign {
+            " + " => self.s.plus,
+            " - " => self.s.minus,
+            _ => "",
+        }
     }
 
     /// Stretching brackets around a fraction or a root, fixed ones otherwise.
@@ -298,98 +211,34 @@ impl MathmlPrinter {
         }
     }
 
-    fn product(&self, p: &Product) -> Doc {
-        let num = self.sorted(&p.num);
-        let den = self.sorted(&p.den);
-        let doc = if den.is_empty() {
-            self.scaled(p, &num)
+    /// A middle dot before a factor that starts with a digit.
+    fn times(&self, next: &str) -> &'static str {
+        if ["<mn>", "<msup><mn>"].iter().any(|p| next.starts_with(p)) {
+            self.s.numeric_times
         } else {
-            self.fraction(p, &num, &den)
-        };
-        if p.negative {
-            self.negated(doc)
-        } else {
-            doc
+            self.s.juxtapose
         }
     }
 
-    /// A product without a symbolic denominator: `(3 √2 / 4) x cos(t)`.
-    fn scaled(&self, p: &Product, num: &[&Factor]) -> Doc {
-        let (numeric, rest): (Vec<&Factor>, Vec<&Factor>) = num.iter().partition(|f| {
-            self.order.factor_rank(f, &self.coordinates).0 <= 1 && !f.exp.has_symbols()
-        });
-        let mut parts: Vec<Doc> = Vec::new();
-        let alone = numeric.is_empty() && (rest.is_empty() || !p.integer_coeff());
-        let mut top = coefficient(&p.numer, alone);
-        top.extend(numeric.iter().map(|f| self.factor(f)));
-        if p.integer_coeff() {
-            parts.extend(top);
-        } else {
-            let top = self.join(top).text;
-            parts.push(Doc::new(
-                format!("<mfrac>{top}{}</mfrac>", mn(&p.denom)),
-                Prec::Mul,
-            ));
-        }
-        parts.extend(rest.iter().map(|f| self.factor(f)));
-        self.join(parts)
+    fn group(&self, seq: String) -> String {
+        format!("<mrow>{seq}</mrow>")
     }
 
-    /// A product with a symbolic denominator: `(F₀ / k) cos(ω t)`.
-    fn fraction(&self, p: &Product, num: &[&Factor], den: &[&Factor]) -> Doc {
-        let (funcs, inner): (Vec<&Factor>, Vec<&Factor>) = if self.s.funcs_after_fraction {
-            num.iter()
-                .partition(|f| matches!(f.base.node(), Node::Func(..)))
-        } else {
-            (Vec::new(), num.to_vec())
-        };
-        let (funcs, inner) = if inner.is_empty() && p.numer.is_one() {
-            (Vec::new(), num.to_vec())
-        } else {
-            (funcs, inner)
-        };
-        let top = self.fraction_part(&p.numer, &inner);
-        let bottom = self.fraction_part(&p.denom, den);
-        let mut parts = vec![Doc::new(format!("<mfrac>{top}{bottom}</mfrac>"), Prec::Mul)];
-        parts.extend(funcs.iter().map(|f| self.factor(f)));
-        self.join(parts)
+    /// A product stays a product (as in the shared [`Doc::negated`]); anything tighter
+    /// becomes a negation.
+    fn negated(&self, doc: Doc) -> Doc {
+        let prec = doc.prec.min(Prec::Neg);
+        Doc::new(format!("<mrow>{}{}</mrow>", self.s.minus, doc.text), prec)
     }
+}
 
-    /// The numerator or denominator of an `<mfrac>`: a lone factor needs no brackets there.
-    fn fraction_part(&self, coeff: &BigInt, factors: &[&Factor]) -> String {
-        if let ([f], true) = (factors, coeff.is_one()) {
-            return self.power(&f.base, &f.exp).text;
-        }
-        let mut parts = coefficient(coeff, factors.is_empty());
-        parts.extend(factors.iter().map(|f| self.factor(f)));
-        self.join(parts).text
-    }
-
-    /// Juxtaposes factors in one `<mrow>`, with a middle dot before one that starts with a
-    /// digit.
-    fn join(&self, parts: Vec<Doc>) -> Doc {
-        let n = parts.len();
-        if n == 0 {
-            return Doc::atom(mn(&BigInt::one()));
-        }
-        let mut out = String::new();
-        let mut prec = Prec::Atom;
-        for (i, d) in parts.into_iter().enumerate() {
-            if i > 0 {
-                let numeric = ["<mn>", "<msup><mn>"].iter().any(|p| d.text.starts_with(p));
-                out.push_str(if numeric {
-                    self.s.numeric_times
-                } else {
-                    self.s.juxtapose
-                });
-            }
-            out.push_str(&d.text);
-            prec = d.prec;
-        }
-        if n == 1 {
-            Doc::new(out, prec)
+impl MathmlPrinter {
+    /// An integer, with its sign as an operator.
+    fn signed_integer(&self, n: &BigInt) -> String {
+        if n.is_negative() {
+            format!("<mrow>{}{}</mrow>", self.s.minus, mn(&n.abs()))
         } else {
-            Doc::new(format!("<mrow>{out}</mrow>"), Prec::Mul)
+            mn(n)
         }
     }
 }
@@ -397,15 +246,6 @@ impl MathmlPrinter {
 /// `<mn>n</mn>` for a non-negative integer.
 fn mn(n: &BigInt) -> String {
     format!("<mn>{n}</mn>")
-}
-
-/// The coefficient as a factor list: empty for 1 unless it is all there is.
-fn coefficient(n: &BigInt, alone: bool) -> Vec<Doc> {
-    if n.is_one() && !alone {
-        Vec::new()
-    } else {
-        vec![Doc::atom(mn(n))]
-    }
 }
 
 /// The name of a trigonometric function; `None` for the exponential.

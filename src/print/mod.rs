@@ -1,17 +1,21 @@
-//! Printers for [`Expr`]: plain text, LaTeX and Rust.
+//! Printers for [`Expr`]: plain text, LaTeX, MathML, Rust and JavaScript.
 //!
-//! Storage order is not display order. Each printer is a struct with a small settings table
-//! and one method per [`Node`](crate::expr::Node) kind, dispatched by an exhaustive `match`,
-//! and each decides how terms and factors appear. They share one precedence table
-//! (`Prec`) and one `parenthesize` helper, and read quotients (`a * b^-1`), negative terms
-//! (`-1 * b`) and roots (`u^(1/2)`) back into `a/b`, `a - b` and `sqrt(u)` through one shared
-//! layout of a product.
+//! Storage order is not display order. They share one precedence table (`prec`), one
+//! `parenthesize` helper and one layout of a product (`shape`: quotients `a * b^-1`,
+//! negative terms `-1 * b` and roots `u^(1/2)` read back as `a/b`, `a - b` and `sqrt(u)`).
+//! Two traits hold the operator rules once for each kind of target: `code::CodeTarget` for
+//! Rust and JavaScript (a target says how it writes a literal, π, a name, a call and a
+//! power) and `math::MathTarget` for LaTeX and MathML (a target says how it writes a number,
+//! a fraction, a root, a name and a sign; the trait lays out the reading order of
+//! `shape::ReadingOrder`). The text printer writes into one buffer and is its own.
 //!
 //! **Invariants:** [`text`] re-parses to the same canonical expression; [`rust`] is an `f64`
 //! expression whose brackets come from the tree. Printing does no algebra and never panics.
 
+mod code;
 mod js;
 mod latex;
+mod math;
 mod mathml;
 mod names;
 mod prec;
@@ -21,6 +25,8 @@ mod shape;
 mod text;
 
 use crate::expr::Expr;
+use code::CodeTarget;
+use math::MathTarget;
 
 pub use js::js_ident;
 pub use rust::rust_ident;

@@ -10,12 +10,12 @@
 //! Every literal is an `f64` literal (`2.0`). A method receiver built only from literals would
 //! have an ambiguous float type, so its literals carry a suffix: `2.0_f64.sqrt()`.
 
-use super::names::greek_ascii;
-use super::prec::{bracketed, parenthesize, Doc, Prec, ROUND};
-use super::shape::{constant_last, is_half, signed_terms, Factor, Product};
-use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use super::code::{identifier, CodeTarget, IdentRules};
+use super::prec::{parenthesize, Doc, Prec, ROUND};
+use super::shape::is_half;
+use crate::expr::{Expr, Func, Node, Symbol};
 use num_bigint::BigInt;
-use num_traits::{One, Signed, ToPrimitive};
+use num_traits::ToPrimitive;
 
 /// The settings table of the Rust printer.
 struct RustSettings {
@@ -25,10 +25,8 @@ struct RustSettings {
     methods: &'static [(Func, &'static str)],
     /// The suffix of a literal in an untyped receiver.
     literal_suffix: &'static str,
-    /// Identifier suffixes for 1 and 2 time derivatives; more are `_d3`, `_d4`, ...
-    prime_suffixes: [&'static str; 2],
-    /// Words that cannot be identifiers; a symbol named so gets a trailing underscore.
-    reserved: &'static [&'static str],
+    /// How a symbol is named; the reserved words are those that cannot be identifiers.
+    idents: IdentRules,
 }
 
 const SETTINGS: RustSettings = RustSettings {
@@ -40,68 +38,71 @@ const SETTINGS: RustSettings = RustSettings {
         (Func::Exp, "exp"),
     ],
     literal_suffix: "_f64",
-    prime_suffixes: ["_dot", "_ddot"],
-    reserved: &[
-        // Strict keywords.
-        "as",
-        "async",
-        "await",
-        "break",
-        "const",
-        "continue",
-        "crate",
-        "dyn",
-        "else",
-        "enum",
-        "extern",
-        "false",
-        "fn",
-        "for",
-        "if",
-        "impl",
-        "in",
-        "let",
-        "loop",
-        "match",
-        "mod",
-        "move",
-        "mut",
-        "pub",
-        "ref",
-        "return",
-        "self",
-        "Self",
-        "static",
-        "struct",
-        "super",
-        "trait",
-        "true",
-        "type",
-        "unsafe",
-        "use",
-        "where",
-        "while",
-        // Reserved for future use.
-        "abstract",
-        "become",
-        "box",
-        "do",
-        "final",
-        "gen",
-        "macro",
-        "override",
-        "priv",
-        "try",
-        "typeof",
-        "unsized",
-        "virtual",
-        "yield",
-        // Weak keywords, kept out to stay unambiguous.
-        "macro_rules",
-        "raw",
-        "safe",
-        "union",
-    ],
+    idents: IdentRules {
+        also_keep: &[],
+        prime_suffixes: ["_dot", "_ddot"],
+        reserved: &[
+            // Strict keywords.
+            "as",
+            "async",
+            "await",
+            "break",
+            "const",
+            "continue",
+            "crate",
+            "dyn",
+            "else",
+            "enum",
+            "extern",
+            "false",
+            "fn",
+            "for",
+            "if",
+            "impl",
+            "in",
+            "let",
+            "loop",
+            "match",
+            "mod",
+            "move",
+            "mut",
+            "pub",
+            "ref",
+            "return",
+            "self",
+            "Self",
+            "static",
+            "struct",
+            "super",
+            "trait",
+            "true",
+            "type",
+            "unsafe",
+            "use",
+            "where",
+            "while",
+            // Reserved for future use.
+            "abstract",
+            "become",
+            "box",
+            "do",
+            "final",
+            "gen",
+            "macro",
+            "override",
+            "priv",
+            "try",
+            "typeof",
+            "unsized",
+            "virtual",
+            "yield",
+            // Weak keywords, kept out to stay unambiguous.
+            "macro_rules",
+            "raw",
+            "safe",
+            "union",
+        ],
+    },
 };
 
 /// The largest magnitude whose integer literal is exact in `f64` (2^53).
@@ -122,40 +123,9 @@ impl RustPrinter {
             typed: false,
         }
     }
+}
 
-    /// The Rust text of `e` with its precedence.
-    pub(crate) fn print(&self, e: &Expr) -> Doc {
-        match e.node() {
-            Node::Num(q) => self.num(q),
-            Node::Pi => self.pi(),
-            Node::Sym(s) => self.sym(s),
-            Node::Add(ts) => self.add(ts),
-            Node::Mul(_) => self.mul(e),
-            Node::Pow(b, x) => self.pow(e, b, x),
-            Node::Func(f, u) => self.func(*f, u),
-        }
-    }
-
-    fn num(&self, q: &Rational) -> Doc {
-        let magnitude = if q.is_integer() {
-            Doc::atom(self.literal(&q.numer().abs()))
-        } else {
-            Doc::new(
-                format!(
-                    "{} / {}",
-                    self.literal(&q.numer().abs()),
-                    self.literal(q.denom())
-                ),
-                Prec::Mul,
-            )
-        };
-        if q.is_negative() {
-            magnitude.negated()
-        } else {
-            magnitude
-        }
-    }
-
+impl CodeTarget for RustPrinter {
     /// An `f64` literal for a non-negative integer: exact below 2^53, else the nearest `f64`
     /// in its shortest form (so clippy's `excessive_precision` stays quiet).
     fn literal(&self, n: &BigInt) -> String {
@@ -173,35 +143,16 @@ impl RustPrinter {
         }
     }
 
-    fn pi(&self) -> Doc {
-        Doc::atom(self.s.pi)
+    fn one(&self) -> &'static str {
+        "1.0"
     }
 
-    fn sym(&self, s: &Symbol) -> Doc {
-        Doc::atom(ident(self.s, s))
+    fn pi(&self) -> &'static str {
+        self.s.pi
     }
 
-    fn add(&self, terms: &[Expr]) -> Doc {
-        let ordered = constant_last(terms);
-        let mut out = String::new();
-        for (sign, p) in signed_terms(ordered) {
-            out.push_str(sign);
-            out.push_str(&parenthesize(self.product(&p), Prec::Mul, ROUND));
-        }
-        Doc::new(out, Prec::Add)
-    }
-
-    fn mul(&self, e: &Expr) -> Doc {
-        self.product(&Product::of(e))
-    }
-
-    fn pow(&self, e: &Expr, b: &Expr, x: &Expr) -> Doc {
-        let p = Product::of(e);
-        if p.den.is_empty() {
-            self.power(b, x)
-        } else {
-            self.product(&p)
-        }
+    fn ident(&self, s: &Symbol) -> String {
+        identifier(&self.s.idents, s)
     }
 
     fn func(&self, f: Func, u: &Expr) -> Doc {
@@ -214,19 +165,7 @@ impl RustPrinter {
         self.call(u, method, "")
     }
 
-    /// `receiver.method(args)`.
-    fn call(&self, receiver: &Expr, method: &str, args: &str) -> Doc {
-        let typed = self.typed || !has_typed_leaf(receiver);
-        let inner = RustPrinter { s: self.s, typed };
-        let r = parenthesize(inner.print(receiver), Prec::Pow, ROUND);
-        Doc::new(format!("{r}.{method}({args})"), Prec::Pow)
-    }
-
-    /// `base ^ exp` for an exponent that does not read as negative.
-    fn power(&self, base: &Expr, exp: &Expr) -> Doc {
-        if exp.is_one() {
-            return self.print(base);
-        }
+    fn raise(&self, base: &Expr, exp: &Expr) -> Doc {
         if is_half(exp) {
             return self.call(base, "sqrt", "");
         }
@@ -243,49 +182,9 @@ impl RustPrinter {
         }
     }
 
-    fn factor(&self, f: &Factor) -> Doc {
-        bracketed(self.power(&f.base, &f.exp), Prec::Pow, ROUND)
-    }
-
-    /// `[-] [coefficient *] numerator [/ denominator]`, with a rational coefficient in
-    /// brackets: `(204.0 / 25.0) * t`, but `3.0 / (4.0 * x)` when nothing else is on top.
-    fn product(&self, p: &Product) -> Doc {
-        let mut num: Vec<Doc> = Vec::new();
-        let mut den: Vec<Doc> = Vec::new();
-        if p.integer_coeff() {
-            if !p.numer.is_one() || p.num.is_empty() {
-                num.push(Doc::atom(self.literal(&p.numer)));
-            }
-        } else if p.num.is_empty() {
-            num.push(Doc::atom(self.literal(&p.numer)));
-            den.push(Doc::atom(self.literal(&p.denom)));
-        } else {
-            num.push(Doc::atom(format!(
-                "({} / {})",
-                self.literal(&p.numer),
-                self.literal(&p.denom)
-            )));
-        }
-        num.extend(p.num.iter().map(|f| self.factor(f)));
-        den.extend(p.den.iter().map(|f| self.factor(f)));
-        let top = join(num);
-        let doc = match den.len() {
-            0 => top,
-            1 => {
-                let bottom = den.into_iter().next().map(|d| d.text).unwrap_or_default();
-                let top = parenthesize(top, Prec::Mul, ROUND);
-                Doc::new(format!("{top} / {bottom}"), Prec::Mul)
-            }
-            _ => {
-                let top = parenthesize(top, Prec::Mul, ROUND);
-                Doc::new(format!("{top} / ({})", join(den).text), Prec::Mul)
-            }
-        };
-        if !p.negative {
-            return doc;
-        }
-        // `-2.0_f64.sqrt()` is `-(2.0_f64.sqrt())`, but reads as `(-2.0).sqrt()`, and
-        // clippy's `precedence` lint says so: bracket a leading literal method call.
+    /// `-2.0_f64.sqrt()` is `-(2.0_f64.sqrt())`, but reads as `(-2.0).sqrt()`, and clippy's
+    /// `precedence` lint says so: a leading literal method call is bracketed.
+    fn negated_product(&self, doc: Doc) -> Doc {
         if starts_with_literal_call(&doc.text) {
             return Doc::new(format!("-({})", doc.text), Prec::Neg);
         }
@@ -293,14 +192,13 @@ impl RustPrinter {
     }
 }
 
-fn join(parts: Vec<Doc>) -> Doc {
-    match parts.len() {
-        0 => Doc::atom("1.0"),
-        1 => parts.into_iter().next().unwrap_or_else(|| Doc::atom("1.0")),
-        _ => {
-            let texts: Vec<String> = parts.into_iter().map(|d| d.text).collect();
-            Doc::new(texts.join(" * "), Prec::Mul)
-        }
+impl RustPrinter {
+    /// `receiver.method(args)`.
+    fn call(&self, receiver: &Expr, method: &str, args: &str) -> Doc {
+        let typed = self.typed || !has_typed_leaf(receiver);
+        let inner = RustPrinter { s: self.s, typed };
+        let r = parenthesize(inner.print(receiver), Prec::Pow, ROUND);
+        Doc::new(format!("{r}.{method}({args})"), Prec::Pow)
     }
 }
 
@@ -336,32 +234,5 @@ fn has_typed_leaf(e: &Expr) -> bool {
 /// Distinct symbols can share an identifier (`x'` and a symbol named `x_dot`); callers that
 /// bind every symbol of an expression should check for that.
 pub fn rust_ident(sym: &Symbol) -> String {
-    ident(&SETTINGS, sym)
-}
-
-fn ident(s: &RustSettings, sym: &Symbol) -> String {
-    let mut out = String::new();
-    for c in sym.name().chars() {
-        if c.is_ascii_alphanumeric() || c == '_' {
-            out.push(c);
-        } else if let Some(name) = greek_ascii(c) {
-            out.push_str(name);
-        } else {
-            out.push('_');
-        }
-    }
-    let no_letter = !out.bytes().any(|b| b.is_ascii_alphabetic());
-    if no_letter || out.starts_with(|c: char| c.is_ascii_digit()) {
-        out.insert_str(0, "v_");
-    }
-    match sym.primes() {
-        0 => {}
-        1 => out.push_str(s.prime_suffixes[0]),
-        2 => out.push_str(s.prime_suffixes[1]),
-        n => out.push_str(&format!("_d{n}")),
-    }
-    if s.reserved.contains(&out.as_str()) {
-        out.push('_');
-    }
-    out
+    identifier(&SETTINGS.idents, sym)
 }

@@ -316,6 +316,7 @@ impl TextPrinter {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::print::math::MathTarget;
 
     /// A small deterministic generator of expression texts (xorshift), for comparing
     /// printers on many shapes: sums, products, quotients, powers, roots, functions, primes.
