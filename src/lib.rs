@@ -28,6 +28,7 @@
 
 pub mod derive;
 pub mod expr;
+pub mod format;
 pub mod fourier;
 pub mod model;
 pub mod parse;

@@ -370,10 +370,7 @@ fn conversions(model: &Model) -> Option<Sentence> {
             quantity(Operand::Expr(g.value.clone()), &g.unit),
         )
         .then(Op::Eq, quantity(Operand::Expr((*si).clone()), &g.si_unit));
-        let exact_decimal = si
-            .as_num()
-            .and_then(crate::print::sentence::exact_decimal)
-            .is_some();
+        let exact_decimal = si.as_num().and_then(crate::format::number::exact).is_some();
         if !exact_decimal {
             if let Ok(v) = si.eval_f64(&std::collections::BTreeMap::new()) {
                 f = f.then(Op::Approx, quantity(Operand::Decimal(v), &g.si_unit));

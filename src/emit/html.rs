@@ -51,6 +51,8 @@ use super::rust_code::Names;
 use super::{EmitError, Templates};
 use crate::derive::{Derivation, BEATS_RELATIVE_DETUNING};
 use crate::expr::{Expr, Symbol};
+use crate::format::escape::escape_html;
+use crate::format::{number, unit};
 use crate::model::{Approximation, Motion, Parameter, System, Term};
 use crate::print::{self, js_ident};
 use crate::response::Plan;
@@ -75,23 +77,6 @@ pub fn index_html(d: &Derivation, templates: &Templates) -> Result<String, EmitE
 // ---------------------------------------------------------------------------------------
 // Text
 
-/// Escapes text for HTML (element content and quoted attribute values).
-pub(super) fn escape_html(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c if c.is_control() && c != '\n' => out.push(' '),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
 /// A string literal for a script: JSON, with `<`, `>` and `&` written as escapes, so that no
 /// text can close the `<script>` element.
 fn js_string(text: &str) -> String {
@@ -114,76 +99,6 @@ fn block(markup: &str) -> String {
 /// An equation `lhs = rhs` as display MathML.
 fn equation_block(e: &Equation) -> String {
     block(&print::mathml_equation(&e.lhs, &e.rhs))
-}
-
-/// A unit as text: `m/s^2` reads `m/s²`, `N*m` reads `N·m`.
-pub(super) fn unit_text(unit: &str) -> String {
-    let mut out = escape_html(unit.trim());
-    for (from, to) in [
-        ("^-1", "⁻¹"),
-        ("^-2", "⁻²"),
-        ("^-3", "⁻³"),
-        ("^-4", "⁻⁴"),
-        ("^2", "²"),
-        ("^3", "³"),
-        ("^4", "⁴"),
-        ("*", "·"),
-    ] {
-        out = out.replace(from, to);
-    }
-    if out == "1" {
-        String::new()
-    } else {
-        out
-    }
-}
-
-/// The unit of the rate of change of a quantity in `unit`.
-fn rate_unit(unit: &str) -> String {
-    match unit.trim() {
-        "1" | "" => "1/s".to_string(),
-        u if u.contains(['/', '*', ' ']) => format!("({u})/s"),
-        u => format!("{u}/s"),
-    }
-}
-
-/// A decimal with 6 significant digits and no trailing zeros, `×10` notation for very large
-/// or small magnitudes.
-fn decimal(x: f64) -> String {
-    if !x.is_finite() {
-        return "NaN".to_string();
-    }
-    if x == 0.0 {
-        return "0".to_string();
-    }
-    let sci = format!("{x:.5e}");
-    let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
-    let exp: i32 = exp.parse().unwrap_or(0);
-    if (-4..6).contains(&exp) {
-        let decimals = usize::try_from(5 - exp).unwrap_or(0);
-        trim_zeros(&format!("{x:.decimals$}"))
-    } else {
-        let sign = if exp < 0 { "−" } else { "" };
-        format!(
-            "{} × 10<sup>{sign}{}</sup>",
-            trim_zeros(mantissa).replace('-', "−"),
-            exp.abs()
-        )
-    }
-    .replace('-', "−")
-}
-
-fn trim_zeros(s: &str) -> String {
-    let t = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        s
-    };
-    if t == "-0" {
-        "0".to_string()
-    } else {
-        t.to_string()
-    }
 }
 
 /// A number for a script or an HTML attribute: the shortest text that reads back as `x`.
@@ -399,7 +314,7 @@ fn fourier_page(d: &Derivation) -> Option<FourierPage> {
     let (left, right, top_px, bottom) = (70.0, 940.0, 20.0, 250.0);
     let x_of = |n: f64| left + (right - left) * n / f64::from(n_max);
     let y_of = |v: f64| bottom - (bottom - top_px) * v / y_max;
-    let unit = unit_text(&d.model.coordinate.unit);
+    let unit = unit::html(&d.model.coordinate.unit);
     let mut svg = format!(
         "<svg class=\"bars\" viewBox=\"0 0 960 290\" role=\"img\" aria-labelledby=\"bars-title bars-desc\">\n\
          <title id=\"bars-title\">Amplitude of the response per harmonic</title>\n\
@@ -482,7 +397,7 @@ fn problem(d: &Derivation) -> ProblemContext {
     let m = &d.model;
     let q = &m.coordinate.symbol;
     let qm = inline(&q_mathml(q, 0));
-    let unit = unit_text(&m.coordinate.unit);
+    let unit = unit::html(&m.coordinate.unit);
     let in_unit = if unit.is_empty() {
         String::new()
     } else {
@@ -580,7 +495,7 @@ fn problem(d: &Derivation) -> ProblemContext {
                 .map(|v| value_mathml_given(p.written.as_ref(), p.given.as_ref(), v))
                 .unwrap_or_default(),
             decimal: p.value.as_ref().map(decimal_reading).unwrap_or_default(),
-            unit: unit_text(p.si_unit()),
+            unit: unit::html(p.si_unit()),
             about: escape_html(&p.about),
         })
         .collect();
@@ -600,7 +515,7 @@ fn problem(d: &Derivation) -> ProblemContext {
             &m.initial_position.expr,
             &m.initial_position_given,
             position,
-            unit_text(&m.coordinate.unit),
+            unit::html(&m.coordinate.unit),
         ),
         (
             1,
@@ -609,7 +524,7 @@ fn problem(d: &Derivation) -> ProblemContext {
             &m.initial_velocity.expr,
             &m.initial_velocity_given,
             velocity,
-            unit_text(&rate_unit(&m.coordinate.unit)),
+            unit::html(&unit::rate(&m.coordinate.unit)),
         ),
     ] {
         let shown = exact.unwrap_or(written);
@@ -681,7 +596,7 @@ fn value_mathml_given(
     parts.push(format!(
         "{}<mtext>&#xA0;{}</mtext>",
         number(&g.value),
-        unit_text(&g.unit)
+        unit::html(&g.unit)
     ));
     // A rational SI value that no decimal shows exactly is read by its decimal beside the
     // value (`decimal_reading`), as in the worked example.
@@ -697,7 +612,7 @@ fn value_mathml_given(
 fn value_mathml(written: Option<&Expr>, exact: &Expr) -> String {
     let scientific = exact.as_num().and_then(|q| {
         let v = value(exact)?;
-        let text = print::sentence::plain_decimal(v);
+        let text = number::plain(v);
         let back = crate::expr::parse_decimal(text.trim_start_matches('-')).ok()?;
         let back = if v < 0.0 { -back } else { back };
         (text.contains('e') && &back == q).then(|| {
@@ -723,7 +638,7 @@ fn value_mathml(written: Option<&Expr>, exact: &Expr) -> String {
 /// `≈ 0.785398` for a value that its decimal does not show exactly; empty otherwise.
 fn decimal_reading(e: &Expr) -> String {
     match (value(e), exact_decimal(e)) {
-        (Some(v), None) => format!("≈ {}", decimal(v)),
+        (Some(v), None) => format!("≈ {}", number::html(v)),
         _ => String::new(),
     }
 }
@@ -748,8 +663,8 @@ fn solution(d: &Derivation) -> SolutionContext {
         .map(|w| {
             format!(
                 "{} rad/s, a natural period of {} s",
-                decimal(w),
-                decimal(2.0 * std::f64::consts::PI / w)
+                number::html(w),
+                number::html(2.0 * std::f64::consts::PI / w)
             )
         })
         .unwrap_or_default();
@@ -787,8 +702,8 @@ fn solution(d: &Derivation) -> SolutionContext {
             let rows = crate::evaluate(d, &times).ok()?;
             let peak = rows.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
             peak.is_finite().then(|| {
-                let unit = unit_text(&d.model.coordinate.unit);
-                format!("{} {unit}", decimal(peak)).trim().to_string()
+                let unit = unit::html(&d.model.coordinate.unit);
+                format!("{} {unit}", number::html(peak)).trim().to_string()
             })
         })
         .unwrap_or_default();
@@ -1068,7 +983,7 @@ fn explore(d: &Derivation) -> Result<ExploreContext, String> {
         .iter()
         .filter_map(|(p, w)| slider(p, w, wn_value))
         .collect();
-    let unit = unit_text(&m.coordinate.unit);
+    let unit = unit::html(&m.coordinate.unit);
     Ok(ExploreContext {
         sketch,
         base_text: m.prescribed.first().map_or(String::new(), |p| {
@@ -1132,7 +1047,7 @@ fn slider(p: &Parameter, first: &Expr, wn: &Expr) -> Option<SliderContext> {
     Some(SliderContext {
         symbol: inline(&print::mathml(&Expr::var(&p.name))),
         key: escape_html(&p.name),
-        unit: unit_text(p.si_unit()),
+        unit: unit::html(p.si_unit()),
         min: "0".to_string(),
         max: number(max),
         step: number(step),
@@ -1269,15 +1184,15 @@ mod tests {
             "a &lt; b &amp; &quot;c&quot; &#39;d&#39; &gt;"
         );
         assert_eq!(js_string("</script>"), "\"\\u003c/script\\u003e\"");
-        assert_eq!(unit_text("m/s^2"), "m/s²");
-        assert_eq!(unit_text("N*m"), "N·m");
+        assert_eq!(unit::html("m/s^2"), "m/s²");
+        assert_eq!(unit::html("N*m"), "N·m");
     }
 
     #[test]
     fn numbers() {
-        assert_eq!(decimal(0.299271873), "0.299272");
-        assert_eq!(decimal(-1.5e-9), "−1.5 × 10<sup>−9</sup>");
-        assert_eq!(decimal(10.0), "10");
+        assert_eq!(number::html(0.299271873), "0.299272");
+        assert_eq!(number::html(-1.5e-9), "−1.5 × 10<sup>−9</sup>");
+        assert_eq!(number::html(10.0), "10");
         assert_eq!(nice_ceil(15.7), 20.0);
         assert_eq!(nice_ceil(2.5), 2.5);
         assert_eq!(nice_ceil(2.0), 2.0);

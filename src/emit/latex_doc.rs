@@ -10,11 +10,13 @@
 //! decimal form of the response is the exact response term by term with each constant factor
 //! evaluated.
 
-use super::escape::{escape_latex, prose_latex};
 use super::sentence::{Latex, Markdown};
 use super::{Cases, EmitError, Templates};
 use crate::derive::Derivation;
-use crate::expr::{parse_decimal, Expr, Func, Node, Rational, Symbol};
+use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use crate::format::escape::{escape_latex, prose_latex};
+use crate::format::number::{self, latex as decimal};
+use crate::format::unit;
 use crate::model::{Approximation, Given, Motion, System, Term};
 use crate::print::sentence::{formula_body, sentence};
 use crate::print::{latex, latex_equation};
@@ -24,9 +26,6 @@ use crate::verify::Report;
 use serde::Serialize;
 use std::cell::OnceCell;
 use std::collections::BTreeMap;
-
-/// Significant digits of the decimal numbers in the documents.
-pub(super) const SIGNIFICANT_DIGITS: usize = 6;
 
 /// Exact decimals with at most this many significant digits replace their fractions.
 const SHORT_DECIMAL_DIGITS: usize = 4;
@@ -108,212 +107,10 @@ pub(super) const STEPS_TEMPLATE: &str = "latex/steps.tex.tera";
 
 // ----- numbers -------------------------------------------------------------------------------
 
-/// A finite `x` with [`SIGNIFICANT_DIGITS`] significant digits and no trailing zeros, as
-/// `(mantissa, exponent)`: the exponent is `Some` when scientific notation reads better.
-fn decimal_parts(x: f64) -> (String, Option<i32>) {
-    decimal_parts_sig(x, SIGNIFICANT_DIGITS)
-}
-
-/// [`decimal_parts`] with `sig` significant digits.
-fn decimal_parts_sig(x: f64, sig: usize) -> (String, Option<i32>) {
-    let mut mantissa = Vec::new();
-    let exp = push_decimal_parts(&mut mantissa, x, sig);
-    (ascii_string(mantissa), exp)
-}
-
-/// The text of bytes that [`push_decimal_parts`] and [`push_plot_number`] wrote (valid UTF-8,
-/// since they write ASCII and whole strings).
-fn ascii_string(bytes: Vec<u8>) -> String {
-    String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
-}
-
-/// Writes the mantissa of [`decimal_parts_sig`] to `out` and returns its exponent: the digits
-/// come from [`sci_digits`] when it is sure of them, otherwise from [`decimal_parts_slow`]
-/// (the exact formatting), with the same result.
-fn push_decimal_parts(out: &mut Vec<u8>, x: f64, sig: usize) -> Option<i32> {
-    let sig = sig.max(1);
-    if x.is_finite() && x != 0.0 {
-        if let Some((n, exp)) = sci_digits(x.abs(), sig) {
-            let fixed = (-4..6).contains(&exp);
-            // A fixed-point number with more integer digits than `sig` goes the slow way
-            // (it is formatted a second time there).
-            if !fixed || exp < sig as i32 {
-                push_parts(out, x < 0.0, n, sig, exp, fixed);
-                return (!fixed).then_some(exp);
-            }
-        }
-    }
-    let (mantissa, exp) = decimal_parts_slow(x, sig);
-    out.extend_from_slice(mantissa.as_bytes());
-    exp
-}
-
-/// The mantissa of [`decimal_parts_sig`] from the `sig` digits `n` (no leading zero) and the
-/// decimal exponent `exp`: fixed point (`exp` in `-4..sig`) or `d.ddd` for scientific notation,
-/// without trailing zeros.
-fn push_parts(out: &mut Vec<u8>, negative: bool, n: u32, sig: usize, exp: i32, fixed: bool) {
-    let mut digits = [0u8; MAX_FAST_DIGITS];
-    let mut rest = n;
-    for d in digits[..sig].iter_mut().rev() {
-        *d = b'0' + (rest % 10) as u8;
-        rest /= 10;
-    }
-    // The digits without trailing zeros (the first is never zero).
-    let len = digits[..sig]
-        .iter()
-        .rposition(|&d| d != b'0')
-        .map_or(1, |i| i + 1);
-    let mut put = |bytes: &[u8]| out.extend_from_slice(bytes);
-    if negative {
-        put(b"-");
-    }
-    // The digits before the point.
-    let int = match (fixed, usize::try_from(exp)) {
-        (true, Ok(e)) => e + 1,
-        (true, Err(_)) => {
-            put(b"0.000".get(..(1 - exp) as usize).unwrap_or(b"0."));
-            0
-        }
-        (false, _) => 1,
-    };
-    put(&digits[..int]);
-    if len > int {
-        if int > 0 {
-            put(b".");
-        }
-        put(&digits[int..len]);
-    }
-}
-
-/// The most significant digits [`sci_digits`] computes.
-const MAX_FAST_DIGITS: usize = 9;
-
-/// The powers of ten that are exact in `f64`.
-const EXACT_POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
-];
-
-/// The digits of `format!("{:.*e}", sig - 1, a)` for a positive `a`, as the integer `n` of its
-/// `sig` digits and the decimal exponent, or `None` when this shortcut cannot be sure of them.
-///
-/// `a` is scaled by an exact power of ten (one correctly rounded multiplication or division,
-/// so the scaled value is off by at most half an ulp, below 2^-23 for `sig <= 9`) into
-/// `[10^(sig-1), 10^sig)` and rounded to an integer. Whenever the scaled value lies within
-/// `1e-6` of a rounding boundary (halfway between two integers), where the exact decimal
-/// expansion of `a` decides (half to even), the answer is `None`. A scaled value next to the
-/// range's ends rounds the same as the exact one on the other side of the end would (to
-/// `10^(sig-1)` at the larger exponent either way), so those need no care.
-fn sci_digits(a: f64, sig: usize) -> Option<(u32, i32)> {
-    if !(1..=MAX_FAST_DIGITS).contains(&sig) || !a.is_normal() || a < 0.0 {
-        return None;
-    }
-    let lo = EXACT_POW10[sig - 1];
-    let hi = EXACT_POW10[sig];
-    // floor(log10(a)) is floor(e2 log10(2)) or one more (78913 / 2^18 is log10(2) to better
-    // than 1e-6, exact in the floor over the exponents of f64).
-    let e2 = ((a.to_bits() >> 52) & 0x7ff) as i32 - 1023;
-    let mut exp = (e2 * 78913) >> 18;
-    let scaled = |exp: i32| -> Option<f64> {
-        let k = sig as i32 - 1 - exp;
-        let p = *EXACT_POW10.get(k.unsigned_abs() as usize)?;
-        Some(if k >= 0 { a * p } else { a / p })
-    };
-    let mut s = scaled(exp)?;
-    if s >= hi {
-        exp += 1;
-        s = scaled(exp)?;
-    }
-    if !(lo..hi).contains(&s) {
-        return None;
-    }
-    let floor = s.floor();
-    let frac = s - floor;
-    if (frac - 0.5).abs() < 1e-6 {
-        return None;
-    }
-    let mut n = floor as u32 + u32::from(frac > 0.5);
-    if f64::from(n) == hi {
-        n /= 10;
-        exp += 1;
-    }
-    Some((n, exp))
-}
-
-/// [`decimal_parts_sig`] by the exact formatting of `std` (the reference for the shortcut).
-fn decimal_parts_slow(x: f64, sig: usize) -> (String, Option<i32>) {
-    let sig = sig.max(1);
-    if !x.is_finite() {
-        return ("NaN".into(), None);
-    }
-    if x == 0.0 {
-        return ("0".into(), None);
-    }
-    let sci = format!("{:.*e}", sig - 1, x);
-    let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
-    let exp: i32 = exp.parse().unwrap_or(0);
-    if (-4..6).contains(&exp) {
-        // Rounded at the same decimal place as the mantissa (or one place coarser after a
-        // carry to a power of ten, which rounds the same), so the fixed-point digits are the
-        // mantissa's: no second formatting.
-        let (sign, digits) = match mantissa.strip_prefix('-') {
-            Some(m) => ("-", m.replace('.', "")),
-            None => ("", mantissa.replace('.', "")),
-        };
-        let fixed = match usize::try_from(exp) {
-            Ok(e) if e < digits.len() => format!("{sign}{}.{}", &digits[..=e], &digits[e + 1..]),
-            Ok(_) => {
-                let decimals = usize::try_from(sig as i32 - 1 - exp).unwrap_or(0);
-                format!("{x:.decimals$}")
-            }
-            Err(_) => format!("{sign}0.{}{digits}", "0".repeat((-exp - 1) as usize)),
-        };
-        (trim_zeros(&fixed), None)
-    } else {
-        (trim_zeros(mantissa), Some(exp))
-    }
-}
-
-fn trim_zeros(s: &str) -> String {
-    let t = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        s
-    };
-    if t == "-0" {
-        "0".into()
-    } else {
-        t.to_string()
-    }
-}
-
-/// `x` for LaTeX math: `0.299272`, `-1.5 \times 10^{-9}`.
-pub(super) fn decimal(x: f64) -> String {
-    match decimal_parts(x) {
-        (m, None) => m,
-        (m, Some(e)) if m == "1" => format!("10^{{{e}}}"),
-        (m, Some(e)) if m == "-1" => format!("-10^{{{e}}}"),
-        (m, Some(e)) => format!("{m} \\times 10^{{{e}}}"),
-    }
-}
-
 /// The decimal of an exact rational, when [`decimal`] shows it exactly (`0.01`, `8.16`,
 /// `10^{-8}`).
 fn exact_decimal(q: &Rational) -> Option<String> {
-    let x = num_traits::ToPrimitive::to_f64(q)?;
-    let (m, e) = decimal_parts(x);
-    let (negative, digits) = match m.strip_prefix('-') {
-        Some(rest) => (true, rest),
-        None => (false, m.as_str()),
-    };
-    let mut back = parse_decimal(digits).ok()?;
-    if let Some(e) = e {
-        back *= Rational::from_integer(10.into()).pow(e);
-    }
-    if negative {
-        back = -back;
-    }
-    (&back == q).then(|| decimal(x))
+    number::exact(q).map(decimal)
 }
 
 /// The value of an expression without symbols.
@@ -347,97 +144,6 @@ fn constant_latex(e: &Expr) -> String {
 /// True when `e` is a number, π or a radical: something with a value and no symbols.
 fn is_constant(e: &Expr) -> bool {
     !e.has_symbols()
-}
-
-// ----- units ---------------------------------------------------------------------------------
-
-/// A unit string as LaTeX text: `m/s^2` is `m/s$^{2}$`, `N*m` is `N\,m`, `1` is `1`.
-pub fn unit_latex(unit: &str) -> String {
-    let mut out = String::new();
-    let mut chars = unit.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '*' | '·' => out.push_str("\\,"),
-            ' ' => {}
-            '^' => {
-                let mut exp = String::new();
-                let bracketed = chars.peek() == Some(&'(');
-                if bracketed {
-                    chars.next();
-                }
-                while let Some(&n) = chars.peek() {
-                    let ok = if bracketed {
-                        n != ')'
-                    } else {
-                        n.is_ascii_digit() || (n == '-' && exp.is_empty())
-                    };
-                    if !ok {
-                        break;
-                    }
-                    exp.push(n);
-                    chars.next();
-                }
-                if bracketed && chars.peek() == Some(&')') {
-                    chars.next();
-                }
-                let exp: String = exp.chars().filter(|c| !c.is_whitespace()).collect();
-                out.push_str(&format!("$^{{{}}}$", escape_latex(&exp)));
-            }
-            c => out.push_str(&escape_latex(&c.to_string())),
-        }
-    }
-    out
-}
-
-/// A unit string as LaTeX math (upright): `N/m^2` is `\mathrm{N/m^{2}}`, `kg*m^2` is
-/// `\mathrm{kg\,m^{2}}`, `s^(-1/2)` is `\mathrm{s^{-1/2}}`.
-pub fn unit_math(unit: &str) -> String {
-    let mut out = String::new();
-    let mut chars = unit.trim().chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '*' | '·' => out.push_str("\\,"),
-            ' ' => {}
-            '^' => {
-                let mut exp = String::new();
-                let bracketed = chars.peek() == Some(&'(');
-                if bracketed {
-                    chars.next();
-                }
-                while let Some(&n) = chars.peek() {
-                    let ok = if bracketed {
-                        n != ')'
-                    } else {
-                        n.is_ascii_digit() || (n == '-' && exp.is_empty())
-                    };
-                    if !ok {
-                        break;
-                    }
-                    if !n.is_whitespace() {
-                        exp.push(n);
-                    }
-                    chars.next();
-                }
-                if bracketed && chars.peek() == Some(&')') {
-                    chars.next();
-                }
-                out.push_str(&format!("^{{{}}}", escape_latex(&exp)));
-            }
-            c => out.push_str(&escape_latex(&c.to_string())),
-        }
-    }
-    format!("\\mathrm{{{out}}}")
-}
-
-/// The unit of the coordinate's rate: `m` gives `m/s`.
-fn rate_unit(unit: &str) -> String {
-    if unit.trim() == "1" {
-        "1/s".into()
-    } else if unit.contains(['/', '*']) {
-        format!("({unit})/s")
-    } else {
-        format!("{unit}/s")
-    }
 }
 
 // ----- equations -----------------------------------------------------------------------------
@@ -1114,7 +820,7 @@ fn step_ctx(number: usize, s: &Step, target: Target, cite: bool, memo: &StepRows
         Target::Latex => (sentence(&Latex, &s.text), cited.map(escape_latex)),
         Target::Markdown => (
             sentence(&Markdown, &s.text),
-            cited.map(super::escape::escape_markdown),
+            cited.map(crate::format::escape::escape_markdown),
         ),
     };
     StepCtx {
@@ -1199,7 +905,7 @@ impl StepLogCtx {
         }
         let esc = |s: &str| match target {
             Target::Latex => escape_latex(s),
-            Target::Markdown => super::escape::escape_markdown(s),
+            Target::Markdown => crate::format::escape::escape_markdown(s),
         };
         StepLogCtx {
             title: esc(&d.model.title),
@@ -1294,7 +1000,7 @@ fn given_latex(g: &Given) -> String {
         .as_num()
         .and_then(exact_decimal)
         .unwrap_or_else(|| latex(&g.value));
-    format!("{number}\\,{}", unit_math(&g.unit))
+    format!("{number}\\,{}", unit::latex_math(&g.unit))
 }
 
 /// A value given in a unit other than SI, then in SI: exactly where a decimal shows it or the
@@ -2043,21 +1749,21 @@ fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
     let curve = (zeta.is_finite() && zeta > 0.0 && r_max.is_finite())
         .then(|| {
             let sweep = sweep.as_ref()?;
-            let mut table = Vec::with_capacity(CURVE_POINTS * 36);
-            table.extend_from_slice(b"r m phase \\\\\n");
+            let mut table = String::with_capacity(CURVE_POINTS * 36);
+            table.push_str("r m phase \\\\\n");
             for i in 0..CURVE_POINTS {
                 let r = r_max * i as f64 / (CURVE_POINTS - 1) as f64;
                 let Some((m, lag)) = sweep.magnification(r, zeta) else {
                     continue;
                 };
-                push_plot_number(&mut table, r);
-                table.push(b' ');
-                push_plot_number(&mut table, m);
-                table.push(b' ');
-                push_plot_number(&mut table, lag);
-                table.extend_from_slice(b" \\\\\n");
+                table.push_str(&plot_number(r));
+                table.push(' ');
+                table.push_str(&plot_number(m));
+                table.push(' ');
+                table.push_str(&plot_number(lag));
+                table.push_str(" \\\\\n");
             }
-            Some(ascii_string(table))
+            Some(table)
         })
         .flatten();
     Some(SteadyCtx {
@@ -2275,7 +1981,7 @@ impl WorkedExample {
                     (Some(written), None) => value_latex(&written_latex(written), p.value.as_ref()),
                     (None, _) => String::new(),
                 },
-                unit: unit_latex(p.si_unit()),
+                unit: unit::latex_text(p.si_unit()),
                 about: escape_latex(&p.about),
             })
             .collect();
@@ -2303,7 +2009,7 @@ impl WorkedExample {
             DataRow {
                 symbol: format!("{x0_sym} = {}(0)", sym_latex(q, 0)),
                 value: init_value(&m.initial_position, &m.initial_position_given, x0),
-                unit: unit_latex(&m.coordinate.unit),
+                unit: unit::latex_text(&m.coordinate.unit),
                 about: "initial ".to_string()
                     + match m.coordinate.motion {
                         Motion::Translation => "position",
@@ -2313,7 +2019,7 @@ impl WorkedExample {
             DataRow {
                 symbol: format!("{v0_sym} = {}(0)", sym_latex(q, 1)),
                 value: init_value(&m.initial_velocity, &m.initial_velocity_given, v0),
-                unit: unit_latex(&rate_unit(&m.coordinate.unit)),
+                unit: unit::latex_text(&unit::rate(&m.coordinate.unit)),
                 about: "initial ".to_string()
                     + match m.coordinate.motion {
                         Motion::Translation => "velocity",
@@ -2530,8 +2236,8 @@ impl WorkedExample {
                 .unwrap_or_default(),
             x0_sym,
             v0_sym,
-            unit: unit_latex(&m.coordinate.unit),
-            rate_unit: unit_latex(&rate_unit(&m.coordinate.unit)),
+            unit: unit::latex_text(&m.coordinate.unit),
+            rate_unit: unit::latex_text(&unit::rate(&m.coordinate.unit)),
             rotation: m.coordinate.motion == Motion::Rotation,
             energy: matches!(m.system, System::Energy { .. }),
             small_angle: m.approximation == Approximation::SmallAngle,
@@ -2771,49 +2477,49 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
         .transpose()
         .ok()?;
     let columns = 2 + 2 * usize::from(envelope.is_some()) + usize::from(steady.is_some());
-    let mut table = Vec::with_capacity(16 + samples.len() * (4 + 12 * columns));
-    table.extend_from_slice(match (envelope.is_some(), steady.is_some()) {
-        (true, _) => b"t x upper lower \\\\\n",
-        (false, true) => b"t x steady \\\\\n",
-        (false, false) => b"t x \\\\\n",
+    let mut table = String::with_capacity(16 + samples.len() * (4 + 12 * columns));
+    table.push_str(match (envelope.is_some(), steady.is_some()) {
+        (true, _) => "t x upper lower \\\\\n",
+        (false, true) => "t x steady \\\\\n",
+        (false, false) => "t x \\\\\n",
     });
     for (tv, x) in times.iter().zip(&samples) {
         if !x.is_finite() {
             return None;
         }
-        push_plot_number(&mut table, *tv);
-        table.push(b' ');
-        push_plot_number(&mut table, *x);
+        table.push_str(&plot_number(*tv));
+        table.push(' ');
+        table.push_str(&plot_number(*x));
         if let Some(env) = &envelope {
             let e = env.eval(&[*tv]).ok()?;
-            table.push(b' ');
-            push_plot_number(&mut table, e);
-            table.push(b' ');
-            push_plot_number(&mut table, -e);
+            table.push(' ');
+            table.push_str(&plot_number(e));
+            table.push(' ');
+            table.push_str(&plot_number(-e));
         } else if let Some(p) = &steady {
             let v = p.eval(&[*tv]).ok()?;
-            table.push(b' ');
-            push_plot_number(&mut table, v);
+            table.push(' ');
+            table.push_str(&plot_number(v));
         }
-        table.extend_from_slice(b" \\\\\n");
+        table.push_str(" \\\\\n");
     }
-    let table = ascii_string(table);
+    let table = table;
     let original = report
         .filter(|r| r.approximated && !r.samples.is_empty())
         .map(|r| {
             let stride = r.samples.len().div_ceil(PLOT_SAMPLES).max(1);
-            let mut s = Vec::with_capacity(16 + PLOT_SAMPLES * 28);
-            s.extend_from_slice(b"t x \\\\\n");
+            let mut s = String::with_capacity(16 + PLOT_SAMPLES * 28);
+            s.push_str("t x \\\\\n");
             let last = r.samples.len() - 1;
             for (i, p) in r.samples.iter().enumerate() {
                 if (i % stride == 0 || i == last) && p.original.is_finite() {
-                    push_plot_number(&mut s, p.t);
-                    s.push(b' ');
-                    push_plot_number(&mut s, p.original);
-                    s.extend_from_slice(b" \\\\\n");
+                    s.push_str(&plot_number(p.t));
+                    s.push(' ');
+                    s.push_str(&plot_number(p.original));
+                    s.push_str(" \\\\\n");
                 }
             }
-            ascii_string(s)
+            s
         });
     Some(PlotCtx {
         duration: plot_number(duration),
@@ -2827,9 +2533,7 @@ fn plot_ctx(d: &Derivation, report: Option<&Report>) -> Option<PlotCtx> {
 
 /// A number for a pgfplots table or option: plain ASCII, 7 significant digits.
 fn plot_number(x: f64) -> String {
-    let mut out = Vec::new();
-    push_plot_number(&mut out, x);
-    ascii_string(out)
+    number::plain_sig(x, PLOT_DIGITS)
 }
 
 /// A `[drive]` waveform in the worked example.
@@ -2940,28 +2644,6 @@ fn fourier_ctx(d: &Derivation) -> Option<FourierCtx> {
 /// Significant digits of a [`plot_number`].
 const PLOT_DIGITS: usize = 7;
 
-/// Appends [`plot_number`] of `x` to `out`.
-fn push_plot_number(out: &mut Vec<u8>, x: f64) {
-    if let Some(e) = push_decimal_parts(out, x, PLOT_DIGITS) {
-        out.push(b'e');
-        if e < 0 {
-            out.push(b'-');
-        }
-        let mut buf = [0u8; 10];
-        let mut i = buf.len();
-        let mut rest = e.unsigned_abs();
-        loop {
-            i -= 1;
-            buf[i] = b'0' + (rest % 10) as u8;
-            rest /= 10;
-            if rest == 0 {
-                break;
-            }
-        }
-        out.extend_from_slice(&buf[i..]);
-    }
-}
-
 fn verify_ctx(r: &Report) -> VerifyCtx {
     let diff = if r.peak_original > 0.0 {
         100.0 * (r.peak_original - r.peak_linear).abs() / r.peak_original
@@ -2985,7 +2667,7 @@ fn verify_ctx(r: &Report) -> VerifyCtx {
         peak_original_time: decimal(r.peak_original_time),
         model_max_error: decimal(r.model_max_error),
         model_max_error_time: decimal(r.model_max_error_time),
-        peak_difference_percent: decimal_parts_sig(diff, 2).0,
+        peak_difference_percent: number::parts(diff, 2).0,
         underestimates: r.peak_linear < r.peak_original,
     }
 }
@@ -3034,66 +2716,12 @@ mod tests {
     }
 
     #[test]
-    fn decimals() {
-        let cases: &[(f64, &str)] = &[
-            (0.0, "0"),
-            (-0.0, "0"),
-            (10.0, "10"),
-            (0.01, "0.01"),
-            (3125.0 / 10442.0, "0.299272"),
-            (-151029.0 / 522100.0, "-0.289272"),
-            (4.703190404, "4.70319"),
-            (123456.7, "123457"),
-            (1234567.0, "1.23457 \\times 10^{6}"),
-            (1.5e-9, "1.5 \\times 10^{-9}"),
-            (1e-12, "10^{-12}"),
-            (0.00012345678, "0.000123457"),
-            (9.9999999, "10"),
-        ];
-        for (x, want) in cases {
-            assert_eq!(decimal(*x), *want, "{x}");
-        }
-    }
-
-    #[test]
     fn small_and_large_axes_are_scaled() {
         assert_eq!(tick_scale(4e-4), Some(4));
         assert_eq!(tick_scale(0.0123), Some(2));
         assert_eq!(tick_scale(2.5e5), Some(-5));
         assert_eq!(tick_scale(0.3), None);
         assert_eq!(tick_scale(0.0), None);
-    }
-
-    #[test]
-    fn exact_decimals() {
-        let q = |n: i64, d: i64| Rational::new(n.into(), d.into());
-        assert_eq!(exact_decimal(&q(1, 100)), Some("0.01".into()));
-        assert_eq!(exact_decimal(&q(204, 25)), Some("8.16".into()));
-        assert_eq!(exact_decimal(&q(-7, 40)), Some("-0.175".into()));
-        assert_eq!(exact_decimal(&q(1, 3)), None);
-        assert_eq!(exact_decimal(&q(3125, 10442)), None);
-        assert_eq!(exact_decimal(&q(1, 100_000_000)), Some("10^{-8}".into()));
-        assert_eq!(
-            exact_decimal(&q(200_000_000_000, 1)),
-            Some("2 \\times 10^{11}".into())
-        );
-        assert_eq!(exact_decimal(&q(1, 300_000_000)), None);
-    }
-
-    #[test]
-    fn units() {
-        let cases: &[(&str, &str)] = &[
-            ("N/m", "N/m"),
-            ("m/s^2", "m/s$^{2}$"),
-            ("N*m", "N\\,m"),
-            ("kg*m^2", "kg\\,m$^{2}$"),
-            ("s^(-1/2)", "s$^{-1/2}$"),
-            ("s^-1", "s$^{-1}$"),
-            ("1", "1"),
-        ];
-        for (u, want) in cases {
-            assert_eq!(unit_latex(u), *want, "{u}");
-        }
     }
 
     #[test]
@@ -3105,195 +2733,5 @@ mod tests {
             condition_latex(&c),
             "w_{1} \\neq \\omega_{n} \\text{ and } w_{2} = \\omega_{n}"
         );
-    }
-
-    /// The fixed-point digits taken from the mantissa are those of a second formatting.
-    #[test]
-    fn decimal_parts_sig_matches_fixed_formatting() {
-        fn reference(x: f64, sig: usize) -> (String, Option<i32>) {
-            let sci = format!("{:.*e}", sig - 1, x);
-            let (mantissa, exp) = sci.split_once('e').unwrap();
-            let exp: i32 = exp.parse().unwrap();
-            if (-4..6).contains(&exp) {
-                let decimals = usize::try_from(sig as i32 - 1 - exp).unwrap_or(0);
-                (trim_zeros(&format!("{x:.decimals$}")), None)
-            } else {
-                (trim_zeros(mantissa), Some(exp))
-            }
-        }
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
-        let mut xs = vec![
-            9.9999996,
-            0.99999996,
-            99999.996,
-            0.000099999996,
-            1.0,
-            -1.0,
-            0.5,
-        ];
-        for _ in 0..20_000 {
-            let m = (next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
-            let e = (next() % 14) as i32 - 7;
-            xs.push(m * 10f64.powi(e));
-        }
-        for x in xs {
-            for sig in [1, 2, 4, 6, 7, 12] {
-                assert_eq!(decimal_parts_sig(x, sig), reference(x, sig), "{x} at {sig}");
-            }
-        }
-    }
-
-    /// `plot_number` as it was before the shortcut, on `decimal_parts_slow` (the original
-    /// `decimal_parts_sig`, kept unchanged as the fallback).
-    fn original_plot_number(x: f64) -> String {
-        match decimal_parts_slow(x, 7) {
-            (m, None) => m,
-            (m, Some(e)) => format!("{m}e{e}"),
-        }
-    }
-
-    /// Values on which a shortcut for decimal digits could go wrong, and many random ones.
-    fn hard_values() -> Vec<f64> {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
-        let mut xs = vec![
-            0.0,
-            -0.0,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::MIN_POSITIVE,
-            f64::MAX,
-            f64::MIN,
-            f64::EPSILON,
-            f64::from_bits(1),
-            f64::from_bits(0x000f_ffff_ffff_ffff),
-            9.9999995,
-            9.9999995f64.next_down(),
-            9.9999996,
-            0.99999995,
-            99999.995,
-            999999.95,
-            9999999.5,
-            99999995.0,
-            0.000099999995,
-            1.0000005,
-            1.00000050000001,
-            0.5,
-            1.5,
-            2.5,
-            0.125,
-            0.375,
-            12345675.0,
-            12345665.0,
-            1234567.5,
-            1234568.5,
-        ];
-        // Powers of ten over the whole range, and their neighbours.
-        for k in -325..=308 {
-            let p: f64 = format!("1e{k}").parse().unwrap();
-            xs.extend([p, p.next_up(), p.next_down(), 9.9999995 * p, 9.99999949 * p]);
-        }
-        // Decimal ties and near ties at every digit count: (n + 1/2) 10^e and neighbours.
-        for _ in 0..60_000 {
-            let digits = (next() % 9) as u32 + 1;
-            let lo = 10u64.pow(digits - 1);
-            let n = lo + next() % (9 * lo);
-            let e = (next() % 60) as i32 - 30;
-            let tie: f64 = format!("{n}5e{e}").parse().unwrap();
-            xs.extend([tie, tie.next_up(), tie.next_down()]);
-            // Carries: 99…95 10^e.
-            let nines: f64 = format!("{}5e{e}", lo * 10 - 1).parse().unwrap();
-            xs.extend([nines, nines.next_up(), nines.next_down()]);
-        }
-        // Exact binary ties (dyadic rationals) and small integers plus a half.
-        for _ in 0..20_000 {
-            let n = next() % (1 << 30);
-            let j = (next() % 40) as i32;
-            xs.push(n as f64 / 2f64.powi(j));
-            xs.push((next() % 100_000_000) as f64 + 0.5);
-        }
-        // Random bit patterns over every exponent, and random values of plot sizes.
-        for _ in 0..150_000 {
-            xs.push(f64::from_bits(next()));
-            let m = (next() >> 11) as f64 / (1u64 << 53) as f64;
-            let e = (next() % 50) as i32 - 25;
-            xs.push(m * 10f64.powi(e));
-        }
-        // Subnormals.
-        for _ in 0..5_000 {
-            xs.push(f64::from_bits(next() >> 12));
-        }
-        let negated: Vec<f64> = xs.iter().map(|x| -x).collect();
-        xs.extend(negated);
-        xs
-    }
-
-    /// The shortcut of [`sci_digits`] gives exactly what the exact formatting of `std` and
-    /// the string surgery did, for every number of significant digits.
-    #[test]
-    fn fast_decimal_parts_match_the_original() {
-        let xs = hard_values();
-        assert!(xs.len() > 500_000);
-        let mut fast = 0usize;
-        for (i, &x) in xs.iter().enumerate() {
-            let sig = i % 12 + 1;
-            for sig in [sig, SIGNIFICANT_DIGITS, 2] {
-                assert_eq!(
-                    decimal_parts_sig(x, sig),
-                    decimal_parts_slow(x, sig),
-                    "{x:e} ({:#x}) at {sig}",
-                    x.to_bits()
-                );
-            }
-            assert_eq!(
-                plot_number(x),
-                original_plot_number(x),
-                "{x:e} ({:#x})",
-                x.to_bits()
-            );
-            fast += usize::from(sci_digits(x.abs(), PLOT_DIGITS).is_some());
-        }
-        // The shortcut is the common path, not the exception.
-        assert!(fast > xs.len() / 4, "{fast} of {}", xs.len());
-    }
-
-    /// The digits of the shortcut are those of `{:.*e}` whenever it gives any.
-    #[test]
-    fn sci_digits_match_exact_formatting() {
-        for x in hard_values() {
-            for sig in 1..=MAX_FAST_DIGITS {
-                if let Some((n, e)) = sci_digits(x, sig) {
-                    let s = format!("{:.*e}", sig - 1, x);
-                    let (m, exp) = s.split_once('e').unwrap();
-                    assert_eq!(m.replace('.', ""), n.to_string(), "{x:e} at {sig}");
-                    assert_eq!(exp.parse::<i32>().unwrap(), e, "{x:e} at {sig}");
-                }
-            }
-        }
-        assert_eq!(sci_digits(0.299271873, 6), Some((299272, -1)));
-        assert_eq!(sci_digits(9.9999996, 7), Some((1000000, 1)));
-        assert_eq!(sci_digits(1.0000005, 7), None);
-    }
-
-    #[test]
-    fn plot_numbers() {
-        assert_eq!(plot_number(0.0), "0");
-        assert_eq!(plot_number(1.0), "1");
-        assert_eq!(plot_number(0.0166666666), "0.01666667");
-        assert_eq!(plot_number(10.0), "10");
-        assert_eq!(plot_number(1.5e-9), "1.5e-9");
-        assert_eq!(plot_number(-2.5), "-2.5");
     }
 }

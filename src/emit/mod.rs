@@ -6,7 +6,6 @@
 //! **Invariant:** emit does no algebra. Equations reach the templates already printed by the
 //! printers; numbers reach them already formatted; free text is already escaped for LaTeX.
 
-mod escape;
 mod files;
 mod html;
 mod latex_doc;
@@ -16,12 +15,10 @@ mod rust_code;
 mod sentence;
 mod steps_text;
 
-pub use escape::{escape_latex, escape_markdown, prose_latex};
+pub use crate::format::escape::{escape_latex, escape_markdown, prose_latex};
 pub use files::{collect_inputs, write_atomic};
 pub use html::index_html;
-pub use latex_doc::{
-    steps_fragment, unit_latex, worked_example, worked_example_checked, PLOT_SAMPLES,
-};
+pub use latex_doc::{steps_fragment, worked_example, worked_example_checked, PLOT_SAMPLES};
 pub use markdown::steps_document;
 pub use plot::{frequency_response_svg, response_svg, FREQUENCY_RESPONSE_ZETAS};
 pub use rust_code::solution_rs;

@@ -267,8 +267,8 @@ where
 {
     let curves = Curves::compute(d, samples)?;
     let duration = d.model.duration;
-    let q = display_symbol(&d.model.coordinate.symbol);
-    let unit = display_unit(&d.model.coordinate.unit);
+    let q = crate::format::names::display_symbol(&d.model.coordinate.symbol);
+    let unit = crate::format::unit::unicode(&d.model.coordinate.unit);
 
     let body = root
         .titled(&d.model.title, (FONT, 24).into_font())
@@ -911,7 +911,7 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
 }
 
 /// A quantity's name as plain text for an axis: `F_T/(Y*k)` → `F_T/(Y k)`, Greek names and
-/// subscripts as [`display_symbol`] writes them.
+/// subscripts as [`display_symbol`](crate::format::names::display_symbol) writes them.
 fn ratio_label(e: &Expr) -> String {
     let text = crate::print::text(e).replace('*', " ");
     let mut out = String::new();
@@ -922,7 +922,7 @@ fn ratio_label(e: &Expr) -> String {
             continue;
         }
         if !word.is_empty() {
-            out.push_str(&display_symbol(&word));
+            out.push_str(&crate::format::names::display_symbol(&word));
             word.clear();
         }
         if ch != '\0' {
@@ -932,130 +932,9 @@ fn ratio_label(e: &Expr) -> String {
     out
 }
 
-/// Greek letters spelled out, and their Unicode letters.
-const GREEK: &[(&str, char)] = &[
-    ("alpha", 'α'),
-    ("beta", 'β'),
-    ("gamma", 'γ'),
-    ("delta", 'δ'),
-    ("epsilon", 'ε'),
-    ("varepsilon", 'ϵ'),
-    ("zeta", 'ζ'),
-    ("eta", 'η'),
-    ("theta", 'θ'),
-    ("vartheta", 'ϑ'),
-    ("iota", 'ι'),
-    ("kappa", 'κ'),
-    ("lambda", 'λ'),
-    ("mu", 'μ'),
-    ("nu", 'ν'),
-    ("xi", 'ξ'),
-    ("pi", 'π'),
-    ("rho", 'ρ'),
-    ("sigma", 'σ'),
-    ("tau", 'τ'),
-    ("upsilon", 'υ'),
-    ("phi", 'φ'),
-    ("varphi", 'ϕ'),
-    ("chi", 'χ'),
-    ("psi", 'ψ'),
-    ("omega", 'ω'),
-    ("Gamma", 'Γ'),
-    ("Delta", 'Δ'),
-    ("Theta", 'Θ'),
-    ("Lambda", 'Λ'),
-    ("Xi", 'Ξ'),
-    ("Pi", 'Π'),
-    ("Sigma", 'Σ'),
-    ("Phi", 'Φ'),
-    ("Psi", 'Ψ'),
-    ("Omega", 'Ω'),
-];
-
-/// A symbol name for display: Greek names become Greek letters and a subscript (after an
-/// underscore, or trailing digits) becomes Unicode subscripts where they exist:
-/// `theta` → `θ`, `phi_1` → `φ₁`, `x2` → `x₂`, `q_left` → `q_left`.
-pub(crate) fn display_symbol(name: &str) -> String {
-    let (base, sub) = match name.find('_') {
-        Some(i) if i > 0 => (&name[..i], &name[i + 1..]),
-        _ => {
-            let digits = name.trim_end_matches(|c: char| c.is_ascii_digit());
-            if digits.is_empty() {
-                (name, "")
-            } else {
-                (digits, &name[digits.len()..])
-            }
-        }
-    };
-    let mut out = match GREEK.iter().find(|(n, _)| *n == base) {
-        Some((_, c)) => c.to_string(),
-        None => base.to_string(),
-    };
-    if sub.is_empty() {
-        return out;
-    }
-    match sub.chars().map(subscript).collect::<Option<String>>() {
-        Some(s) => out.push_str(&s),
-        None => {
-            out.push('_');
-            out.push_str(sub);
-        }
-    }
-    out
-}
-
-/// The Unicode subscript of a digit or of one of the letters that have one.
-fn subscript(c: char) -> Option<char> {
-    Some(match c {
-        '0'..='9' => char::from_u32(0x2080 + (c as u32 - '0' as u32))?,
-        'a' => 'ₐ',
-        'e' => 'ₑ',
-        'o' => 'ₒ',
-        'x' => 'ₓ',
-        'h' => 'ₕ',
-        'k' => 'ₖ',
-        'l' => 'ₗ',
-        'm' => 'ₘ',
-        'n' => 'ₙ',
-        'p' => 'ₚ',
-        's' => 'ₛ',
-        't' => 'ₜ',
-        _ => return None,
-    })
-}
-
-/// A unit for display: `^2` → `²`, `^3` → `³`, `*` → `·`.
-fn display_unit(unit: &str) -> String {
-    unit.trim()
-        .replace("^-1", "⁻¹")
-        .replace("^-2", "⁻²")
-        .replace("^2", "²")
-        .replace("^3", "³")
-        .replace('*', "·")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn symbols() {
-        assert_eq!(display_symbol("theta"), "θ");
-        assert_eq!(display_symbol("x"), "x");
-        assert_eq!(display_symbol("phi_1"), "φ₁");
-        assert_eq!(display_symbol("x2"), "x₂");
-        assert_eq!(display_symbol("omega_n"), "ωₙ");
-        assert_eq!(display_symbol("q_left"), "q_left");
-        assert_eq!(display_symbol("Theta"), "Θ");
-        assert_eq!(display_symbol("thetas"), "thetas");
-    }
-
-    #[test]
-    fn units() {
-        assert_eq!(display_unit("rad"), "rad");
-        assert_eq!(display_unit("m/s^2"), "m/s²");
-        assert_eq!(display_unit("N*m"), "N·m");
-    }
 
     #[test]
     fn thinning() {

@@ -2,10 +2,11 @@
 //! Markdown (GitHub's `$…$` math) and in HTML with MathML. The walk over the pieces is
 //! [`crate::print::sentence`]'s; this module only says how each kind of piece is set.
 
-use super::escape::{escape_latex, escape_markdown};
-use super::html::escape_html;
 use crate::expr::Expr;
-use crate::print::sentence::{plain_decimal, Markup};
+use crate::format::escape::escape_html;
+use crate::format::escape::{escape_latex, escape_markdown};
+use crate::format::number::plain as plain_decimal;
+use crate::print::sentence::Markup;
 use crate::steps::Op;
 
 /// LaTeX text with `$…$` math.
@@ -34,7 +35,7 @@ impl Markup for Latex {
         crate::print::latex(e)
     }
     fn decimal(&self, v: f64) -> String {
-        super::latex_doc::decimal(v)
+        crate::format::number::latex(v)
     }
     fn op(&self, op: Op) -> String {
         latex_op(op).to_string()
@@ -49,7 +50,7 @@ impl Markup for Latex {
         format!("${body}$")
     }
     fn unit(&self, unit: &str) -> String {
-        format!("\\,{}", super::latex_doc::unit_math(unit))
+        format!("\\,{}", crate::format::unit::latex_math(unit))
     }
 }
 
@@ -134,7 +135,7 @@ impl Markup for Html {
         format!("<math><mrow>{body}</mrow></math>")
     }
     fn unit(&self, unit: &str) -> String {
-        format!("<mtext>&#xA0;{}</mtext>", super::html::unit_text(unit))
+        format!("<mtext>&#xA0;{}</mtext>", crate::format::unit::html(unit))
     }
 }
 

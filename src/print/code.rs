@@ -3,10 +3,10 @@
 //! rest (signs, sums, products, quotients and their brackets), so both targets read a tree the
 //! same way.
 
-use super::names::greek_ascii;
 use super::prec::{bracketed, parenthesize, Doc, Prec, ROUND};
 use super::shape::{constant_last, signed_terms, Factor, Product};
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use crate::format::names::greek_ascii;
 use num_bigint::BigInt;
 use num_traits::{One, Signed};
 

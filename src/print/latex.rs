@@ -5,10 +5,11 @@
 //! `\left( \right)`, and `\cdot` between two factors when the second starts with a digit.
 
 use super::math::MathTarget;
-use super::names::{greek_latex, split_name};
 use super::prec::{Brackets, Doc, Prec};
 use super::shape::{reading_order, ReadingOrder};
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use crate::format::escape::escape_latex_math;
+use crate::format::names::{greek_latex, split_name};
 use num_bigint::BigInt;
 use std::collections::BTreeSet;
 use std::rc::Rc;
@@ -196,23 +197,5 @@ fn piece(p: &str) -> String {
     if single_letter || (!p.is_empty() && p.bytes().all(|b| b.is_ascii_digit())) {
         return p.to_string();
     }
-    format!("\\mathrm{{{}}}", escape(p))
-}
-
-/// Escapes the characters that are special to LaTeX.
-pub(crate) fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '\\' => out.push_str("\\backslash{}"),
-            '{' | '}' | '#' | '$' | '%' | '&' | '_' => {
-                out.push('\\');
-                out.push(c);
-            }
-            '^' => out.push_str("\\hat{}"),
-            '~' => out.push_str("\\sim{}"),
-            _ => out.push(c),
-        }
-    }
-    out
+    format!("\\mathrm{{{}}}", escape_latex_math(p))
 }

@@ -11,10 +11,11 @@
 //! elements is escaped for XML (`& < > "`).
 
 use super::math::MathTarget;
-use super::names::{greek_letter, split_name};
 use super::prec::{Brackets, Doc, Prec};
 use super::shape::{reading_order, ReadingOrder};
 use crate::expr::{Expr, Func, Rational, Symbol};
+use crate::format::escape::escape_html;
+use crate::format::names::{greek_letter, split_name};
 use num_bigint::BigInt;
 use num_traits::Signed;
 use std::collections::BTreeSet;
@@ -267,22 +268,7 @@ fn piece(p: &str) -> String {
     if !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()) {
         return format!("<mn>{p}</mn>");
     }
-    format!("<mi>{}</mi>", escape(p))
-}
-
-/// Escapes the characters that are special in XML and HTML text.
-pub(crate) fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            _ => out.push(c),
-        }
-    }
-    out
+    format!("<mi>{}</mi>", escape_html(p))
 }
 
 #[cfg(test)]
@@ -471,6 +457,9 @@ mod tests {
 
     #[test]
     fn escapes_text() {
-        assert_eq!(escape("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");
+        assert_eq!(
+            escape_html("a<b & \"c\">"),
+            "a&lt;b &amp; &quot;c&quot;&gt;"
+        );
     }
 }

@@ -17,7 +17,6 @@ mod js;
 mod latex;
 mod math;
 mod mathml;
-mod names;
 mod prec;
 mod rust;
 pub mod sentence;

@@ -29,20 +29,6 @@ pub trait Markup {
     fn unit(&self, unit: &str) -> String;
 }
 
-/// The decimal of an exact number when [`plain_decimal`] shows it exactly (`0.002`, `2e11`).
-pub fn exact_decimal(q: &crate::expr::Rational) -> Option<f64> {
-    let v = num_traits::ToPrimitive::to_f64(q)?;
-    let text = plain_decimal(v);
-    let (mantissa, exp) = match text.split_once('e') {
-        Some((m, e)) => (m, e.parse::<i32>().ok()?),
-        None => (text.as_str(), 0),
-    };
-    let back = crate::expr::parse_decimal(mantissa.trim_start_matches('-')).ok()?
-        * crate::expr::Rational::from_integer(10.into()).pow(exp);
-    let back = if v < 0.0 { -back } else { back };
-    (&back == q).then_some(v)
-}
-
 /// The body of one operand.
 fn operand(m: &impl Markup, o: &Operand) -> String {
     match o {
@@ -79,7 +65,7 @@ fn operand(m: &impl Markup, o: &Operand) -> String {
         }
         Operand::Quantity(value, unit) => {
             let body = match value.as_ref() {
-                Operand::Expr(e) => match e.as_num().and_then(exact_decimal) {
+                Operand::Expr(e) => match e.as_num().and_then(crate::format::number::exact) {
                     Some(v) => m.decimal(v),
                     None => m.expr(e),
                 },
@@ -124,34 +110,6 @@ pub fn condition(m: &impl Markup, c: &Condition) -> String {
         .join(&m.prose(" and "))
 }
 
-/// A decimal with six significant digits, trailing zeros dropped, and an exponent (`1.5e-7`)
-/// outside `[1e-4, 1e6)`.
-pub fn plain_decimal(v: f64) -> String {
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    if v == 0.0 {
-        return "0".to_string();
-    }
-    let sci = format!("{v:.5e}");
-    let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
-    let exp: i32 = exp.parse().unwrap_or(0);
-    if (-4..6).contains(&exp) {
-        let decimals = usize::try_from(5 - exp).unwrap_or(0);
-        trim_zeros(&format!("{v:.decimals$}"))
-    } else {
-        format!("{}e{exp}", trim_zeros(mantissa))
-    }
-}
-
-fn trim_zeros(s: &str) -> String {
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s.to_string()
-    }
-}
-
 /// Plain text: prose as it is, mathematics in the input language, names in backquotes.
 pub struct Plain;
 
@@ -166,7 +124,7 @@ impl Markup for Plain {
         super::text(e)
     }
     fn decimal(&self, v: f64) -> String {
-        plain_decimal(v)
+        crate::format::number::plain(v)
     }
     fn op(&self, op: Op) -> String {
         format!(" {} ", op.text())
@@ -230,13 +188,5 @@ mod tests {
             Formula::rel(Expr::var("zeta"), Op::Approx, 0.0707106781).to_string(),
             "zeta ≈ 0.0707107"
         );
-    }
-
-    #[test]
-    fn decimals_keep_six_significant_digits() {
-        assert_eq!(plain_decimal(0.0707106781), "0.0707107");
-        assert_eq!(plain_decimal(1.0), "1");
-        assert_eq!(plain_decimal(-2.5e-7), "-2.5e-7");
-        assert_eq!(plain_decimal(123456789.0), "1.23457e8");
     }
 }

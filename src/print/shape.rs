@@ -212,7 +212,7 @@ impl ReadingOrder {
             return (1, i);
         }
         (
-            2 + u8::from(!super::names::split_name(name).subs.is_empty()),
+            2 + u8::from(!crate::format::names::split_name(name).subs.is_empty()),
             0,
         )
     }

@@ -37,7 +37,7 @@ pub fn unit_of(q: &Quantity, unit: &str) -> String {
         Quantity::DampingRatio => String::new(),
         Quantity::Phase => "rad".into(),
         Quantity::Amplitude | Quantity::PositionAt { .. } | Quantity::Peak => unit.into(),
-        Quantity::VelocityAt { .. } => format!("{unit}/s"),
+        Quantity::VelocityAt { .. } => crate::format::unit::rate(unit),
     }
 }
 

@@ -352,7 +352,7 @@ fn evaluate_choice(base: &Model, choice: &[u64], asked: &[Asked], min_distance: 
         if (w.abs() / wn - 1.0).abs() < min_distance {
             return Outcome::Rejected(format!(
                 "within {}% of resonance",
-                crate::print::sentence::plain_decimal(100.0 * min_distance)
+                crate::format::number::plain(100.0 * min_distance)
             ));
         }
     }
@@ -639,7 +639,7 @@ pub fn generate(
                 qs.push(Quantity::Amplitude);
             }
             qs.push(Quantity::PositionAt {
-                text: crate::print::sentence::plain_decimal(model.duration),
+                text: crate::format::number::plain(model.duration),
                 t: end,
             });
             qs.into_iter()

@@ -4,7 +4,8 @@
 //! no algebra: formulas arrive printed and numbers as `f64`s.
 
 use super::{Asked, Value, VariantSet};
-use crate::emit::{escape_latex, unit_latex, write_atomic, EmitError};
+use crate::emit::{escape_latex, write_atomic, EmitError};
+use crate::format::unit::{self, latex_text as unit_latex};
 use crate::model::Quantity;
 use indexmap::IndexMap;
 use quick_xml::events::{BytesCData, BytesDecl, BytesText, Event};
@@ -20,7 +21,7 @@ pub struct Files(pub Vec<(&'static str, Vec<u8>)>);
 
 /// A decimal with six significant digits for reading, as LaTeX math (`1.5 \times 10^{-7}`).
 fn latex_number(v: f64) -> String {
-    let s = crate::print::sentence::plain_decimal(v);
+    let s = crate::format::number::plain(v);
     match s.split_once('e') {
         Some((m, e)) => format!("{m} \\times 10^{{{e}}}"),
         None => s,
@@ -64,7 +65,7 @@ fn ask_sentence(
         ),
         Quantity::Peak => format!(
             "the largest $|{q}(t)|$ for $0 \\le t \\le {}$~s",
-            crate::print::sentence::plain_decimal(duration)
+            crate::format::number::plain(duration)
         ),
     };
     format!("{what}{unit}")
@@ -286,7 +287,7 @@ fn tex_context(set: &VariantSet) -> Tex {
             rows.push(Row {
                 symbol: format!("{}(0)", st.q_dot),
                 value: v.initial[1].latex.clone(),
-                unit: unit_latex(&format!("{}/s", st.unit)),
+                unit: unit_latex(&unit::rate(&st.unit)),
                 about: "initial velocity".into(),
             });
             let answers = set
@@ -445,12 +446,15 @@ pub fn quiz(set: &VariantSet) -> Result<String, EmitError> {
                     let what = ask_sentence(a, &st.q, &st.q_dot, set.duration, rotation, false);
                     let html = format!(
                         "<p>{}</p>{table}<p>Find {}. Give the number in {}.</p>",
-                        html_escape(&format!("{}, variant {}.", set.title, v.id)),
+                        crate::format::escape::escape_html(&format!(
+                            "{}, variant {}.",
+                            set.title, v.id
+                        )),
                         latex_prose_to_html(&what),
                         if a.unit.is_empty() {
                             "plain numbers (it has no unit)".to_string()
                         } else {
-                            html_escape(&a.unit)
+                            crate::format::escape::escape_html(&a.unit)
                         }
                     );
                     let tolerance = relative * x.abs();
@@ -507,12 +511,6 @@ pub fn quiz(set: &VariantSet) -> Result<String, EmitError> {
     Ok(s)
 }
 
-fn html_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
 /// LaTeX prose with `$...$` math as HTML with MathJax's `\(...\)` (Moodle's MathJax filter
 /// sets it); `~` is a space.
 fn latex_prose_to_html(s: &str) -> String {
@@ -545,11 +543,11 @@ fn html_table(set: &VariantSet, v: &super::Variant) -> String {
         rows.push_str(&format!(
             "<tr><td>\\({symbol}\\)</td><td>\\({}\\)</td><td>{}</td><td>{}</td></tr>",
             p.value.latex,
-            html_escape(unit),
-            html_escape(about)
+            crate::format::escape::escape_html(unit),
+            crate::format::escape::escape_html(about)
         ));
     }
-    for (i, (name, unit)) in [("(0)", st.unit.clone()), ("(0)", format!("{}/s", st.unit))]
+    for (i, (name, unit)) in [("(0)", st.unit.clone()), ("(0)", unit::rate(&st.unit))]
         .into_iter()
         .enumerate()
     {
@@ -557,7 +555,7 @@ fn html_table(set: &VariantSet, v: &super::Variant) -> String {
         rows.push_str(&format!(
             "<tr><td>\\({symbol}{name}\\)</td><td>\\({}\\)</td><td>{}</td><td>initial {}</td></tr>",
             v.initial[i].latex,
-            html_escape(&unit),
+            crate::format::escape::escape_html(&unit),
             if i == 0 { "position" } else { "velocity" }
         ));
     }

@@ -140,6 +140,58 @@ pub(crate) fn split_name(name: &str) -> NameParts<'_> {
     }
 }
 
+/// A symbol name for display: Greek names become Greek letters and a subscript (after an
+/// underscore, or trailing digits) becomes Unicode subscripts where they exist:
+/// `theta` → `θ`, `phi_1` → `φ₁`, `x2` → `x₂`, `q_left` → `q_left`.
+pub fn display_symbol(name: &str) -> String {
+    let (base, sub) = match name.find('_') {
+        Some(i) if i > 0 => (&name[..i], &name[i + 1..]),
+        _ => {
+            let digits = name.trim_end_matches(|c: char| c.is_ascii_digit());
+            if digits.is_empty() {
+                (name, "")
+            } else {
+                (digits, &name[digits.len()..])
+            }
+        }
+    };
+    let mut out = match greek_letter(base) {
+        Some(c) => c.to_string(),
+        None => base.to_string(),
+    };
+    if sub.is_empty() {
+        return out;
+    }
+    match sub.chars().map(subscript).collect::<Option<String>>() {
+        Some(s) => out.push_str(&s),
+        None => {
+            out.push('_');
+            out.push_str(sub);
+        }
+    }
+    out
+}
+
+/// The Unicode subscript of a digit or of one of the letters that have one.
+fn subscript(c: char) -> Option<char> {
+    Some(match c {
+        '0'..='9' => char::from_u32(0x2080 + (c as u32 - '0' as u32))?,
+        'a' => 'ₐ',
+        'e' => 'ₑ',
+        'o' => 'ₒ',
+        'x' => 'ₓ',
+        'h' => 'ₕ',
+        'k' => 'ₖ',
+        'l' => 'ₗ',
+        'm' => 'ₘ',
+        'n' => 'ₙ',
+        'p' => 'ₚ',
+        's' => 'ₛ',
+        't' => 'ₜ',
+        _ => return None,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -204,5 +256,17 @@ mod tests {
         assert_eq!(greek_letter("omega"), Some('ω'));
         assert_eq!(greek_letter("Ω"), Some('Ω'));
         assert_eq!(greek_letter("omegas"), None);
+    }
+
+    #[test]
+    fn symbols() {
+        assert_eq!(display_symbol("theta"), "θ");
+        assert_eq!(display_symbol("x"), "x");
+        assert_eq!(display_symbol("phi_1"), "φ₁");
+        assert_eq!(display_symbol("x2"), "x₂");
+        assert_eq!(display_symbol("omega_n"), "ωₙ");
+        assert_eq!(display_symbol("q_left"), "q_left");
+        assert_eq!(display_symbol("Theta"), "Θ");
+        assert_eq!(display_symbol("thetas"), "thetas");
     }
 }

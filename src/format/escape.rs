@@ -1,11 +1,15 @@
-//! Escaping free text (titles, labels, descriptions, step sentences) for LaTeX and Markdown.
+//! Escaping free text (titles, labels, descriptions, step sentences) for LaTeX, Markdown and
+//! HTML.
 //!
 //! Equations never pass through here: they are printed by [`crate::print`]. What does pass
 //! through is text a user or the engine wrote, which may contain LaTeX's special characters
 //! (`\ & % $ # _ { } ~ ^`), the few Unicode symbols the engine's sentences use (`≈ ± − ∂ ′`,
 //! dashes, Greek letters) and backquoted code.
 
-/// Unicode characters the engine's sentences (or a user's text) use, with their LaTeX.
+use super::names::greek_latex;
+
+/// Unicode characters the engine's sentences (or a user's text) use, with their LaTeX; Greek
+/// letters come from the one table, [`greek_latex`].
 /// Everything else outside ASCII and the Latin letters of T1 fonts becomes `[U+XXXX]`, so
 /// that pdflatex never stops on an unknown character.
 const UNICODE: &[(char, &str)] = &[
@@ -36,36 +40,6 @@ const UNICODE: &[(char, &str)] = &[
     ('”', "''"),
     ('…', "\\ldots{}"),
     ('\u{a0}', "~"),
-    ('α', "$\\alpha$"),
-    ('β', "$\\beta$"),
-    ('γ', "$\\gamma$"),
-    ('δ', "$\\delta$"),
-    ('ε', "$\\epsilon$"),
-    ('ζ', "$\\zeta$"),
-    ('η', "$\\eta$"),
-    ('θ', "$\\theta$"),
-    ('κ', "$\\kappa$"),
-    ('λ', "$\\lambda$"),
-    ('μ', "$\\mu$"),
-    ('ν', "$\\nu$"),
-    ('ξ', "$\\xi$"),
-    ('π', "$\\pi$"),
-    ('ρ', "$\\rho$"),
-    ('σ', "$\\sigma$"),
-    ('τ', "$\\tau$"),
-    ('φ', "$\\phi$"),
-    ('χ', "$\\chi$"),
-    ('ψ', "$\\psi$"),
-    ('ω', "$\\omega$"),
-    ('Γ', "$\\Gamma$"),
-    ('Δ', "$\\Delta$"),
-    ('Θ', "$\\Theta$"),
-    ('Λ', "$\\Lambda$"),
-    ('Π', "$\\Pi$"),
-    ('Σ', "$\\Sigma$"),
-    ('Φ', "$\\Phi$"),
-    ('Ψ', "$\\Psi$"),
-    ('Ω', "$\\Omega$"),
 ];
 
 /// Escapes text for LaTeX text mode (also valid inside `\text{…}` in math mode).
@@ -93,8 +67,11 @@ pub fn escape_latex(text: &str) -> String {
             c if c.is_ascii() => out.push(c),
             c => match UNICODE.iter().find(|(u, _)| *u == c) {
                 Some((_, tex)) => out.push_str(tex),
-                None if is_t1_letter(c) => out.push(c),
-                None => out.push_str(&format!("[U+{:04X}]", u32::from(c))),
+                None => match greek_latex(c.encode_utf8(&mut [0; 4])) {
+                    Some(tex) => out.push_str(&format!("${tex}$")),
+                    None if is_t1_letter(c) => out.push(c),
+                    None => out.push_str(&format!("[U+{:04X}]", u32::from(c))),
+                },
             },
         }
     }
@@ -159,6 +136,41 @@ pub fn escape_markdown(text: &str) -> String {
             continue;
         }
         out.push(c);
+    }
+    out
+}
+
+/// Escapes text for HTML (element content and quoted attribute values).
+pub fn escape_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c if c.is_control() && c != '\n' => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Escapes the characters that are special to LaTeX inside `\mathrm{…}` in math mode.
+pub fn escape_latex_math(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '\\' => out.push_str("\\backslash{}"),
+            '{' | '}' | '#' | '$' | '%' | '&' | '_' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '^' => out.push_str("\\hat{}"),
+            '~' => out.push_str("\\sim{}"),
+            _ => out.push(c),
+        }
     }
     out
 }
