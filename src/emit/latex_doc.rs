@@ -148,22 +148,8 @@ fn is_constant(e: &Expr) -> bool {
 
 // ----- equations -----------------------------------------------------------------------------
 
-/// Which template a row or a step is serialised for: each reads only some of the fields, and
-/// only those go into its context (serialising into a tera context copies every string). A
-/// template that reads another field has to be given it here.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub(super) enum View {
-    /// The worked example (`latex/worked_example.tex.tera`).
-    #[default]
-    Document,
-    /// The LaTeX step log (`latex/steps.tex.tera`).
-    LatexLog,
-    /// The Markdown step log (`markdown/steps.md.tera`).
-    Markdown,
-}
-
 /// One line of an aligned display: `lhs &= rhs` with an optional module tag.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub(super) struct Row {
     /// The left side.
     pub lhs: String,
@@ -181,8 +167,6 @@ pub(super) struct Row {
     /// True when `lines` hold the whole equation, `lhs`, the relation and `rhs`, because the
     /// left side is too wide to stand before the alignment point.
     pub whole: bool,
-    /// The template it is serialised for.
-    pub view: View,
 }
 
 impl Row {
@@ -197,34 +181,7 @@ impl Row {
             rel,
             rhs,
             tag,
-            view: View::Document,
         }
-    }
-}
-
-impl Serialize for Row {
-    /// The fields its template reads: `lhs rel rhs_read tag lines` in the worked example,
-    /// `lhs rhs lines` in the LaTeX step log, `lhs rhs` in the Markdown one.
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct;
-        let mut st = serializer.serialize_struct("Row", 6)?;
-        st.serialize_field("lhs", &self.lhs)?;
-        match self.view {
-            View::Document => {
-                st.serialize_field("rel", self.rel)?;
-                st.serialize_field("rhs_read", &self.rhs_read)?;
-                st.serialize_field("tag", &self.tag)?;
-                st.serialize_field("lines", &self.lines)?;
-                st.serialize_field("whole", &self.whole)?;
-            }
-            View::LatexLog => {
-                st.serialize_field("rhs", &self.rhs)?;
-                st.serialize_field("lines", &self.lines)?;
-                st.serialize_field("whole", &self.whole)?;
-            }
-            View::Markdown => st.serialize_field("rhs", &self.rhs)?,
-        }
-        st.end()
     }
 }
 
@@ -485,7 +442,6 @@ fn row(e: &Equation) -> Row {
         rhs,
         rhs_read,
         tag: None,
-        view: View::Document,
     }
 }
 
@@ -650,7 +606,7 @@ fn freq_ctx(f: &FrequencyCase) -> FreqCtx {
 }
 
 /// One step, ready for a template.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub(super) struct StepCtx {
     /// 1-based position in the log.
     pub number: usize,
@@ -667,43 +623,6 @@ pub(super) struct StepCtx {
     /// The equations for the LaTeX step log of a damped system, in runs that fit the line
     /// (empty otherwise).
     pub blocks: Vec<Block>,
-    /// The template it is serialised for.
-    pub view: View,
-}
-
-impl StepCtx {
-    /// Serialises the step and its rows for `view`.
-    fn set_view(&mut self, view: View) {
-        self.view = view;
-        let block_rows = self.blocks.iter_mut().flat_map(|b| b.math.iter_mut());
-        for r in self.rows.iter_mut().chain(block_rows) {
-            r.view = view;
-        }
-    }
-}
-
-impl Serialize for StepCtx {
-    /// The fields its template reads: `rule text rows` in the worked example (whose step
-    /// macro reads no more), `rule condition text cites rows blocks` in the LaTeX step log,
-    /// `number rule condition text cites rows` in the Markdown one.
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct;
-        let mut st = serializer.serialize_struct("StepCtx", 6)?;
-        if self.view == View::Markdown {
-            st.serialize_field("number", &self.number)?;
-        }
-        st.serialize_field("rule", self.rule)?;
-        st.serialize_field("text", &self.text)?;
-        if self.view != View::Document {
-            st.serialize_field("condition", &self.condition)?;
-            st.serialize_field("cites", &self.cites)?;
-        }
-        st.serialize_field("rows", &self.rows)?;
-        if self.view == View::LatexLog {
-            st.serialize_field("blocks", &self.blocks)?;
-        }
-        st.end()
-    }
 }
 
 /// A run of the equations of a step for the LaTeX step log: aligned math whose lines are
@@ -831,7 +750,6 @@ fn step_ctx(number: usize, s: &Step, target: Target, cite: bool, memo: &StepRows
         cites,
         rows: memo.get(number, s, cite),
         blocks: Vec::new(),
-        view: View::Document,
     }
 }
 
@@ -896,10 +814,6 @@ impl StepLogCtx {
                 if target == Target::Latex {
                     step.blocks = blocks(&s.equations);
                 }
-                step.set_view(match target {
-                    Target::Latex => View::LatexLog,
-                    Target::Markdown => View::Markdown,
-                });
                 last.steps.push(step);
             }
         }
