@@ -2,7 +2,7 @@
 //! grouped by stage, each with its rule id in code font, its sentence, its condition and its
 //! equations as `$$…$$` display math (which GitHub renders).
 
-use super::latex_doc::{StepLogCtx, StepRows, Target};
+use super::step_log::{StepLogCtx, StepRows, Target};
 use super::{EmitError, Templates};
 use crate::derive::Derivation;
 

@@ -8,17 +8,18 @@
 
 mod files;
 mod html;
-mod latex_doc;
+mod latex;
 mod markdown;
 mod plot;
 mod rust_code;
 mod sentence;
+mod step_log;
 mod steps_text;
 
 pub use crate::format::escape::{escape_latex, escape_markdown, prose_latex};
 pub use files::{collect_inputs, write_atomic};
 pub use html::index_html;
-pub use latex_doc::{steps_fragment, worked_example, worked_example_checked, PLOT_SAMPLES};
+pub use latex::{steps_fragment, worked_example, worked_example_checked, PLOT_SAMPLES};
 pub use markdown::steps_document;
 pub use plot::{frequency_response_svg, response_svg, FREQUENCY_RESPONSE_ZETAS};
 pub use rust_code::solution_rs;
@@ -78,11 +79,11 @@ pub enum Cases {
 /// The embedded template files: (name, text).
 const TEMPLATE_FILES: &[(&str, &str)] = &[
     (
-        latex_doc::WORKED_TEMPLATE,
+        latex::WORKED_TEMPLATE,
         include_str!("../../templates/latex/worked_example.tex.tera"),
     ),
     (
-        latex_doc::STEPS_TEMPLATE,
+        latex::STEPS_TEMPLATE,
         include_str!("../../templates/latex/steps.tex.tera"),
     ),
     (
@@ -165,7 +166,7 @@ pub fn steps_markdown(d: &Derivation) -> String {
 
 /// The steps as a LaTeX fragment.
 pub fn steps_latex(d: &Derivation) -> String {
-    in_reading_order(d, || latex_doc::steps_latex(d))
+    in_reading_order(d, || latex::steps_latex(d))
 }
 
 /// The numerical check of a derivation with numbers (`None` without them); its failure is
@@ -198,11 +199,11 @@ pub fn text_artifacts(
     check: Option<&Result<crate::verify::Report, String>>,
 ) -> Result<TextArtifacts, EmitError> {
     in_reading_order(d, || {
-        let memo = latex_doc::StepRows::new(d);
+        let memo = step_log::StepRows::new(d);
         Ok(TextArtifacts {
             json: json(d),
             solution_rs: solution_rs(d, templates)?,
-            worked_example: latex_doc::worked_example_with_check(d, templates, check, &memo)?,
+            worked_example: latex::worked_example_with_check(d, templates, check, &memo)?,
             steps_md: markdown::steps_document_with(d, templates, &memo)?,
         })
     })
