@@ -25,6 +25,7 @@ use crate::parse::Span;
 use crate::sentence;
 use crate::solve::quasi::QuasiPolynomial;
 use crate::solve::{self, Case, Problem, SolveError};
+use crate::steps::lagrange::Partial;
 use crate::steps::{Equation, Formula, Inline, Op, Rule, Sentence, Stage, StepLog};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -1014,14 +1015,17 @@ fn equation_pieces(
             let mut eqs = vec![
                 Equation::new(Expr::var("T"), kinetic.expr.clone()),
                 Equation::new(Expr::var("V"), potential.expr.clone()),
-                Equation::new(Expr::var(&format!("dT/d{q}'")), dt_dqp),
-                Equation::new(Expr::var(&format!("d/dt(dT/d{q}')")), ddt),
-                Equation::new(Expr::var(&format!("dT/d{q}")), dt_dq),
-                Equation::new(Expr::var(&format!("dV/d{q}")), dv_dq),
+                Equation::new(Expr::var(&Partial::KINETIC_VELOCITY.name(q)), dt_dqp),
+                Equation::new(Expr::var(&Partial::KINETIC_RATE.name(q)), ddt),
+                Equation::new(Expr::var(&Partial::KINETIC_COORDINATE.name(q)), dt_dq),
+                Equation::new(Expr::var(&Partial::POTENTIAL.name(q)), dv_dq),
             ];
             if let Some(d) = dissipation {
                 let dd = d.expr.diff(&qs[1])?;
-                eqs.push(Equation::new(Expr::var(&format!("dD/d{q}'")), dd.clone()));
+                eqs.push(Equation::new(
+                    Expr::var(&Partial::DISSIPATION.name(q)),
+                    dd.clone(),
+                ));
                 lhs.push(Term {
                     label: "dissipation".into(),
                     expr: dd,
@@ -1032,12 +1036,12 @@ fn equation_pieces(
             eqs.push(Equation::new(Expr::var("Q"), rhs_e));
             // The equation in the names of the rows below (`dT/dq'`, ...).
             let mut sides = vec![
-                Expr::var(&format!("d/dt(dT/d{q}')")),
-                Expr::neg(&Expr::var(&format!("dT/d{q}"))),
-                Expr::var(&format!("dV/d{q}")),
+                Expr::var(&Partial::KINETIC_RATE.name(q)),
+                Expr::neg(&Expr::var(&Partial::KINETIC_COORDINATE.name(q))),
+                Expr::var(&Partial::POTENTIAL.name(q)),
             ];
             if dissipation.is_some() {
-                sides.push(Expr::var(&format!("dD/d{q}'")));
+                sides.push(Expr::var(&Partial::DISSIPATION.name(q)));
             }
             let mut text = sentence![
                 "Lagrange's equation ",

@@ -56,6 +56,7 @@ use crate::format::{number, unit};
 use crate::model::{Approximation, Motion, Parameter, System, Term};
 use crate::print::{self, js_ident};
 use crate::response::Plan;
+use crate::steps::lagrange::Partial;
 use crate::steps::{Condition, Equation, Rule, Stage, Step};
 use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
@@ -727,11 +728,12 @@ fn response_block(q: &str, response: &Expr) -> String {
     ))
 }
 
-fn stage_title(stage: Stage) -> (&'static str, &'static str) {
+/// The id of a stage's section on the page.
+fn stage_id(stage: Stage) -> &'static str {
     match stage {
-        Stage::Model => ("Equation of motion", "steps-model"),
-        Stage::General => ("General solution", "steps-general"),
-        Stage::Numeric => ("With the numbers", "steps-numeric"),
+        Stage::Model => "steps-model",
+        Stage::General => "steps-general",
+        Stage::Numeric => "steps-numeric",
     }
 }
 
@@ -742,7 +744,7 @@ fn stages(d: &Derivation) -> Vec<StageContext> {
     for (i, s) in d.steps.steps().iter().enumerate() {
         if current != Some(s.stage) {
             current = Some(s.stage);
-            let (title, id) = stage_title(s.stage);
+            let (title, id) = (s.stage.title(), stage_id(s.stage));
             // A stage that comes back (the log ends in the model stage) keeps a unique id.
             let id = if out.iter().any(|st| st.id == id) {
                 ""
@@ -789,27 +791,19 @@ fn step_context(s: &Step, q: &str) -> StepContext {
     }
 }
 
-/// MathML for the left sides of the Lagrange step (named `dT/dq'`, …).
+/// The MathML of a row of the Lagrange step named for a partial derivative (`dT/dq'`).
 fn lagrange_label(name: &str, q: &str) -> Option<String> {
-    let qt = q_mathml(q, 0);
-    let qd = q_mathml(q, 1);
-    let partial = |f: &str, x: &str| {
-        format!("<mfrac><mrow><mo>∂</mo><mi>{f}</mi></mrow><mrow><mo>∂</mo>{x}</mrow></mfrac>")
-    };
-    let table = [
-        (format!("dT/d{q}'"), partial("T", &qd)),
-        (
-            format!("d/dt(dT/d{q}')"),
-            format!(
-                "<mrow><mfrac><mi>d</mi><mrow><mi>d</mi><mi>t</mi></mrow></mfrac>{}</mrow>",
-                partial("T", &qd)
-            ),
-        ),
-        (format!("dT/d{q}"), partial("T", &qt)),
-        (format!("dV/d{q}"), partial("V", &qt)),
-        (format!("dD/d{q}'"), partial("D", &qd)),
-    ];
-    table.into_iter().find(|(n, _)| n == name).map(|(_, l)| l)
+    let p = Partial::named(name, q)?;
+    let x = q_mathml(q, u8::from(p.velocity));
+    let partial = format!(
+        "<mfrac><mrow><mo>∂</mo><mi>{}</mi></mrow><mrow><mo>∂</mo>{x}</mrow></mfrac>",
+        p.energy
+    );
+    Some(if p.time_derivative {
+        format!("<mrow><mfrac><mi>d</mi><mrow><mi>d</mi><mi>t</mi></mrow></mfrac>{partial}</mrow>")
+    } else {
+        partial
+    })
 }
 
 // ---------------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ use crate::format::escape::escape_latex;
 use crate::print::latex;
 use crate::print::sentence::sentence;
 use crate::solve::{FrequencyCase, Regime};
-use crate::steps::{Equation, Stage, Step};
+use crate::steps::{Equation, Step};
 use serde::Serialize;
 use std::cell::OnceCell;
 
@@ -253,7 +253,7 @@ impl StepLogCtx {
             if current != Some(s.stage) {
                 current = Some(s.stage);
                 stages.push(StageCtx {
-                    title: stage_title(s.stage),
+                    title: s.stage.title(),
                     offset: i,
                     steps: Vec::new(),
                 });
@@ -281,13 +281,5 @@ impl StepLogCtx {
                 .and_then(|i| d.general[i].condition.as_ref())
                 .map(condition_latex),
         }
-    }
-}
-
-pub(super) fn stage_title(stage: Stage) -> &'static str {
-    match stage {
-        Stage::Model => "Equation of motion",
-        Stage::General => "General solution",
-        Stage::Numeric => "With the numbers",
     }
 }

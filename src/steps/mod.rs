@@ -7,6 +7,8 @@
 //! ([`crate::print::sentence`]) and never parses text back. Printers and templates decide how
 //! steps look; this module only records them.
 
+pub mod lagrange;
+
 use crate::expr::Expr;
 use serde::Serialize;
 
@@ -153,6 +155,17 @@ pub enum Stage {
     General,
     /// The file's numbers.
     Numeric,
+}
+
+impl Stage {
+    /// The heading of the stage in every step log.
+    pub fn title(self) -> &'static str {
+        match self {
+            Stage::Model => "Equation of motion",
+            Stage::General => "General solution",
+            Stage::Numeric => "With the numbers",
+        }
+    }
 }
 
 /// A relation between two sides of a [`Formula`].

@@ -2,6 +2,7 @@
 //! with the numbers, the check and the other cases.
 
 use super::*;
+use crate::steps::lagrange::Partial;
 
 /// A labelled force, moment or generalised force.
 #[derive(Debug, Serialize)]
@@ -722,36 +723,17 @@ impl WorkedExample {
     }
 }
 
-/// LaTeX labels for the left sides of the Lagrange step (named `T`, `dT/dq'`, …).
+/// The LaTeX of a row of the Lagrange step named for a partial derivative (`dT/dq'` gives
+/// `\frac{\partial T}{\partial \dot{q}}`).
 pub(super) fn lagrange_label(name: &str, q: &str) -> Option<String> {
-    let qt = sym_latex(q, 0);
-    let qd = sym_latex(q, 1);
-    let table = [
-        ("T".to_string(), "T".to_string()),
-        ("V".to_string(), "V".to_string()),
-        ("Q".to_string(), "Q".to_string()),
-        (
-            format!("dT/d{q}'"),
-            format!("\\frac{{\\partial T}}{{\\partial {qd}}}"),
-        ),
-        (
-            format!("d/dt(dT/d{q}')"),
-            format!("\\frac{{d}}{{dt}} \\frac{{\\partial T}}{{\\partial {qd}}}"),
-        ),
-        (
-            format!("dT/d{q}"),
-            format!("\\frac{{\\partial T}}{{\\partial {qt}}}"),
-        ),
-        (
-            format!("dV/d{q}"),
-            format!("\\frac{{\\partial V}}{{\\partial {qt}}}"),
-        ),
-        (
-            format!("dD/d{q}'"),
-            format!("\\frac{{\\partial D}}{{\\partial {qd}}}"),
-        ),
-    ];
-    table.into_iter().find(|(n, _)| n == name).map(|(_, l)| l)
+    let p = Partial::named(name, q)?;
+    let x = sym_latex(q, u8::from(p.velocity));
+    let partial = format!("\\frac{{\\partial {}}}{{\\partial {x}}}", p.energy);
+    Some(if p.time_derivative {
+        format!("\\frac{{d}}{{dt}} {partial}")
+    } else {
+        partial
+    })
 }
 
 pub(super) fn eom_ctx(d: &Derivation) -> EomCtx {
