@@ -98,6 +98,41 @@ fn gravity_through_a_parameter_is_gravity() {
     );
 }
 
+/// A pendulum's spring is drawn when its stiffness has a part gravity does not give: the
+/// spring-pendulums (from forces and from energies) have one, the same pendulum without its
+/// spring term has none, and the page and the worked example draw it only then.
+#[test]
+fn a_pendulum_has_a_spring_only_when_its_stiffness_says_so() {
+    for name in [
+        "spring_pendulum",
+        "spring_pendulum_energy",
+        "damped_pendulum",
+    ] {
+        let (path, text) = bundled(name);
+        let d = derive(&path, &text);
+        assert!(sketch(&d).spring, "{name}");
+        let page = harmonic::emit::index_html(&d, &harmonic::emit::Templates::new().unwrap())
+            .expect("page");
+        assert!(page.contains("<path id=\"spring\""), "{name}");
+    }
+    let (path, text) = bundled("spring_pendulum");
+    let line = "  { label = \"spring\", expr = \"-k*a^2*sin(theta)*cos(theta)\" },\n";
+    assert!(text.contains(line));
+    let plain = derive(&path, &text.replace(line, ""));
+    assert_eq!(sketch(&plain).kind, SystemKind::Pendulum);
+    assert!(!sketch(&plain).spring);
+    let templates = harmonic::emit::Templates::new().unwrap();
+    let page = harmonic::emit::index_html(&plain, &templates).expect("page");
+    assert!(!page.contains("<path id=\"spring\""));
+    let tex = harmonic::emit::worked_example(&plain, &templates, None).expect("tex");
+    assert!(
+        tex.contains("% The system: pendulum\n"),
+        "plain pendulum drawn without a spring"
+    );
+    let tex = harmonic::emit::worked_example(&derive(&path, &text), &templates, None).expect("tex");
+    assert!(tex.contains("% The system: pendulum, with a spring\n"));
+}
+
 /// The `sketch` key overrides the inference, for every kind.
 #[test]
 fn the_sketch_key_decides() {

@@ -13,7 +13,8 @@
 //!   otherwise a mass hanging from a vertical spring when gravity acts on it, and a mass
 //!   sliding on a horizontal spring when not.
 //!
-//! The damper is drawn when the equation of motion has a velocity term.
+//! The damper is drawn when the equation of motion has a velocity term, and a pendulum's
+//! spring when its stiffness has a part that gravity does not give (`k a^2` beside `m g l`).
 
 use super::{Derivation, RatioKind};
 use crate::expr::Symbol;
@@ -27,6 +28,9 @@ pub struct Sketch {
     pub kind: SystemKind,
     /// True when the equation of motion has a damping term: a damper is drawn.
     pub damper: bool,
+    /// True when the stiffness has a term without gravity: a pendulum's spring is drawn (the
+    /// other kinds always have one).
+    pub spring: bool,
     /// True when gravity acts on the system (a term uses an acceleration parameter): for a
     /// hanging mass the static equilibrium is marked.
     pub gravity: bool,
@@ -37,11 +41,24 @@ pub struct Sketch {
 /// The picture of a derivation's system.
 pub fn sketch(d: &Derivation) -> Sketch {
     let damper = !d.eom.damping.is_zero();
-    let gravity = has_gravity(&d.model);
+    let accelerations = accelerations(&d.model);
+    let uses_gravity = |e: &crate::expr::Expr| {
+        let used = e.symbols();
+        accelerations.iter().any(|g| used.contains(g))
+    };
+    let gravity = gravity_terms(&d.model).into_iter().any(uses_gravity);
+    let spring = d
+        .eom
+        .stiffness
+        .expand()
+        .terms()
+        .iter()
+        .any(|t| !t.is_zero() && !uses_gravity(t));
     if let Some(kind) = d.model.sketch {
         return Sketch {
             kind,
             damper,
+            spring,
             gravity,
             given: true,
         };
@@ -67,30 +84,34 @@ pub fn sketch(d: &Derivation) -> Sketch {
     Sketch {
         kind,
         damper,
+        spring,
         gravity,
         given: false,
     }
 }
 
-/// True when gravity acts on the system: a balance term, the potential energy or a
-/// generalised force uses a parameter with the dimension of an acceleration (`g`, L T^-2),
-/// or one whose value uses such a parameter.
-/// The inertia and the kinetic energy do not count.
-fn has_gravity(m: &Model) -> bool {
+/// The parameters that stand for gravity: those with the dimension of an acceleration (`g`,
+/// L T^-2) and those whose values use one (a weight `W = m*g`), in file order (a value uses
+/// earlier parameters only).
+fn accelerations(m: &Model) -> Vec<Symbol> {
     let acceleration = Dimension::new(0, 1, -2);
-    // The accelerations, and the parameters whose values use one (a weight `W = m*g`), in
-    // file order (a value uses earlier parameters only).
-    let mut accelerations: Vec<Symbol> = Vec::new();
+    let mut out: Vec<Symbol> = Vec::new();
     for p in &m.parameters {
         let uses = p.written.as_ref().is_some_and(|w| {
             let used = w.symbols();
-            accelerations.iter().any(|g| used.contains(g))
+            out.iter().any(|g| used.contains(g))
         });
         if p.dimension == acceleration || uses {
-            accelerations.push(Symbol::new(&p.name));
+            out.push(Symbol::new(&p.name));
         }
     }
-    let exprs: Vec<&crate::expr::Expr> = match &m.system {
+    out
+}
+
+/// The expressions in which gravity acts when it acts on the system: the balance terms, or
+/// the potential energy and the generalised forces (not the inertia or the kinetic energy).
+fn gravity_terms(m: &Model) -> Vec<&crate::expr::Expr> {
+    match &m.system {
         System::Balance { terms, .. } => terms.iter().map(|t| &t.expr).collect(),
         System::Energy {
             potential, forces, ..
@@ -98,9 +119,5 @@ fn has_gravity(m: &Model) -> bool {
             .chain(forces)
             .map(|t| &t.expr)
             .collect(),
-    };
-    exprs.iter().any(|e| {
-        let used = e.symbols();
-        accelerations.iter().any(|g| used.contains(g))
-    })
+    }
 }

@@ -832,6 +832,8 @@ struct ExploreContext {
     duration: String,
     /// True when the equation has a damping term: the animation draws a damper.
     damped: bool,
+    /// True when a pendulum's stiffness has a part gravity does not give: its spring is drawn.
+    spring: bool,
 }
 
 /// The driving-frequency slider.
@@ -969,7 +971,8 @@ fn explore(d: &Derivation) -> Result<ExploreContext, String> {
         "The forcing is not a sum of polynomials times sines and cosines of t, so the page cannot evaluate the response.".to_string()
     })?;
     let drives = drive_params(d, &plan);
-    let sketch = crate::derive::sketch(d).kind.name();
+    let picture = crate::derive::sketch(d);
+    let sketch = picture.kind.name();
     let base = base_function(d)?;
     let keys: Vec<&Parameter> = drives.iter().map(|(p, _)| *p).collect();
     let script = script(d, x0, v0, &keys, sketch, base, plan_function(d, &plan)?);
@@ -991,6 +994,7 @@ fn explore(d: &Derivation) -> Result<ExploreContext, String> {
         samples: PAGE_SAMPLES,
         duration: number(duration),
         damped: !d.eom.damping.is_zero(),
+        spring: picture.spring,
     })
 }
 

@@ -371,6 +371,8 @@ pub(super) struct SketchCtx {
     pub(super) kind: &'static str,
     /// A damper is drawn.
     pub(super) damper: bool,
+    /// A pendulum's spring is drawn.
+    pub(super) spring: bool,
     /// The static equilibrium of a hanging mass is marked.
     pub(super) gravity: bool,
     /// The coordinate, LaTeX.
@@ -385,6 +387,7 @@ impl SketchCtx {
         SketchCtx {
             kind: s.kind.name(),
             damper: s.damper,
+            spring: s.spring,
             gravity: s.gravity,
             q: sym_latex(&d.model.coordinate.symbol, 0),
             base: d.model.prescribed.first().map_or(String::new(), |p| {
