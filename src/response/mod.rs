@@ -18,6 +18,8 @@
 
 pub mod kernel;
 
+pub mod steady;
+
 use std::collections::BTreeMap;
 
 use crate::derive::Derivation;
