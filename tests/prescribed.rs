@@ -80,7 +80,7 @@ fn lagrange_with_a_prescribed_motion_gives_the_same_equation() {
 #[test]
 fn the_json_names_the_prescribed_motion() {
     let d = derive(&bundled());
-    let json = serde_json::to_value(&d).expect("serialises");
+    let json = serde_json::from_str::<serde_json::Value>(&harmonic::emit::json(&d)).expect("json");
     let p = &json["model"]["prescribed"][0];
     assert_eq!(p["name"], "y");
     assert_eq!(p["expr"], "Y*sin(omega*t)");

@@ -409,7 +409,7 @@ fn the_step_and_the_json_state_the_quantities() {
         .find(|s| s.rule == harmonic::steps::Rule::FrequencyRatio)
         .expect("the frequency-ratio step");
     assert_eq!(step.equations.len(), 2);
-    let json = serde_json::to_value(&d).expect("json");
+    let json = serde_json::from_str::<serde_json::Value>(&harmonic::emit::json(&d)).expect("json");
     let quantities = &json["ratios"]["quantities"];
     assert_eq!(quantities[0]["kind"], "displacement-transmissibility");
     assert_eq!(quantities[1]["kind"], "force-transmissibility");

@@ -148,12 +148,15 @@ fn the_sketch_key_decides() {
         assert_eq!((s.kind, s.given), (kind, true), "{name}");
         assert_eq!(kind.name(), name);
         // The JSON records the key; a file without it has none.
-        let json = serde_json::to_value(&d.model).expect("json");
-        assert_eq!(json["sketch"], serde_json::json!(name), "{name}");
+        let json: serde_json::Value =
+            serde_json::from_str(&harmonic::emit::json(&d)).expect("json");
+        assert_eq!(json["model"]["sketch"], serde_json::json!(name), "{name}");
     }
     let d = derive(&path, &text);
-    assert!(serde_json::to_value(&d.model)
-        .expect("json")
-        .get("sketch")
-        .is_none());
+    assert!(
+        serde_json::from_str::<serde_json::Value>(&harmonic::emit::json(&d)).expect("json")
+            ["model"]
+            .get("sketch")
+            .is_none()
+    );
 }

@@ -163,12 +163,6 @@ fn displays_dimensions() {
 }
 
 #[test]
-fn serialises_as_display_string() {
-    let json = serde_json::to_string(&[d(1, 0, -2), d(0, 0, 0)]).expect("json");
-    assert_eq!(json, r#"["N/m","1"]"#);
-}
-
-#[test]
 fn dimension_arithmetic() {
     let force = d(1, 1, -2);
     assert_eq!(force.clone() / d(0, 1, 0), d(1, 0, -2));

@@ -4,7 +4,6 @@ use crate::expr::{Expr, Func, Node};
 use crate::sentence;
 use crate::solve::{time, Case, Problem};
 use crate::steps::{Equation, Formula, Op, Operand, Rule, StepLog};
-use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// How close to `omega_n` a forcing frequency must be, relative to `omega_n`, for the
@@ -12,7 +11,7 @@ use std::collections::BTreeMap;
 pub const BEATS_RELATIVE_DETUNING: f64 = 0.1;
 
 /// The beat form (15) of the response `X (cos(w t) - cos(w_n t))`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Beats {
     /// `2 f0 / (w_n^2 - w^2)`.
     pub amplitude: Expr,
@@ -29,7 +28,7 @@ pub struct Beats {
 }
 
 /// The linear growth of the response at exact resonance: the envelope is `± rate * t`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Growth {
     /// The growth rate, e.g. `f0 / (2 w_n)`.
     pub rate: Expr,

@@ -5,11 +5,10 @@ use crate::expr::{Expr, Symbol};
 use crate::sentence;
 use crate::solve::{self, Case, Problem, Regime};
 use crate::steps::{Condition, Equation, Formula, Op, Operand, Rule, StepLog};
-use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// The damping of the system (absent when the equation has no `q'` term).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Damping {
     /// `zeta = b / (2 sqrt(a c))`, in the parameters.
     pub zeta: Expr,
@@ -187,7 +186,7 @@ pub fn general_problems(base: &Problem) -> Vec<(Problem, BTreeMap<Symbol, Expr>)
 }
 
 /// The steady state at one forcing frequency: `X cos(omega t - phi)`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct SteadyState {
     /// The forcing frequency.
     pub frequency: Expr,

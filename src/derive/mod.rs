@@ -27,7 +27,6 @@ use crate::solve::quasi::QuasiPolynomial;
 use crate::solve::{self, Case, Problem, SolveError};
 use crate::steps::lagrange::Partial;
 use crate::steps::{Equation, Formula, Inline, Op, Rule, Sentence, Stage, StepLog};
-use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// Why a model has no derivation.
@@ -183,7 +182,7 @@ impl DeriveError {
 }
 
 /// A term changed by the small-angle approximation.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Approximated {
     /// The term's label.
     pub label: String,
@@ -194,7 +193,7 @@ pub struct Approximated {
 }
 
 /// The equation of motion, before and after approximation, and collected.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct EquationOfMotion {
     /// As the balance or Lagrange's equation gives it, before any approximation.
     pub original: Equation,
@@ -216,7 +215,7 @@ pub struct EquationOfMotion {
 
 /// The standard form `q'' + omega_n^2 q = f(t)`, symbolic and, where the file gives all
 /// values, numeric.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct StandardForm {
     /// `omega_n^2 = c / a`.
     pub omega_n_squared: Expr,
@@ -233,7 +232,7 @@ pub struct StandardForm {
 }
 
 /// Everything derived from one file.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Derivation {
     /// The model.
     pub model: Model,
@@ -258,11 +257,9 @@ pub struct Derivation {
     /// The transmissibilities of a base-excited system or the normalised amplitude of an
     /// unbalance-driven one, as functions of the frequency ratio (left out of the JSON for
     /// any other forcing).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub ratios: Option<FrequencyRatios>,
     /// A `[drive]` waveform's Fourier series and the response harmonic by harmonic (left out
     /// of the JSON without a drive).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub fourier: Option<Fourier>,
     /// Every step, in order.
     pub steps: StepLog,

@@ -12,11 +12,10 @@ use crate::model::{Model, Motion, PeriodicDrive, System, Term};
 use crate::sentence;
 use crate::solve::{self, Case};
 use crate::steps::{Equation, Formula, Op, Rule, Sentence, StepLog};
-use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// The Fourier series of the drive and the response harmonic by harmonic.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Fourier {
     /// The waveform.
     pub waveform: Waveform,
@@ -37,7 +36,7 @@ pub struct Fourier {
 }
 
 /// One kept harmonic of the drive and of the response.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct FourierTerm {
     /// The harmonic index `n`.
     pub n: u32,

@@ -24,12 +24,10 @@ use crate::model::{Model, System};
 use crate::sentence;
 use crate::solve::steady;
 use crate::steps::{Equation, Formula, Op, Rule, StepLog};
-use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// Which quantity a [`FrequencyRatio`] is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RatioKind {
     /// `X/Y`: the response amplitude over the base motion's.
     DisplacementTransmissibility,
@@ -42,7 +40,7 @@ pub enum RatioKind {
 }
 
 /// One dimensionless steady-state quantity as a function of `r` (and `zeta`).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct FrequencyRatio {
     /// Which quantity.
     pub kind: RatioKind,
@@ -56,7 +54,7 @@ pub struct FrequencyRatio {
 }
 
 /// The frequency ratios of a derivation, the driving frequency and the lag.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct FrequencyRatios {
     /// The driving frequency (a parameter).
     pub frequency: Expr,

@@ -11,6 +11,7 @@ mod html;
 mod latex;
 mod markdown;
 mod plot;
+pub mod record;
 mod rust_code;
 mod sentence;
 mod step_log;
@@ -149,11 +150,12 @@ pub(crate) fn in_reading_order<R>(d: &Derivation, f: impl FnOnce() -> R) -> R {
     crate::print::with_reading_order(&d.model.reading_order(), f)
 }
 
-/// The derivation as pretty JSON (deterministic: the structs serialise in field order).
+/// The derivation as pretty JSON: its [`record::Record`] (deterministic: the structs
+/// serialise in field order), the format of `derivation.json`.
 pub fn json(d: &Derivation) -> String {
     in_reading_order(d, || {
-        let mut s =
-            serde_json::to_string_pretty(d).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+        let mut s = serde_json::to_string_pretty(&record::Record::from(d))
+            .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
         s.push('\n');
         s
     })

@@ -1676,11 +1676,5 @@ impl std::ops::Neg for &Expr {
     }
 }
 
-impl serde::Serialize for Expr {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(&crate::print::text(self))
-    }
-}
-
 #[cfg(test)]
 mod tests;

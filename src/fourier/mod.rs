@@ -19,11 +19,9 @@
 //! in `f64` for plots and tests.
 
 use crate::expr::Expr;
-use serde::Serialize;
 
 /// A standard periodic waveform.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Waveform {
     /// `+A` on the first half period, `-A` on the second.
     Square,
@@ -173,7 +171,7 @@ impl Waveform {
 }
 
 /// One kept term of a series: `coefficient * sin(frequency * t)`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct SeriesTerm {
     /// The harmonic index `n`.
     pub n: u32,

@@ -15,11 +15,9 @@ pub use load::{load, DEFAULT_DURATION};
 use crate::expr::{Expr, Rational, Symbol};
 use crate::parse::Span;
 use crate::units::Dimension;
-use serde::Serialize;
 
 /// Whether the coordinate is a displacement or an angle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Motion {
     /// A displacement; the balance is a force balance (Newton).
     Translation,
@@ -28,8 +26,7 @@ pub enum Motion {
 }
 
 /// Which approximation the file asks for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Approximation {
     /// The equation of motion must be linear as written.
     None,
@@ -40,26 +37,20 @@ pub enum Approximation {
 /// What kind of system a file describes, for its pictures (the page's animation and the
 /// worked example's sketch): the optional top-level key `sketch`, or what
 /// `derive::sketch` infers.
-/// Serialised as its name in the file.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+/// Its name in the file is [`SystemKind::name`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SystemKind {
     /// `"horizontal"`: a mass on a spring, sliding horizontally.
-    #[serde(rename = "horizontal")]
     HorizontalSpringMass,
     /// `"vertical"`: a mass hanging from a spring, its weight shifting the equilibrium.
-    #[serde(rename = "vertical")]
     VerticalSpringMass,
     /// `"pendulum"`: a mass on a rod swinging about a pivot under gravity.
-    #[serde(rename = "pendulum")]
     Pendulum,
     /// `"torsional"`: a disk on an elastic shaft.
-    #[serde(rename = "torsional")]
     TorsionalDisk,
     /// `"base"`: a mass on a spring (and damper) whose base moves.
-    #[serde(rename = "base")]
     BaseExcited,
     /// `"unbalance"`: a machine on its mounts with a rotating eccentric mass.
-    #[serde(rename = "unbalance")]
     RotatingUnbalance,
 }
 
@@ -92,7 +83,7 @@ impl SystemKind {
 }
 
 /// The generalised coordinate.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Coordinate {
     /// Its symbol, e.g. `x` or `theta`.
     pub symbol: String,
@@ -112,7 +103,7 @@ impl Coordinate {
 }
 
 /// One parameter of the system.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Parameter {
     /// Its name, e.g. `k`.
     pub name: String,
@@ -129,11 +120,9 @@ pub struct Parameter {
     pub about: String,
     /// The value as given and the factor to SI, when the unit is not SI (`200` in `GPa`);
     /// `value` is then the SI value. Absent (and not in the JSON) for an SI unit.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub given: Option<Given>,
     /// How the value varies between the problem variants of `harmonic variants`, if it does
     /// (not part of the derivation, so not in its JSON).
-    #[serde(skip)]
     pub vary: Option<Vary>,
 }
 
@@ -147,7 +136,7 @@ impl Parameter {
 
 /// A value given in a unit that is not SI (`200 GPa`, `5 deg`), kept for display beside the
 /// SI value that everything downstream uses.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Given {
     /// The value in the given unit, exact (numbers and pi only).
     pub value: Expr,
@@ -312,21 +301,20 @@ impl Quantity {
 }
 
 /// A labelled expression from the file (a balance term or a generalised force).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Term {
     /// The label, e.g. "spring".
     pub label: String,
     /// The expression, in parameters, the coordinate and its derivatives, and `t`.
     pub expr: Expr,
     /// Where the expression's text is in the file.
-    #[serde(skip)]
     pub span: Span,
 }
 
 /// A known motion of another point, a function of `t` (`[prescribed]`), such as the
 /// displacement of a moving base. It and its primes may appear in the system's expressions;
 /// the derivation substitutes them.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Prescribed {
     /// Its name, e.g. `y`.
     pub name: String,
@@ -341,8 +329,7 @@ pub struct Prescribed {
 }
 
 /// How the equation of motion is to be found.
-#[derive(Clone, Debug, Serialize)]
-#[serde(rename_all = "kebab-case", tag = "form")]
+#[derive(Clone, Debug)]
 pub enum System {
     /// Sum of terms = inertia × second derivative (Newton or Euler).
     Balance {
@@ -413,7 +400,7 @@ impl System {
 }
 
 /// A validated derivation file.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Model {
     /// The file name the model came from (for messages and generated comments).
     pub file: String,
@@ -427,7 +414,6 @@ pub struct Model {
     pub approximation: Approximation,
     /// The top-level `sketch` key: the kind of system to draw, where inference cannot tell
     /// (left out of the JSON when absent).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub sketch: Option<SystemKind>,
     /// The coordinate.
     pub coordinate: Coordinate,
@@ -439,10 +425,8 @@ pub struct Model {
     pub initial_velocity: Term,
     /// `q(0)` as given, when `[initial]` gives it in a unit that is not SI
     /// (`{ value = "5", unit = "deg" }`); `initial_position` is the SI value.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_position_given: Option<Given>,
     /// `q'(0)` as given, when in a unit that is not SI.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_velocity_given: Option<Given>,
     /// The prescribed motions, in file order.
     pub prescribed: Vec<Prescribed>,
@@ -452,24 +436,21 @@ pub struct Model {
     /// The balance or the energies.
     pub system: System,
     /// `[exercise]`, for `harmonic variants` (not part of the derivation, so not in its JSON).
-    #[serde(skip)]
     pub exercise: Option<Exercise>,
     /// `[drive]`: a standard periodic waveform acting as one more term of the balance (or
     /// generalised force), expanded by `derive` into its Fourier series (left out of the JSON
     /// when absent).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub drive: Option<PeriodicDrive>,
     /// The parameters in the order the file first writes them in the system's expressions
     /// (the terms of a balance before its inertia), then the rest in declaration order: the
     /// reading order of the names in printed products (`m g l sin θ` where the file writes
     /// `-m*g*l*sin(theta)`).
-    #[serde(skip)]
     pub written_order: Vec<String>,
 }
 
 /// A standard periodic waveform driving the system (`[drive]`): a force for a translation, a
 /// moment for a rotation, a generalised force with `[energy]`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct PeriodicDrive {
     /// The waveform.
     pub waveform: crate::fourier::Waveform,
@@ -482,7 +463,6 @@ pub struct PeriodicDrive {
     /// The label of the term it brings to the balance.
     pub label: String,
     /// Where `[drive]` is in the file.
-    #[serde(skip)]
     pub span: Span,
 }
 

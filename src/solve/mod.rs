@@ -24,7 +24,6 @@ use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use crate::sentence;
 use crate::steps::{Condition, Equation, Formula, Op, Operand, Rule, Sentence, StepLog};
 use num_traits::Signed;
-use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// Why the solver refused.
@@ -111,8 +110,7 @@ impl Problem {
 }
 
 /// The kind of the characteristic roots of `r^2 + b r + omega_n^2`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Regime {
     /// `b = 0`: roots `±i omega_n`.
     Undamped,
@@ -137,8 +135,7 @@ impl Regime {
 }
 
 /// One kind of function in a guess: `t^power * cos(freq t)` or `t^power * sin(freq t)`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Trig {
     /// cos (or 1 at frequency 0).
     Cos,
@@ -157,12 +154,11 @@ struct Group {
 }
 
 /// Whether a forcing frequency is at resonance, and why that is known.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct FrequencyCase {
     /// The forcing frequency.
     pub frequency: Expr,
     /// The exponential rate of the forcing terms (`e^(rate t)`; left out of the JSON when 0).
-    #[serde(skip_serializing_if = "Expr::is_zero")]
     pub rate: Expr,
     /// The multiplicity `s` used by the modification rule.
     pub multiplicity: u32,
@@ -171,7 +167,7 @@ pub struct FrequencyCase {
 }
 
 /// The solution in one case.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Case {
     /// The condition of this case (`None` when decided from numbers).
     pub condition: Option<Condition>,

@@ -3,13 +3,11 @@
 use crate::expr::{Expr, Node};
 use crate::sentence;
 use crate::steps::{Formula, Op, Sentence};
-use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// How the solver decided whether a forcing frequency is a root of the characteristic
 /// equation.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Reason {
     /// With damping every characteristic root has a negative real part, and a forcing
     /// frequency is on the imaginary axis.

@@ -10,11 +10,9 @@
 pub mod lagrange;
 
 use crate::expr::Expr;
-use serde::Serialize;
 
 /// The stable identifiers of derivation rules.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Rule {
     /// Sum of forces = mass × acceleration.
     NewtonSecondLaw,
@@ -125,7 +123,7 @@ impl Rule {
 }
 
 /// `lhs = rhs`.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Equation {
     /// Left side.
     pub lhs: Expr,
@@ -146,8 +144,7 @@ impl Equation {
 }
 
 /// Whether a step is about the general symbolic form or the file's numbers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
     /// The model's own equations (balance, approximation, standard form).
     Model,
@@ -293,16 +290,8 @@ impl std::fmt::Display for Formula {
     }
 }
 
-impl Serialize for Formula {
-    /// As printed in the input language, the way an `Expr` is serialised.
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_str(self)
-    }
-}
-
 /// One piece of a [`Sentence`].
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Inline {
     /// Prose, with no mathematics in it.
     Text(String),
@@ -353,8 +342,7 @@ impl From<Formula> for Inline {
 }
 
 /// A sentence of explanation: prose and mathematics, in order.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-#[serde(transparent)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Sentence(pub Vec<Inline>);
 
 impl Sentence {
@@ -398,8 +386,7 @@ macro_rules! sentence {
 
 /// The conditions under which a step or case holds, all at once (`omega != omega_n` and
 /// `zeta < 1`).
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-#[serde(transparent)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Condition(pub Vec<Formula>);
 
 impl Condition {
@@ -433,7 +420,7 @@ impl std::fmt::Display for Condition {
 }
 
 /// One recorded step.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Step {
     /// The rule applied.
     pub rule: Rule,
@@ -450,13 +437,10 @@ pub struct Step {
 }
 
 /// The log of steps, in the order they happened.
-#[derive(Clone, Debug, Default, Serialize)]
-#[serde(transparent)]
+#[derive(Clone, Debug, Default)]
 pub struct StepLog {
     steps: Vec<Step>,
-    #[serde(skip)]
     stage: Option<Stage>,
-    #[serde(skip)]
     condition: Option<Condition>,
 }
 

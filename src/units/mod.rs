@@ -23,8 +23,7 @@ use std::ops::{Div, Mul};
 /// The dimension of a quantity: exponents of mass (M), length (L) and time (T).
 ///
 /// Exponents are exact rationals, so `sqrt(k/m)` with `k` in N/m and `m` in kg is exactly T^-1.
-/// It displays as a readable SI unit string (see the [`fmt::Display`] impl) and serialises as
-/// that string.
+/// It displays as a readable SI unit string (see the [`fmt::Display`] impl).
 #[derive(Clone, PartialEq, Eq, Hash)]
 pub struct Dimension {
     m: Rational,
@@ -188,12 +187,6 @@ impl std::str::FromStr for Dimension {
     type Err = UnitError;
     fn from_str(s: &str) -> Result<Dimension, UnitError> {
         parse_unit(s)
-    }
-}
-
-impl serde::Serialize for Dimension {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_str(self)
     }
 }
 
