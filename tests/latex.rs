@@ -974,7 +974,11 @@ fn every_sketch_compiles_with_and_without_a_damper() {
             // Both files' stiffness `k` is free of gravity, so a pendulum has its spring.
             let comment = format!(
                 "% The system: {kind}{}{}\n\\begin{{tikzpicture}}",
-                if kind == "pendulum" { ", with a spring" } else { "" },
+                if kind == "pendulum" {
+                    ", with a spring"
+                } else {
+                    ""
+                },
                 if damper { ", with a damper" } else { "" }
             );
             assert!(doc.contains(&comment), "{file} as {kind}: {comment}");

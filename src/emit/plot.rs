@@ -213,6 +213,51 @@ fn tick_label(v: f64, decimals: usize) -> String {
     }
 }
 
+/// One chart's ranges, axis titles, number of y tick labels and top and bottom margins.
+struct Axes<'a> {
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_desc: &'a str,
+    y_desc: &'a str,
+    y_labels: usize,
+    margin_top: u32,
+    margin_bottom: u32,
+}
+
+/// A chart on `area` with its grid and axes drawn in the plots' one style: X_LABELS x tick
+/// labels, and each axis's labels with as many decimals as its ticks need.
+fn styled_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    axes: Axes,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>, EmitError> {
+    let x_decimals = decimals(&RangedCoordf64::from(axes.x.clone()).key_points(X_LABELS));
+    let y_decimals = decimals(&RangedCoordf64::from(axes.y.clone()).key_points(axes.y_labels));
+    let mut chart = ChartBuilder::on(area)
+        .margin_left(10)
+        .margin_right(30)
+        .margin_top(axes.margin_top)
+        .margin_bottom(axes.margin_bottom)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(axes.x, axes.y)
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_desc)
+        .y_desc(axes.y_desc)
+        .x_labels(X_LABELS)
+        .y_labels(axes.y_labels)
+        .x_label_formatter(&|v| tick_label(*v, x_decimals))
+        .y_label_formatter(&|v| tick_label(*v, y_decimals))
+        .label_style((FONT, 17).into_font())
+        .axis_desc_style((FONT, 19).into_font())
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(RGBColor(220, 220, 220))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(chart)
+}
+
 /// `e(t)` at each time (an envelope or a steady state).
 fn sample_expr(e: &Expr, times: &[f64]) -> Result<Vec<(f64, f64)>, EmitError> {
     let compiled = e
@@ -302,34 +347,23 @@ where
     draw_legend(&header, &legend)?;
 
     let (y_lo, y_hi) = curves.y_range();
-    let x_decimals = decimals(&RangedCoordf64::from(0.0..duration).key_points(X_LABELS));
-    let y_decimals = decimals(&RangedCoordf64::from(y_lo..y_hi).key_points(Y_LABELS));
-    let mut chart = ChartBuilder::on(&body)
-        .margin_left(10)
-        .margin_right(30)
-        .margin_bottom(10)
-        .x_label_area_size(50)
-        .y_label_area_size(80)
-        .build_cartesian_2d(0.0..duration, y_lo..y_hi)
-        .map_err(plot_error)?;
-    chart
-        .configure_mesh()
-        .x_desc("t (s)")
-        .y_desc(if unit.is_empty() {
-            q.clone()
-        } else {
-            format!("{q} ({unit})")
-        })
-        .x_labels(X_LABELS)
-        .y_labels(Y_LABELS)
-        .x_label_formatter(&|v| tick_label(*v, x_decimals))
-        .y_label_formatter(&|v| tick_label(*v, y_decimals))
-        .label_style((FONT, 17).into_font())
-        .axis_desc_style((FONT, 19).into_font())
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(RGBColor(220, 220, 220))
-        .draw()
-        .map_err(plot_error)?;
+    let y_desc = if unit.is_empty() {
+        q.clone()
+    } else {
+        format!("{q} ({unit})")
+    };
+    let mut chart = styled_chart(
+        &body,
+        Axes {
+            x: 0.0..duration,
+            y: y_lo..y_hi,
+            x_desc: "t (s)",
+            y_desc: &y_desc,
+            y_labels: Y_LABELS,
+            margin_top: 0,
+            margin_bottom: 10,
+        },
+    )?;
 
     if y_lo < 0.0 && y_hi > 0.0 {
         chart
@@ -750,36 +784,24 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
                 )
                 .map_err(plot_error)?;
             let (upper, lower) = body.split_vertically(FR_UPPER);
-            let r_decimals = decimals(&RangedCoordf64::from(0.0..r_max).key_points(X_LABELS));
-
             // The magnification.
-            let m_decimals = decimals(&RangedCoordf64::from(0.0..m_max).key_points(Y_LABELS));
-            let mut chart = ChartBuilder::on(&upper)
-                .margin_left(10)
-                .margin_right(30)
-                .margin_top(10)
-                .x_label_area_size(50)
-                .y_label_area_size(80)
-                .build_cartesian_2d(0.0..r_max, 0.0..m_max)
-                .map_err(plot_error)?;
-            chart
-                .configure_mesh()
-                .x_desc("r = ω/ωₙ")
-                .y_desc(match quantities.first() {
-                    Some(q) => ratio_label(&q.name),
-                    None if varies => "X ωₙ²/f, f the drive at the file's ω".to_string(),
-                    None => "magnification X ωₙ²/f".to_string(),
-                })
-                .x_labels(X_LABELS)
-                .y_labels(Y_LABELS)
-                .x_label_formatter(&|v| tick_label(*v, r_decimals))
-                .y_label_formatter(&|v| tick_label(*v, m_decimals))
-                .label_style((FONT, 17).into_font())
-                .axis_desc_style((FONT, 19).into_font())
-                .light_line_style(TRANSPARENT)
-                .bold_line_style(RGBColor(220, 220, 220))
-                .draw()
-                .map_err(plot_error)?;
+            let y_desc = match quantities.first() {
+                Some(q) => ratio_label(&q.name),
+                None if varies => "X ωₙ²/f, f the drive at the file's ω".to_string(),
+                None => "magnification X ωₙ²/f".to_string(),
+            };
+            let mut chart = styled_chart(
+                &upper,
+                Axes {
+                    x: 0.0..r_max,
+                    y: 0.0..m_max,
+                    x_desc: "r = ω/ωₙ",
+                    y_desc: &y_desc,
+                    y_labels: Y_LABELS,
+                    margin_top: 10,
+                    margin_bottom: 0,
+                },
+            )?;
             for c in &curves {
                 let style = c.color.stroke_width(c.width);
                 let xy: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.1)).collect();
@@ -821,30 +843,18 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
                     .fold(1.0, f64::max)
                     .min(FR_RATIO_CAP);
                 let y_max = 1.06 * top;
-                let y_decimals = decimals(&RangedCoordf64::from(0.0..y_max).key_points(Y_LABELS));
-                let mut chart = ChartBuilder::on(&lower)
-                    .margin_left(10)
-                    .margin_right(30)
-                    .margin_top(20)
-                    .margin_bottom(10)
-                    .x_label_area_size(50)
-                    .y_label_area_size(80)
-                    .build_cartesian_2d(0.0..r_max, 0.0..y_max)
-                    .map_err(plot_error)?;
-                chart
-                    .configure_mesh()
-                    .x_desc("r = ω/ωₙ")
-                    .y_desc(ratio_label(&q.name))
-                    .x_labels(X_LABELS)
-                    .y_labels(Y_LABELS)
-                    .x_label_formatter(&|v| tick_label(*v, r_decimals))
-                    .y_label_formatter(&|v| tick_label(*v, y_decimals))
-                    .label_style((FONT, 17).into_font())
-                    .axis_desc_style((FONT, 19).into_font())
-                    .light_line_style(TRANSPARENT)
-                    .bold_line_style(RGBColor(220, 220, 220))
-                    .draw()
-                    .map_err(plot_error)?;
+                let mut chart = styled_chart(
+                    &lower,
+                    Axes {
+                        x: 0.0..r_max,
+                        y: 0.0..y_max,
+                        x_desc: "r = ω/ωₙ",
+                        y_desc: &ratio_label(&q.name),
+                        y_labels: Y_LABELS,
+                        margin_top: 20,
+                        margin_bottom: 10,
+                    },
+                )?;
                 for c in lower_curves {
                     let style = c.color.stroke_width(c.width);
                     let xy: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.1)).collect();
@@ -865,29 +875,18 @@ pub fn frequency_response_svg(d: &Derivation) -> Result<String, EmitError> {
 
             // The phase.
             if lower_curves.is_none() {
-                let mut chart = ChartBuilder::on(&lower)
-                    .margin_left(10)
-                    .margin_right(30)
-                    .margin_top(20)
-                    .margin_bottom(10)
-                    .x_label_area_size(50)
-                    .y_label_area_size(80)
-                    .build_cartesian_2d(0.0..r_max, 0.0..180.0)
-                    .map_err(plot_error)?;
-                chart
-                    .configure_mesh()
-                    .x_desc("r = ω/ωₙ")
-                    .y_desc("lag φ − ψ (°)")
-                    .x_labels(X_LABELS)
-                    .y_labels(10)
-                    .x_label_formatter(&|v| tick_label(*v, r_decimals))
-                    .y_label_formatter(&|v| tick_label(*v, 0))
-                    .label_style((FONT, 17).into_font())
-                    .axis_desc_style((FONT, 19).into_font())
-                    .light_line_style(TRANSPARENT)
-                    .bold_line_style(RGBColor(220, 220, 220))
-                    .draw()
-                    .map_err(plot_error)?;
+                let mut chart = styled_chart(
+                    &lower,
+                    Axes {
+                        x: 0.0..r_max,
+                        y: 0.0..180.0,
+                        x_desc: "r = ω/ωₙ",
+                        y_desc: "lag φ − ψ (°)",
+                        y_labels: 10,
+                        margin_top: 20,
+                        margin_bottom: 10,
+                    },
+                )?;
                 for c in &curves {
                     chart
                         .draw_series(LineSeries::new(
