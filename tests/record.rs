@@ -78,6 +78,12 @@ fn every_derivation_gives_its_bundled_json() {
         let d = harmonic::report::derive_source(&relative, &read(&path))
             .unwrap_or_else(|e| panic!("{name}: {e:?}"));
         let json = harmonic::emit::json(&d);
+        // The Derivation itself serialises as its record.
+        let direct = serde_json::to_string_pretty(&d).expect("serialise") + "\n";
+        assert!(
+            direct == json,
+            "{name}: the Derivation serialises as its record"
+        );
         let want = read(&root().join("generated").join(&name).join("derivation.json"));
         assert!(
             json == want,

@@ -112,6 +112,15 @@ impl From<&Derivation> for Record {
     }
 }
 
+/// A [`Derivation`] is serde-serialisable as its [`Record`], the documented format, with the
+/// reading order of its file: `serde_json::to_string_pretty(&d)` is `derivation.json` without
+/// its final newline.
+impl Serialize for Derivation {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        super::in_reading_order(self, || Record::from(self).serialize(s))
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 // The model
 

@@ -117,12 +117,6 @@ impl Symbol {
     /// A symbol with `primes` time derivatives.
     pub fn with_primes(name: &str, primes: u8) -> Symbol {
         let name_hash = name_hash(name);
-        // The per-thread table's node of this symbol lends its name, when it has one.
-        if let Some(e) = find_symbol(name, name_hash, primes) {
-            if let Node::Sym(s) = e.node() {
-                return s.clone();
-            }
-        }
         let mut prefix = [0u8; 8];
         let head = &name.as_bytes()[..name.len().min(8)];
         prefix[..head.len()].copy_from_slice(head);
@@ -303,19 +297,13 @@ fn hash_bigint(h: u64, n: &BigInt) -> u64 {
 
 impl Symbol {
     fn structural_hash(&self) -> u64 {
-        symbol_key(self.name_hash, self.primes)
+        mix(self.name_hash, u64::from(self.primes))
     }
 }
 
 /// The hash of a symbol's name.
 fn name_hash(name: &str) -> u64 {
     hash_bytes(0x5eed, name.as_bytes())
-}
-
-/// The structural hash of a symbol from the hash of its name and its primes (also its key in
-/// the per-thread table of symbols).
-fn symbol_key(name_hash: u64, primes: u8) -> u64 {
-    mix(name_hash, u64::from(primes))
 }
 
 impl Inner {
@@ -527,52 +515,6 @@ impl std::hash::Hasher for WordHasher {
     }
 }
 
-/// Symbol nodes by the structural hash of their symbol (name hash and primes).
-type SymbolTable = std::collections::HashMap<u64, Expr, std::hash::BuildHasherDefault<WordHasher>>;
-
-/// The most symbols the per-thread table keeps before it starts over.
-const SYMBOL_TABLE_LIMIT: usize = 4096;
-
-thread_local! {
-    /// Symbol nodes, shared within a thread so that naming a symbol again (`omega_n`, `A_1`,
-    /// a parameter) is a lookup rather than two allocations. A symbol whose hash is taken
-    /// by another name is simply not shared.
-    static SYMBOLS: std::cell::RefCell<SymbolTable> = std::cell::RefCell::new(SymbolTable::default());
-}
-
-/// The shared node of the symbol `name` with `primes`, if the table has it.
-fn find_symbol(name: &str, name_hash: u64, primes: u8) -> Option<Expr> {
-    let key = symbol_key(name_hash, primes);
-    SYMBOLS.with(|table| {
-        let table = table.borrow();
-        let e = table.get(&key)?;
-        match e.node() {
-            Node::Sym(s) if s.primes == primes && s.name() == name => Some(e.clone()),
-            _ => None,
-        }
-    })
-}
-
-/// The node of a symbol, shared within the thread.
-fn shared_symbol(s: Symbol) -> Expr {
-    let key = s.structural_hash();
-    SYMBOLS.with(|table| {
-        let mut table = table.borrow_mut();
-        if let Some(e) = table.get(&key) {
-            return match e.node() {
-                Node::Sym(found) if *found == s => e.clone(),
-                _ => Expr::from_node(Node::Sym(s)),
-            };
-        }
-        if table.len() >= SYMBOL_TABLE_LIMIT {
-            table.clear();
-        }
-        let e = Expr::from_node(Node::Sym(s));
-        table.insert(key, e.clone());
-        e
-    })
-}
-
 type NumberTable =
     std::collections::HashMap<(i64, i64), Expr, std::hash::BuildHasherDefault<WordHasher>>;
 
@@ -736,12 +678,12 @@ impl Expr {
 
     /// A symbol.
     pub fn sym(s: Symbol) -> Expr {
-        shared_symbol(s)
+        Expr::from_node(Node::Sym(s))
     }
 
     /// A symbol by name, without primes.
     pub fn var(name: &str) -> Expr {
-        find_symbol(name, name_hash(name), 0).unwrap_or_else(|| Expr::sym(Symbol::new(name)))
+        Expr::sym(Symbol::new(name))
     }
 
     /// Time, `t`.

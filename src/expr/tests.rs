@@ -409,29 +409,11 @@ fn multi_indices_are_binomials() {
 }
 
 #[test]
-fn symbols_are_shared_within_a_thread_and_keep_their_identity() {
-    // One node per symbol: naming it again gives the same node.
-    assert!(Shared::ptr_eq(&x().0, &x().0));
+fn symbols_keep_their_identity() {
     let xp = Expr::sym(Symbol::with_primes("x", 1));
-    assert!(Shared::ptr_eq(
-        &xp.0,
-        &Expr::sym(Symbol::with_primes("x", 1)).0
-    ));
+    assert_eq!(xp, Expr::sym(Symbol::with_primes("x", 1)));
     // Primes and names keep symbols apart.
     assert_ne!(xp, x());
     assert_ne!(Expr::var("xx"), x());
     assert_eq!(Symbol::with_primes("x", 2).primes(), 2);
-    // Past the table's limit it starts over; values are unchanged.
-    let before = Expr::add([x(), xp.clone()]);
-    for i in 0..SYMBOL_TABLE_LIMIT + 10 {
-        let name = format!("s{i}");
-        assert_eq!(
-            Expr::var(&name).as_sym().map(Symbol::name),
-            Some(name.as_str())
-        );
-    }
-    assert_eq!(
-        Expr::add([x(), Expr::sym(Symbol::with_primes("x", 1))]),
-        before
-    );
 }
