@@ -2,7 +2,7 @@
 //! writes out again byte for byte, the derivations give exactly the bundled files, and a
 //! document with an unknown or a missing field is refused.
 
-use harmonic::emit::record::{Record, SCHEMA_VERSION};
+use harmonic::emit::record::{json_schema, Record, SCHEMA_VERSION};
 use std::path::{Path, PathBuf};
 
 fn root() -> &'static Path {
@@ -196,6 +196,52 @@ fn refused(v: &serde_json::Value, what: &str) {
         serde_json::from_str::<Record>(&text).is_err(),
         "{what}: read without an error"
     );
+    assert!(!schema().is_valid(v), "{what}: valid by the schema");
+}
+
+/// The schema file, `docs/derivation.schema.json`, as a validator.
+fn schema() -> jsonschema::Validator {
+    let text = read(&root().join("docs/derivation.schema.json"));
+    let value: serde_json::Value = serde_json::from_str(&text).expect("the schema is JSON");
+    jsonschema::validator_for(&value).expect("the schema is a JSON Schema")
+}
+
+/// The schema file is the one the record types generate (`UPDATE_EXPECT=1 cargo test --test
+/// record` writes it after a change of the format).
+#[test]
+fn the_schema_file_is_generated_from_the_types() {
+    let path = root().join("docs/derivation.schema.json");
+    let want = json_schema();
+    if std::env::var_os("UPDATE_EXPECT").is_some() {
+        std::fs::write(&path, &want).expect("write the schema");
+    }
+    assert!(
+        read(&path) == want,
+        "docs/derivation.schema.json is not what the types generate: run UPDATE_EXPECT=1 cargo test --test record"
+    );
+    // It describes the format, field by field.
+    assert!(want.contains("\"schema_version\""));
+    assert!(want.contains("The version of this format"));
+    assert!(want.contains("\"additionalProperties\": false"));
+}
+
+#[test]
+fn every_bundled_json_and_variation_is_valid_by_the_schema() {
+    let schema = schema();
+    let mut documents: Vec<(String, String)> = bundled()
+        .into_iter()
+        .map(|(name, path)| (name, read(&path)))
+        .collect();
+    for (what, source) in variations() {
+        let d = harmonic::report::derive_source("variation.toml", &source)
+            .unwrap_or_else(|e| panic!("{what}: {e:?}"));
+        documents.push((what.to_string(), harmonic::emit::json(&d)));
+    }
+    for (name, text) in documents {
+        let value: serde_json::Value = serde_json::from_str(&text).expect("json");
+        let errors: Vec<String> = schema.iter_errors(&value).map(|e| e.to_string()).collect();
+        assert!(errors.is_empty(), "{name}: {errors:?}");
+    }
 }
 
 #[test]

@@ -23,10 +23,20 @@
 
 use crate::derive::Derivation;
 use crate::expr::Expr;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The version of the format, the first key of every `derivation.json`.
 pub const SCHEMA_VERSION: u32 = 1;
+
+/// The JSON Schema (draft 2020-12) of [`Record`], generated from these types, with their
+/// documentation as the descriptions: the text of `docs/derivation.schema.json`.
+pub fn json_schema() -> String {
+    let schema = schemars::schema_for!(Record);
+    let mut s = serde_json::to_string_pretty(&schema).unwrap_or_default();
+    s.push('\n');
+    s
+}
 
 /// An expression as text in the input language.
 fn text(e: &Expr) -> String {
@@ -49,7 +59,7 @@ fn finite_opt(v: Option<f64>) -> Option<f64> {
 }
 
 /// `derivation.json`: everything derived from one file.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Record {
     /// The version of this format, [`SCHEMA_VERSION`].
@@ -125,7 +135,7 @@ impl Serialize for Derivation {
 // The model
 
 /// The checked derivation file.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Model {
     /// The path of the file as given to `harmonic derive` (e.g. `derivations/beats.toml`).
@@ -193,7 +203,7 @@ impl From<&crate::model::Model> for Model {
 }
 
 /// The approximation a file asks for (its `approximation`).
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Approximation {
     /// `"none"`: the equation of motion is linear as written.
@@ -212,7 +222,7 @@ impl From<crate::model::Approximation> for Approximation {
 }
 
 /// The kind of system a file's `sketch` key names, for its pictures.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum SystemKind {
     /// `"horizontal"`: a mass on a spring, sliding horizontally.
@@ -244,7 +254,7 @@ impl From<crate::model::SystemKind> for SystemKind {
 }
 
 /// The generalised coordinate (`[coordinate]`).
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Coordinate {
     /// Its symbol, e.g. `x` or `theta`.
@@ -269,7 +279,7 @@ impl From<&crate::model::Coordinate> for Coordinate {
 }
 
 /// Whether the coordinate is a displacement or an angle.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Motion {
     /// `"translation"`: a displacement; the balance is a force balance.
@@ -288,7 +298,7 @@ impl From<crate::model::Motion> for Motion {
 }
 
 /// One parameter (`[parameters]`).
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Parameter {
     /// Its name, e.g. `k`.
@@ -326,7 +336,7 @@ impl From<&crate::model::Parameter> for Parameter {
 }
 
 /// A value given in a unit that is not SI (`200 GPa`, `5 deg`).
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Given {
     /// The value in the given unit, exact (an expression of numbers and `pi`).
@@ -353,7 +363,7 @@ impl From<&crate::model::Given> for Given {
 
 /// A labelled expression from the file (a balance term, an energy, a generalised force, an
 /// initial condition).
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Term {
     /// The label, e.g. `spring` (the file's, or `inertia`, `kinetic`, ... for the fixed
@@ -373,7 +383,7 @@ impl From<&crate::model::Term> for Term {
 }
 
 /// A prescribed motion (`[prescribed]`), such as the displacement of a moving base.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Prescribed {
     /// Its name, e.g. `y`.
@@ -401,7 +411,7 @@ impl From<&crate::model::Prescribed> for Prescribed {
 }
 
 /// How the equation of motion is found: the key `form` is `"balance"` or `"energy"`.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(rename_all = "kebab-case", tag = "form", deny_unknown_fields)]
 pub enum System {
     /// `"balance"` (`[balance]`): sum of terms = inertia × second derivative.
@@ -447,7 +457,7 @@ impl From<&crate::model::System> for System {
 }
 
 /// A standard periodic waveform driving the system (`[drive]`).
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PeriodicDrive {
     /// The waveform.
@@ -476,7 +486,7 @@ impl From<&crate::model::PeriodicDrive> for PeriodicDrive {
 }
 
 /// A standard periodic waveform (see `harmonic::fourier` for the definitions).
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Waveform {
     /// `"square"`: `+A` on the first half period, `-A` on the second.
@@ -501,7 +511,7 @@ impl From<crate::fourier::Waveform> for Waveform {
 // The equation of motion and the standard form
 
 /// `lhs = rhs`.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Equation {
     /// The left side, an expression.
@@ -520,7 +530,7 @@ impl From<&crate::steps::Equation> for Equation {
 }
 
 /// A term changed by the small-angle approximation.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Approximated {
     /// The term's label in the file.
@@ -542,7 +552,7 @@ impl From<&crate::derive::Approximated> for Approximated {
 }
 
 /// The equation of motion, before and after approximation, and collected.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct EquationOfMotion {
     /// As the balance or Lagrange's equation gives it, before any approximation (prescribed
@@ -580,7 +590,7 @@ impl From<&crate::derive::EquationOfMotion> for EquationOfMotion {
 }
 
 /// The standard form: the equation of motion divided by its inertia coefficient.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StandardForm {
     /// `omega_n^2 = c / a`, an expression in the parameters.
@@ -614,7 +624,7 @@ impl From<&crate::derive::StandardForm> for StandardForm {
 // The solution
 
 /// The solution in one case.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Case {
     /// The conditions of this case, all holding at once, each a relation in the input
@@ -668,7 +678,7 @@ fn condition(c: &crate::steps::Condition) -> Vec<String> {
 }
 
 /// The kind of the characteristic roots of `r^2 + b r + omega_n^2`.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Regime {
     /// `"undamped"`: roots `±i omega_n`.
@@ -693,7 +703,7 @@ impl From<crate::solve::Regime> for Regime {
 }
 
 /// Whether a forcing frequency is at resonance, and why that is known.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct FrequencyCase {
     /// The forcing frequency (rad/s), an expression.
@@ -723,7 +733,7 @@ impl From<&crate::solve::FrequencyCase> for FrequencyCase {
 /// How the solver decided whether a forcing frequency is a root of the characteristic
 /// equation: the key `kind` names the reason, other keys are its data. (The reasons without
 /// data are empty struct variants, so that an unknown key beside `kind` is refused too.)
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Reason {
     /// `"damped"`: with damping every characteristic root has a negative real part, and a
@@ -794,7 +804,7 @@ impl From<&crate::solve::Reason> for Reason {
 }
 
 /// The beat form of the response `X (cos(w t) - cos(w_n t))` near resonance.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Beats {
     /// `2 f0 / (w_n^2 - w^2)`, an expression.
@@ -826,7 +836,7 @@ impl From<&crate::derive::Beats> for Beats {
 }
 
 /// The linear growth of the response at exact resonance: the envelope is `± rate * t`.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Growth {
     /// The growth rate, e.g. `f0/(2*omega_n)`, an expression.
@@ -845,7 +855,7 @@ impl From<&crate::derive::Growth> for Growth {
 }
 
 /// The damping of the system.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Damping {
     /// `zeta = b / (2 sqrt(a c))`, an expression in the parameters.
@@ -871,7 +881,7 @@ impl From<&crate::derive::Damping> for Damping {
 }
 
 /// The steady state at one forcing frequency: `X cos(omega t - phi)`.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SteadyState {
     /// The forcing frequency `omega` (rad/s), an expression.
@@ -907,7 +917,7 @@ impl From<&crate::derive::SteadyState> for SteadyState {
 }
 
 /// The frequency ratios of a base-excited or unbalance-driven system.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct FrequencyRatios {
     /// The driving frequency `omega` (a parameter, rad/s), an expression.
@@ -936,7 +946,7 @@ impl From<&crate::derive::FrequencyRatios> for FrequencyRatios {
 }
 
 /// One dimensionless steady-state quantity as a function of `r` (and `zeta`).
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct FrequencyRatio {
     /// Which quantity.
@@ -962,7 +972,7 @@ impl From<&crate::derive::FrequencyRatio> for FrequencyRatio {
 }
 
 /// Which quantity a [`FrequencyRatio`] is.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum RatioKind {
     /// `"displacement-transmissibility"`: `X/Y`, the response amplitude over the base
@@ -988,7 +998,7 @@ impl From<crate::derive::RatioKind> for RatioKind {
 }
 
 /// A `[drive]` waveform's Fourier series and the response harmonic by harmonic.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Fourier {
     /// The waveform.
@@ -1026,7 +1036,7 @@ impl From<&crate::derive::Fourier> for Fourier {
 }
 
 /// One kept harmonic of the drive and of the response.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct FourierTerm {
     /// The harmonic index `n`.
@@ -1071,7 +1081,7 @@ impl From<&crate::derive::FourierTerm> for FourierTerm {
 // The step log
 
 /// One step of the derivation.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Step {
     /// The stable id of the rule applied, e.g. `newton-second-law` (see
@@ -1104,7 +1114,7 @@ impl From<&crate::steps::Step> for Step {
 }
 
 /// The part of the derivation a step belongs to.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Stage {
     /// `"model"`: the model's own equations (balance, approximation, standard form).
@@ -1126,7 +1136,7 @@ impl From<crate::steps::Stage> for Stage {
 }
 
 /// One piece of a step's sentence: an object with the single key `text`, `math` or `name`.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Debug, Clone, PartialEq)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Inline {
     /// `{"text": ...}`: prose, with no mathematics in it.
