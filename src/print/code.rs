@@ -4,8 +4,8 @@
 //! same way.
 
 use super::prec::{bracketed, parenthesize, Doc, Prec, ROUND};
-use super::shape::{constant_last, signed_terms, Factor, Product};
-use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use super::shape::{constant_last, signed_terms, Factor, Product, Shape};
+use crate::expr::{Expr, Func, Rational, Symbol};
 use crate::format::names::greek_ascii;
 use num_bigint::BigInt;
 use num_traits::{One, Signed};
@@ -32,21 +32,14 @@ pub(crate) trait CodeTarget {
 
     /// The text of `e` with its precedence.
     fn print(&self, e: &Expr) -> Doc {
-        match e.node() {
-            Node::Num(q) => self.num(q),
-            Node::Pi => Doc::atom(self.pi()),
-            Node::Sym(s) => Doc::atom(self.ident(s)),
-            Node::Add(ts) => self.add(ts),
-            Node::Mul(_) => self.product(&Product::of(e)),
-            Node::Pow(b, x) => {
-                let p = Product::of(e);
-                if p.den.is_empty() {
-                    self.power(b, x)
-                } else {
-                    self.product(&p)
-                }
-            }
-            Node::Func(f, u) => self.func(*f, u),
+        match Shape::of(e) {
+            Shape::Num(q) => self.num(q),
+            Shape::Pi => Doc::atom(self.pi()),
+            Shape::Sym(s) => Doc::atom(self.ident(s)),
+            Shape::Sum(ts) => self.add(ts),
+            Shape::Product(p) => self.product(&p),
+            Shape::Power(b, x) => self.power(b, x),
+            Shape::Func(f, u) => self.func(f, u),
         }
     }
 

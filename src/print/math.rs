@@ -13,7 +13,7 @@
 //!   rational exponent is written with a slash (`3/2`) and `u^(1/n)` is a root.
 
 use super::prec::{bracketed, parenthesize, Brackets, Doc, Prec};
-use super::shape::{is_half, signed_terms, unit_root, Factor, Product, ReadingOrder};
+use super::shape::{is_half, signed_terms, unit_root, Factor, Product, ReadingOrder, Shape};
 use crate::expr::{Expr, Func, Node, Rational, Symbol};
 use num_bigint::BigInt;
 use num_traits::{One, Signed};
@@ -61,21 +61,14 @@ pub(crate) trait MathTarget {
 
     /// The markup of `e` with its precedence.
     fn print(&self, e: &Expr) -> Doc {
-        match e.node() {
-            Node::Num(q) => self.num(q),
-            Node::Pi => Doc::atom(self.pi()),
-            Node::Sym(s) => self.sym(s),
-            Node::Add(ts) => self.add(ts),
-            Node::Mul(_) => self.product(&Product::of(e)),
-            Node::Pow(b, x) => {
-                let p = Product::of(e);
-                if p.den.is_empty() {
-                    self.power(b, x)
-                } else {
-                    self.product(&p)
-                }
-            }
-            Node::Func(f, u) => self.func(*f, u),
+        match Shape::of(e) {
+            Shape::Num(q) => self.num(q),
+            Shape::Pi => Doc::atom(self.pi()),
+            Shape::Sym(s) => self.sym(s),
+            Shape::Sum(ts) => self.add(ts),
+            Shape::Product(p) => self.product(&p),
+            Shape::Power(b, x) => self.power(b, x),
+            Shape::Func(f, u) => self.func(f, u),
         }
     }
 

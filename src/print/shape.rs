@@ -12,6 +12,48 @@ use num_bigint::BigInt;
 use num_traits::{One, Signed};
 use std::collections::BTreeSet;
 
+/// What a printer sees of an expression's top node: the stored node, except that a product
+/// and a power with a negative exponent (a quotient such as `1/x`) both read as a
+/// [`Product`], so every printer lays out `a * b^-1` as `a / b`.
+pub(crate) enum Shape<'a> {
+    /// An exact rational number.
+    Num(&'a Rational),
+    /// The constant π.
+    Pi,
+    /// A symbol.
+    Sym(&'a Symbol),
+    /// A sum.
+    Sum(&'a [Expr]),
+    /// A product, or a quotient.
+    Product(Product),
+    /// A power with an exponent that does not read as negative.
+    Power(&'a Expr, &'a Expr),
+    /// A function application.
+    Func(Func, &'a Expr),
+}
+
+impl<'a> Shape<'a> {
+    /// The shape of `e`'s top node.
+    pub(crate) fn of(e: &'a Expr) -> Shape<'a> {
+        match e.node() {
+            Node::Num(q) => Shape::Num(q),
+            Node::Pi => Shape::Pi,
+            Node::Sym(s) => Shape::Sym(s),
+            Node::Add(ts) => Shape::Sum(ts),
+            Node::Mul(_) => Shape::Product(Product::of(e)),
+            Node::Pow(b, x) => {
+                let p = Product::of(e);
+                if p.den.is_empty() {
+                    Shape::Power(b, x)
+                } else {
+                    Shape::Product(p)
+                }
+            }
+            Node::Func(f, u) => Shape::Func(*f, u),
+        }
+    }
+}
+
 /// One factor of a product as `base ^ exp`, with `exp` never reading as negative.
 /// A factor that is not a power has `exp == 1`.
 #[derive(Clone, Debug)]

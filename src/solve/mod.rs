@@ -20,7 +20,7 @@ pub mod steady;
 
 pub use resonance::{Decision, Reason};
 
-use crate::expr::{Expr, Func, Node, Rational, Symbol};
+use crate::expr::{Expr, Func, Node, Symbol};
 use crate::sentence;
 use crate::steps::{Condition, Equation, Formula, Op, Operand, Rule, Sentence, StepLog};
 use num_traits::Signed;
@@ -1347,9 +1347,4 @@ fn expand_phases(e: &Expr) -> Result<Expr, SolveError> {
 /// `sqrt(x)` simplified: used for `omega_n = sqrt(c/a)`.
 pub fn natural_frequency(stiffness_over_inertia: &Expr) -> Expr {
     Expr::sqrt(stiffness_over_inertia.together())
-}
-
-/// True when `q` is a positive exact rational.
-pub fn is_positive_number(e: &Expr) -> Option<bool> {
-    e.as_num().map(|q: &Rational| q.is_positive())
 }
