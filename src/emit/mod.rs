@@ -201,12 +201,11 @@ pub fn text_artifacts(
     check: Option<&Result<crate::verify::Report, String>>,
 ) -> Result<TextArtifacts, EmitError> {
     in_reading_order(d, || {
-        let memo = step_log::StepRows::new(d);
         Ok(TextArtifacts {
             json: json(d),
             solution_rs: solution_rs(d, templates)?,
-            worked_example: latex::worked_example_with_check(d, templates, check, &memo)?,
-            steps_md: markdown::steps_document_with(d, templates, &memo)?,
+            worked_example: latex::worked_example_with_check(d, templates, check)?,
+            steps_md: markdown::steps_document(d, templates)?,
         })
     })
 }

@@ -11,7 +11,6 @@ use crate::print::sentence::sentence;
 use crate::solve::{FrequencyCase, Regime};
 use crate::steps::{Equation, Step};
 use serde::Serialize;
-use std::cell::OnceCell;
 
 /// Which markup the free text of a step is escaped for.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -143,46 +142,7 @@ pub(super) fn breakable_text(text: &str) -> String {
 
 /// One step for a template; `cite` false drops the module's equation numbers (a damped
 /// system: the module is about undamped ones).
-/// The rows of every step of one derivation, each printed once however many artifacts and
-/// sections show it (the worked example, the step log in LaTeX and in Markdown).
-pub(super) struct StepRows<'a> {
-    pub(super) steps: &'a [Step],
-    /// Per step, the rows without and with the module's equation numbers.
-    pub(super) rows: Vec<[OnceCell<Vec<Row>>; 2]>,
-}
-
-impl<'a> StepRows<'a> {
-    /// Nothing is printed until asked for.
-    pub(super) fn new(d: &'a Derivation) -> StepRows<'a> {
-        let steps = d.steps.steps();
-        StepRows {
-            steps,
-            rows: steps.iter().map(|_| Default::default()).collect(),
-        }
-    }
-
-    /// The rows of step `number` (from 1), which is `s`.
-    pub(super) fn get(&self, number: usize, s: &Step, cite: bool) -> Vec<Row> {
-        let cited = s.cites.filter(|_| cite);
-        match (
-            self.rows.get(number.wrapping_sub(1)),
-            self.steps.get(number.wrapping_sub(1)),
-        ) {
-            (Some(slots), Some(t)) if std::ptr::eq(t, s) => slots[usize::from(cite)]
-                .get_or_init(|| rows(&s.equations, cited))
-                .clone(),
-            _ => rows(&s.equations, cited),
-        }
-    }
-}
-
-pub(super) fn step_ctx(
-    number: usize,
-    s: &Step,
-    target: Target,
-    cite: bool,
-    memo: &StepRows,
-) -> StepCtx {
+pub(super) fn step_ctx(number: usize, s: &Step, target: Target, cite: bool) -> StepCtx {
     let cited = s.cites.filter(|_| cite);
     let (text, cites) = match target {
         Target::Latex => (sentence(&Latex, &s.text), cited.map(escape_latex)),
@@ -197,7 +157,7 @@ pub(super) fn step_ctx(
         text,
         condition: s.condition.as_ref().map(condition_latex),
         cites,
-        rows: memo.get(number, s, cite),
+        rows: rows(&s.equations, cited),
         blocks: Vec::new(),
     }
 }
@@ -245,7 +205,7 @@ pub(super) struct StepLogCtx {
 }
 
 impl StepLogCtx {
-    pub(super) fn new(d: &Derivation, target: Target, memo: &StepRows) -> StepLogCtx {
+    pub(super) fn new(d: &Derivation, target: Target) -> StepLogCtx {
         let cite = cites_module(d);
         let mut stages: Vec<StageCtx> = Vec::new();
         let mut current = None;
@@ -259,7 +219,7 @@ impl StepLogCtx {
                 });
             }
             if let Some(last) = stages.last_mut() {
-                let mut step = step_ctx(i + 1, s, target, cite, memo);
+                let mut step = step_ctx(i + 1, s, target, cite);
                 if target == Target::Latex {
                     step.blocks = blocks(&s.equations);
                 }

@@ -137,7 +137,6 @@ pub(super) fn case_ctx(
     case: Option<&Case>,
     view: CaseView,
     numeric: bool,
-    memo: &StepRows,
 ) -> CaseCtx {
     let cite = view == CaseView::Full;
     let mut freqs = case.map(|c| c.frequencies.iter()).into_iter().flatten();
@@ -160,7 +159,7 @@ pub(super) fn case_ctx(
             if s.rule == Rule::ParticularSolution {
                 seen_particular += 1;
             }
-            let mut step = step_ctx(*i, s, Target::Latex, cite, memo);
+            let mut step = step_ctx(*i, s, Target::Latex, cite);
             if view != CaseView::Full {
                 fit_constants(&mut step.rows, &s.equations);
             }

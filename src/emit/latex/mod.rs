@@ -54,8 +54,7 @@ pub const PLOT_SAMPLES: usize = 601;
 /// The worked example, with the numerical check run here.
 pub fn worked_example_checked(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
     super::in_reading_order(d, || {
-        let memo = StepRows::new(d);
-        worked_example_with_check(d, templates, super::numerical_check(d).as_ref(), &memo)
+        worked_example_with_check(d, templates, super::numerical_check(d).as_ref())
     })
 }
 
@@ -65,7 +64,6 @@ pub(crate) fn worked_example_with_check(
     d: &Derivation,
     templates: &Templates,
     check: Option<&Result<Report, String>>,
-    memo: &StepRows,
 ) -> Result<String, EmitError> {
     super::in_reading_order(d, || {
         let (report, verify_error) = match check {
@@ -73,7 +71,7 @@ pub(crate) fn worked_example_with_check(
             Some(Err(e)) => (None, Some(e.clone())),
             None => (None, None),
         };
-        let ctx = WorkedExample::new(d, report, verify_error, memo, templates.cases);
+        let ctx = WorkedExample::new(d, report, verify_error, templates.cases);
         templates.render(WORKED_TEMPLATE, &ctx)
     })
 }
@@ -86,7 +84,7 @@ pub fn worked_example(
     report: Option<&Report>,
 ) -> Result<String, EmitError> {
     super::in_reading_order(d, || {
-        let ctx = WorkedExample::new(d, report, None, &StepRows::new(d), templates.cases);
+        let ctx = WorkedExample::new(d, report, None, templates.cases);
         templates.render(WORKED_TEMPLATE, &ctx)
     })
 }
@@ -94,8 +92,7 @@ pub fn worked_example(
 /// The step log as a LaTeX fragment (needs `amsmath`).
 pub fn steps_fragment(d: &Derivation, templates: &Templates) -> Result<String, EmitError> {
     super::in_reading_order(d, || {
-        let memo = StepRows::new(d);
-        templates.render(STEPS_TEMPLATE, &StepLogCtx::new(d, Target::Latex, &memo))
+        templates.render(STEPS_TEMPLATE, &StepLogCtx::new(d, Target::Latex))
     })
 }
 

@@ -402,7 +402,6 @@ impl WorkedExample {
         d: &Derivation,
         report: Option<&Report>,
         verify_error: Option<String>,
-        memo: &StepRows,
         cases: Cases,
     ) -> WorkedExample {
         let m = &d.model;
@@ -493,7 +492,7 @@ impl WorkedExample {
             .iter()
             .find(|(_, s)| s.rule == Rule::Homogeneous)
             .filter(|_| cite)
-            .map(|(i, s)| step_ctx(*i, s, Target::Latex, cite, memo));
+            .map(|(i, s)| step_ctx(*i, s, Target::Latex, cite));
         let (general_view, numeric_view) = if cite {
             (CaseView::Full, CaseView::Full)
         } else {
@@ -508,7 +507,7 @@ impl WorkedExample {
                     .filter(|(_, s)| s.condition.is_some() && s.condition == c.condition)
                     .copied()
                     .collect();
-                case_ctx(&steps, Some(c), general_view, false, memo)
+                case_ctx(&steps, Some(c), general_view, false)
             })
             .collect::<Vec<_>>();
         // With a single unconditional case, its steps carry no condition.
@@ -518,13 +517,7 @@ impl WorkedExample {
                 .filter(|(_, s)| !matches!(s.rule, Rule::Homogeneous | Rule::Check))
                 .copied()
                 .collect();
-            vec![case_ctx(
-                &steps,
-                d.general.first(),
-                general_view,
-                false,
-                memo,
-            )]
+            vec![case_ctx(&steps, d.general.first(), general_view, false)]
         } else {
             general
         };
@@ -547,7 +540,7 @@ impl WorkedExample {
         };
 
         let numeric_values = first_step(d, Stage::Numeric, Rule::Numeric)
-            .map(|(i, s)| step_ctx(i, s, Target::Latex, cite, memo));
+            .map(|(i, s)| step_ctx(i, s, Target::Latex, cite));
         let numeric = d.numeric.as_ref().map(|case| {
             let steps: Vec<(usize, &Step)> = d
                 .steps
@@ -600,7 +593,7 @@ impl WorkedExample {
                 other => (response, other),
             };
             NumericCtx {
-                case: case_ctx(&steps, Some(case), numeric_view, true, memo),
+                case: case_ctx(&steps, Some(case), numeric_view, true),
                 response,
                 response_decimal,
                 split_below: false,
