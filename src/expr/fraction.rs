@@ -268,57 +268,12 @@ fn as_denom(e: &Expr) -> Option<(Rational, Denom)> {
 /// The numerator (expanded) and the factored denominator of `e`, cancelled. An expression
 /// whose denominator would need an exponent beyond [`MAX_EXPONENT`] is its own numerator.
 pub(super) fn numer_denom(e: &Expr) -> (Expr, Denom) {
-    numer_denom_in(e, &mut Memo::new()).unwrap_or_else(|| (e.clone(), Denom::one()))
+    numer_denom_in(e).unwrap_or_else(|| (e.clone(), Denom::one()))
 }
 
-/// The results for the powers and function applications met in one `numer_denom`: the terms
-/// of a sum often share a denominator (one node, shared), which is then taken apart once.
-type Memo = SmallVec<[(Expr, Option<(Expr, Denom)>); 8]>;
-
-/// [`numer_denom`] with the results so far; `None` if an exponent would pass
+/// [`numer_denom`] by the recursion over the structure; `None` if an exponent would pass
 /// [`MAX_EXPONENT`].
-fn numer_denom_in(e: &Expr, memo: &mut Memo) -> Option<(Expr, Denom)> {
-    // A polynomial has the denominator 1 before its numeric content is taken out: the
-    // recursion below would build the same expanded numerator term by term.
-    if e.is_polynomial_form() && matches!(e.node(), Node::Add(_) | Node::Mul(_) | Node::Pow(..)) {
-        let x = e.expand();
-        // A power of a sum beyond `expand`'s limit stays a power, and the recursion would
-        // write it with the common denominator of its base instead.
-        if !has_power_of_sum(&x) {
-            let fast = cancel(x, Denom::one());
-            #[cfg(debug_assertions)]
-            if let Some((n, d)) = numer_denom_general(e, &mut Memo::new()) {
-                debug_assert_eq!(fast.0, n, "numerator of the polynomial {e:?}");
-                debug_assert_eq!(fast.1.to_expr(), d.to_expr(), "denominator of {e:?}");
-            }
-            return Some(fast);
-        }
-    }
-    if matches!(e.node(), Node::Pow(..) | Node::Func(..)) {
-        if let Some((_, found)) = memo.iter().find(|(k, _)| k == e) {
-            return found.clone();
-        }
-        let found = numer_denom_general(e, memo);
-        memo.push((e.clone(), found.clone()));
-        return found;
-    }
-    numer_denom_general(e, memo)
-}
-
-/// True if a power of a sum occurs in `e`.
-fn has_power_of_sum(e: &Expr) -> bool {
-    match e.node() {
-        Node::Pow(b, x) => {
-            matches!(b.node(), Node::Add(_)) || has_power_of_sum(b) || has_power_of_sum(x)
-        }
-        Node::Add(cs) | Node::Mul(cs) => cs.iter().any(has_power_of_sum),
-        Node::Func(_, u) => has_power_of_sum(u),
-        Node::Num(_) | Node::Pi | Node::Sym(_) => false,
-    }
-}
-
-/// [`numer_denom`] by the recursion over the structure.
-fn numer_denom_general(e: &Expr, memo: &mut Memo) -> Option<(Expr, Denom)> {
+fn numer_denom_in(e: &Expr) -> Option<(Expr, Denom)> {
     if e.is_undefined() {
         // A division by zero stays visible rather than being cancelled away.
         return Some((e.clone(), Denom::one()));
@@ -336,12 +291,12 @@ fn numer_denom_general(e: &Expr, memo: &mut Memo) -> Option<(Expr, Denom)> {
         Node::Func(f, u) => (Expr::func(*f, u.together()), Denom::one()),
         Node::Pow(b, x) => match x.as_num() {
             Some(q) if q.is_integer() && q.is_positive() => {
-                let (n, d) = numer_denom_in(b, memo)?;
+                let (n, d) = numer_denom_in(b)?;
                 (Expr::pow(n, x.clone()).expand(), d.pow(q.numer())?)
             }
             Some(q) if q.is_integer() => {
                 let k = -q.numer();
-                let (n, d) = numer_denom_in(b, memo)?;
+                let (n, d) = numer_denom_in(b)?;
                 if n.is_zero() {
                     return Some((e.clone(), Denom::one()));
                 }
@@ -363,7 +318,7 @@ fn numer_denom_general(e: &Expr, memo: &mut Memo) -> Option<(Expr, Denom)> {
             let mut numer = Vec::with_capacity(fs.len());
             let mut denom = Denom::one();
             for f in fs {
-                let (n, d) = numer_denom_in(f, memo)?;
+                let (n, d) = numer_denom_in(f)?;
                 numer.push(n);
                 denom = denom.mul(&d)?;
             }
@@ -372,7 +327,7 @@ fn numer_denom_general(e: &Expr, memo: &mut Memo) -> Option<(Expr, Denom)> {
         Node::Add(ts) => {
             let parts = ts
                 .iter()
-                .map(|t| numer_denom_in(t, memo))
+                .map(|t| numer_denom_in(t))
                 .collect::<Option<Vec<(Expr, Denom)>>>()?;
             let common = parts.iter().fold(Denom::one(), |acc, (_, d)| acc.lcm(d));
             let numer = Expr::add(
@@ -489,67 +444,6 @@ fn contains_func(e: &Expr) -> bool {
     e.has_func()
 }
 
-/// True if the expanded sum `x` is shown to be zero by multiplying it through by a common
-/// multiple of its denominators: when every denominator is a positive integer power of a
-/// polynomial sum, `x = sum_i n_i / prod_j b_j^e_ij` times `prod_j b_j^E_j` (with `E_j` the
-/// largest `e_ij`) is the polynomial `sum_i n_i prod_j b_j^(E_j - e_ij)`, and if that expands
-/// to 0, so is `x`. `false` proves nothing: the caller then takes the general route.
-fn vanishes_over_common_multiple(x: &Expr) -> bool {
-    let Node::Add(terms) = x.node() else {
-        return false;
-    };
-    /// A term's factors other than its denominators, and its denominators (base, power).
-    type Split<'a> = (Vec<Expr>, SmallVec<[(&'a Expr, i64); 2]>);
-    // Each term split; and the largest power of each base.
-    let mut split: Vec<Split<'_>> = Vec::with_capacity(terms.len());
-    let mut largest: SmallVec<[(&Expr, i64); 4]> = SmallVec::new();
-    for t in terms {
-        let mut numer = Vec::new();
-        let mut denoms = SmallVec::new();
-        for f in t.factors() {
-            if let Node::Pow(b, k) = f.node() {
-                if matches!(b.node(), Node::Add(_)) {
-                    let Some(k) = k
-                        .as_num()
-                        .filter(|q| q.is_integer() && q.is_negative())
-                        .and_then(|q| (-q.to_integer()).to_i64())
-                        .filter(|&k| k <= 8)
-                    else {
-                        return false;
-                    };
-                    if !b.is_polynomial_form() {
-                        return false;
-                    }
-                    match largest.iter_mut().find(|(c, _)| *c == b) {
-                        Some(slot) => slot.1 = slot.1.max(k),
-                        None => largest.push((b, k)),
-                    }
-                    denoms.push((b, k));
-                    continue;
-                }
-            }
-            numer.push(f.clone());
-        }
-        split.push((numer, denoms));
-    }
-    if largest.is_empty() {
-        return false;
-    }
-    let products: Vec<Expr> = split
-        .into_iter()
-        .map(|(mut numer, denoms)| {
-            for (b, e) in &largest {
-                let own = denoms.iter().find(|(c, _)| c == b).map_or(0, |(_, k)| *k);
-                if *e > own {
-                    numer.push(Expr::powi(b, *e - own));
-                }
-            }
-            Expr::mul(numer)
-        })
-        .collect();
-    Expr::add(products).expand().is_zero()
-}
-
 /// True if `e` is zero as a rational function of its atoms: the numerator of
 /// [`numer_denom`] of the expanded value vanishes.
 ///
@@ -568,14 +462,6 @@ pub(super) fn is_identically_zero(e: &Expr) -> bool {
         Node::Num(q) => return q.is_zero(),
         Node::Pi | Node::Sym(_) => return false,
         _ => {}
-    }
-    if !x.is_undefined() && vanishes_over_common_multiple(&x) {
-        #[cfg(debug_assertions)]
-        {
-            let (n, _) = numer_denom(&x);
-            debug_assert!(n.is_zero(), "fast zero of {x:?}, numerator {n:?}");
-        }
-        return true;
     }
     if x.is_undefined() || !contains_func(&x) {
         return numer_denom(&x).0.is_zero();
@@ -617,37 +503,8 @@ pub(super) fn is_identically_zero(e: &Expr) -> bool {
 }
 
 /// The function part of a term (function applications and positive integer powers of them)
-/// normalised as `numer_denom` normalises it. When every argument is a monomial in numbers,
-/// symbols and pi (the usual `omega*t`), `together` leaves each argument as it is, so the
-/// normal form is the product itself.
+/// normalised as `numer_denom` normalises it.
 fn function_part(shape: Vec<Expr>) -> Expr {
-    fn plain(f: &Expr) -> bool {
-        matches!(f.node(), Node::Num(_) | Node::Sym(_) | Node::Pi)
-            || matches!(f.node(), Node::Pow(b, x) if match b.node() {
-                Node::Sym(_) | Node::Pi => x.as_num().is_some(),
-                Node::Num(_) => x.as_num().is_some_and(Signed::is_positive),
-                _ => false,
-            })
-    }
-    let monomial_arguments = shape.iter().all(|f| {
-        let func = match f.node() {
-            Node::Pow(b, _) => b,
-            _ => f,
-        };
-        match func.node() {
-            Node::Func(_, u) => u.factors().iter().all(plain),
-            _ => false,
-        }
-    });
-    if monomial_arguments {
-        let key = Expr::mul(shape);
-        debug_assert_eq!(
-            key,
-            numer_denom(&key).0.split_coeff().1,
-            "function part with monomial arguments"
-        );
-        return key;
-    }
     numer_denom(&Expr::mul(shape)).0.split_coeff().1
 }
 
@@ -661,7 +518,7 @@ mod tests {
     }
 
     #[test]
-    fn common_multiple_shows_zeros() {
+    fn sums_over_common_denominators_are_zero() {
         for s in [
             "8000*pi^2/(400*pi^2 - 553) - 11060/(400*pi^2 - 553) - 20",
             "f0*omega^2/(omega_n^2 - omega^2) - f0*omega_n^2/(omega_n^2 - omega^2) + f0",
@@ -670,7 +527,6 @@ mod tests {
             "cos(w*t)/(w^2 - 1) - cos(w*t)*w^2/(w^2 - 1) + cos(w*t)",
         ] {
             let x = expanded(s);
-            assert!(vanishes_over_common_multiple(&x), "{s}");
             assert!(numer_denom(&x).0.is_zero(), "{s}");
             assert!(x.is_identically_zero(), "{s}");
         }
@@ -709,16 +565,15 @@ mod tests {
     }
 
     #[test]
-    fn common_multiple_proves_nothing_else() {
+    fn sums_over_common_denominators_that_are_not_zero() {
         for s in [
             "8000*pi^2/(400*pi^2 - 553) - 11060/(400*pi^2 - 553) - 21",
             "1/(a - b) - 1/(b - a)",
             "a/(x + 1)^2 - a/(x + 1)",
-            // No sum in a denominator: the general route decides.
             "x/y - x/y^2",
         ] {
             let x = expanded(s);
-            assert!(!vanishes_over_common_multiple(&x), "{s}");
+            assert!(!numer_denom(&x).0.is_zero(), "{s}");
             assert!(!x.is_identically_zero(), "{s}");
         }
     }
