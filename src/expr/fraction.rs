@@ -327,7 +327,7 @@ fn numer_denom_in(e: &Expr) -> Option<(Expr, Denom)> {
         Node::Add(ts) => {
             let parts = ts
                 .iter()
-                .map(|t| numer_denom_in(t))
+                .map(numer_denom_in)
                 .collect::<Option<Vec<(Expr, Denom)>>>()?;
             let common = parts.iter().fold(Denom::one(), |acc, (_, d)| acc.lcm(d));
             let numer = Expr::add(
