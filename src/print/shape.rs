@@ -1,5 +1,6 @@
-//! Display shapes shared by the printers: a product split into sign, exact coefficient,
-//! numerator and denominator, and a sum with its constant moved out of the way.
+//! Display shapes shared by the printers: the node as a printer sees it ([`Shape`]), a
+//! product split into sign, exact coefficient, numerator and denominator, and a sum with its
+//! constant moved out of the way.
 //!
 //! Canonical storage keeps a quotient as a product with negative powers (`a/b` is
 //! `a * b^-1`) and a negative term as a product with a negative coefficient. Every printer
