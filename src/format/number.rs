@@ -105,6 +105,43 @@ pub fn exact(q: &Rational) -> Option<f64> {
     (&back == q).then_some(v)
 }
 
+/// The most significant digits [`exact_decimal`] writes out.
+pub const EXACT_DIGITS: usize = 17;
+
+/// `q` written exactly as a decimal, without an exponent, when it terminates (its denominator
+/// has no prime factor but 2 and 5) within [`EXACT_DIGITS`] significant digits: `12.5`,
+/// `0.025`, `-1200`, `0.00000001`; `None` for `1/3`.
+pub fn exact_decimal(q: &Rational) -> Option<String> {
+    use num_bigint::BigInt;
+    use num_traits::{Signed, Zero};
+    let mut d = q.denom().clone();
+    let mut places = [0u32; 2];
+    for (count, p) in places.iter_mut().zip([2u32, 5]) {
+        let p = BigInt::from(p);
+        while (&d % &p).is_zero() {
+            d /= &p;
+            *count += 1;
+        }
+    }
+    let places = places[0].max(places[1]);
+    if d != BigInt::from(1) {
+        return None;
+    }
+    let scaled = (q * Rational::from_integer(BigInt::from(10).pow(places))).to_integer();
+    let digits = scaled.abs().to_string();
+    if digits.trim_end_matches('0').len() > EXACT_DIGITS {
+        return None;
+    }
+    let sign = if q.is_negative() { "-" } else { "" };
+    if places == 0 {
+        return Some(format!("{sign}{digits}"));
+    }
+    let places = places as usize;
+    let padded = format!("{digits:0>width$}", width = places + 1);
+    let (int, frac) = padded.split_at(padded.len() - places);
+    Some(format!("{sign}{int}.{frac}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -145,6 +182,36 @@ mod tests {
         assert_eq!(latex(-1.5e-9), "-1.5 \\times 10^{-9}");
         assert_eq!(latex(1e-8), "10^{-8}");
         assert_eq!(html(2e11), "2 × 10<sup>11</sup>");
+    }
+
+    #[test]
+    fn exact_decimals_written_out() {
+        let cases: &[((i64, i64), Option<&str>)] = &[
+            ((25, 2), Some("12.5")),
+            ((1, 40), Some("0.025")),
+            ((-1200, 1), Some("-1200")),
+            ((-3, 4), Some("-0.75")),
+            ((1, 100_000_000), Some("0.00000001")),
+            ((1, 3), None),
+            ((3125, 10442), None),
+            // 17 significant digits are written; 18 are not.
+            (
+                (12_345_678_901_234_567, 10_000_000_000),
+                Some("1234567.8901234567"),
+            ),
+            ((123_456_789_012_345_678, 1000), None),
+            // Trailing zeros of an integer are not significant digits.
+            ((2_000_000_000_000_000_000, 1), Some("2000000000000000000")),
+        ];
+        for &((n, d), want) in cases {
+            assert_eq!(exact_decimal(&q(n, d)).as_deref(), want, "{n}/{d}");
+            // What is written reads back as the number itself.
+            if let Some(text) = exact_decimal(&q(n, d)) {
+                let back = parse_decimal(text.trim_start_matches('-')).expect("a decimal");
+                let back = if n < 0 { -back } else { back };
+                assert_eq!(back, q(n, d));
+            }
+        }
     }
 
     #[test]

@@ -209,44 +209,13 @@ fn number(e: &Expr) -> Option<f64> {
         .filter(|v: &f64| v.is_finite())
 }
 
-/// The exact decimal of `q`, when its denominator has no prime factor but 2 and 5.
-fn exact_decimal(q: &Rational) -> Option<String> {
-    use num_bigint::BigInt;
-    use num_traits::{Signed, Zero};
-    let (mut twos, mut fives) = (0u32, 0u32);
-    let mut d = q.denom().clone();
-    let two = BigInt::from(2);
-    let five = BigInt::from(5);
-    while (&d % &two).is_zero() {
-        d /= &two;
-        twos += 1;
-    }
-    while (&d % &five).is_zero() {
-        d /= &five;
-        fives += 1;
-    }
-    if d != BigInt::from(1) || twos.max(fives) > 40 {
-        return None;
-    }
-    let places = twos.max(fives) as usize;
-    let scaled = (q * Rational::from_integer(BigInt::from(10).pow(places as u32))).to_integer();
-    let digits = scaled.abs().to_string();
-    let sign = if q.is_negative() { "-" } else { "" };
-    if places == 0 {
-        return Some(format!("{sign}{digits}"));
-    }
-    let padded = format!("{digits:0>width$}", width = places + 1);
-    let (int, frac) = padded.split_at(padded.len() - places);
-    Some(format!("{sign}{int}.{frac}"))
-}
-
 impl Value {
     /// The value of an exact constant expression.
     pub fn of(e: &Expr) -> Option<Value> {
         let value = number(e)?;
         let latex = e
             .as_num()
-            .and_then(exact_decimal)
+            .and_then(crate::format::number::exact_decimal)
             .unwrap_or_else(|| crate::print::latex(e));
         Some(Value {
             exact: crate::print::text(e),
@@ -795,19 +764,4 @@ pub fn generate(
         symbolic: symbolic(&base),
         tried,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn exact_decimals() {
-        let q = |n: i64, d: i64| Rational::new(n.into(), d.into());
-        assert_eq!(exact_decimal(&q(25, 2)).as_deref(), Some("12.5"));
-        assert_eq!(exact_decimal(&q(1, 40)).as_deref(), Some("0.025"));
-        assert_eq!(exact_decimal(&q(-1200, 1)).as_deref(), Some("-1200"));
-        assert_eq!(exact_decimal(&q(-3, 4)).as_deref(), Some("-0.75"));
-        assert_eq!(exact_decimal(&q(1, 3)), None);
-    }
 }

@@ -437,13 +437,9 @@ pub(super) fn problem(d: &Derivation) -> ProblemContext {
     }
 }
 
-/// The decimal that reads back as exactly `e`, if there is one (`8.16` for `204/25`).
+/// The decimal that is exactly `e`, if there is one (`8.16` for `204/25`).
 pub(super) fn exact_decimal(e: &Expr) -> Option<String> {
-    let q = e.as_num()?;
-    let text = format!("{}", value(e)?);
-    crate::expr::parse_decimal(&text)
-        .is_ok_and(|back| &back == q)
-        .then_some(text)
+    e.as_num().and_then(number::exact_decimal)
 }
 
 /// A value as inline MathML: as written when that is an expression (`l/2`, `4*pi`), then
@@ -489,16 +485,15 @@ pub(super) fn value_mathml_given(
 }
 
 pub(super) fn value_mathml(written: Option<&Expr>, exact: &Expr) -> String {
-    let scientific = exact.as_num().and_then(|q| {
-        let v = value(exact)?;
-        let text = number::plain(v);
-        let back = crate::expr::parse_decimal(text.trim_start_matches('-')).ok()?;
-        let back = if v < 0.0 { -back } else { back };
-        (text.contains('e') && &back == q).then(|| {
+    // A value that the decimal for reading shows exactly with an exponent (`10^-8`).
+    let scientific = exact
+        .as_num()
+        .and_then(number::exact)
+        .filter(|v| number::plain(*v).contains('e'))
+        .map(|v| {
             use print::sentence::Markup;
             crate::emit::sentence::Html.decimal(v)
-        })
-    });
+        });
     let exact_ml = match (scientific, exact_decimal(exact)) {
         (Some(ml), _) => ml,
         (None, Some(dec)) => format!("<mn>{}</mn>", dec.replace('-', "−")),
