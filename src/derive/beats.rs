@@ -4,7 +4,6 @@ use crate::expr::{Expr, Func, Node};
 use crate::sentence;
 use crate::solve::{time, Case, Problem};
 use crate::steps::{Equation, Formula, Op, Operand, Rule, StepLog};
-use std::collections::BTreeMap;
 
 /// How close to `omega_n` a forcing frequency must be, relative to `omega_n`, for the
 /// response to be presented as beats.
@@ -36,10 +35,6 @@ pub struct Growth {
     pub envelope: Expr,
 }
 
-fn value(e: &Expr) -> Option<f64> {
-    e.eval_f64(&BTreeMap::new()).ok()
-}
-
 /// The beat form, when the forcing is one cosine near `omega_n` and the system starts at rest.
 pub fn beats(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Beats> {
     if case.resonant || !p.x0.is_zero() || !p.v0.is_zero() || !p.damping.is_zero() {
@@ -53,7 +48,7 @@ pub fn beats(p: &Problem, case: &Case, log: &mut StepLog) -> Option<Beats> {
         return None;
     };
     let w = arg.polynomial_in(&time()).ok()?.coeff(1);
-    let (wv, wnv) = (value(&w)?, value(&p.omega_n)?);
+    let (wv, wnv) = (w.to_f64()?, p.omega_n.to_f64()?);
     if (wv - wnv).abs() > BEATS_RELATIVE_DETUNING * wnv {
         return None;
     }

@@ -20,10 +20,6 @@ pub struct Damping {
     pub omega_d_value: Option<Expr>,
 }
 
-fn value(e: &Expr) -> Option<f64> {
-    e.eval_f64(&BTreeMap::new()).ok()
-}
-
 /// Records the `damping-ratio` and `damped-frequency` steps for `a q'' + b q' + c q`, with
 /// `qe` holding `q`, `q'` and `q''`.
 pub fn damping(
@@ -142,7 +138,7 @@ pub fn damping(
 /// `zeta = z`, with `≈` and a decimal when `z` is not a plain number.
 fn ratio(zeta: &Expr, z: &Expr) -> Formula {
     let exact = Formula::rel(zeta, Op::Eq, z);
-    match (z.as_num(), value(z)) {
+    match (z.as_num(), z.to_f64()) {
         (None, Some(v)) => exact.then(Op::Approx, v),
         _ => exact,
     }
@@ -223,14 +219,13 @@ impl SteadyState {
     /// at this frequency) and the lag `phi - psi` of the response behind that drive in
     /// degrees, `(-180, 180]`; `None` without a drive at this frequency or without numbers.
     pub fn magnification(&self, omega_n: f64) -> Option<(f64, f64, f64)> {
-        let v = |e: &Expr| value(e).filter(|x| x.is_finite());
         // X from the coefficients: the exact amplitude, a radical over one denominator, loses
         // digits to cancellation in floating point where the coefficients do not.
         let (w, a, b, f) = (
-            v(&self.frequency)?,
-            v(&self.cos_coefficient)?,
-            v(&self.sin_coefficient)?,
-            v(self.forcing_amplitude.as_ref()?)?,
+            self.frequency.to_f64()?,
+            self.cos_coefficient.to_f64()?,
+            self.sin_coefficient.to_f64()?,
+            self.forcing_amplitude.as_ref()?.to_f64()?,
         );
         Some((
             (w / omega_n).abs(),

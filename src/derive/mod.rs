@@ -662,7 +662,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
         } else {
             e.clone()
         };
-        e.eval_f64(&BTreeMap::new()).ok()
+        e.to_f64()
     };
     if let Some(v) = value_of(&a).filter(|v| *v < 0.0) {
         return Err(DeriveError::NegativeInertia {
@@ -873,12 +873,8 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
             let zeta = damping_info
                 .as_ref()
                 .and_then(|z| z.zeta_value.as_ref())
-                .map_or(Some(0.0), |z| z.eval_f64(&BTreeMap::new()).ok());
-            let numbers = wn
-                .eval_f64(&BTreeMap::new())
-                .ok()
-                .zip(zeta)
-                .map(|(wn, z)| (&values, wn, z));
+                .map_or(Some(0.0), |z| z.to_f64());
+            let numbers = wn.to_f64().zip(zeta).map(|(wn, z)| (&values, wn, z));
             let steady_phase = match steady.as_slice() {
                 [s] => Some(s.phase),
                 _ => None,

@@ -80,16 +80,12 @@ impl Fourier {
         let unit = self.waveform.unit_coefficient(b1.n);
         let b = b1.coefficient_value.as_ref()?;
         let ratio = Expr::div(b, &unit);
-        ratio.eval_f64(&BTreeMap::new()).ok()
+        ratio.to_f64()
     }
 
     /// `T` as a float, if it has a value.
     pub fn period_value(&self) -> Option<f64> {
-        let w0 = self
-            .omega_0_value
-            .as_ref()?
-            .eval_f64(&BTreeMap::new())
-            .ok()?;
+        let w0 = self.omega_0_value.as_ref()?.to_f64()?;
         Some(std::f64::consts::TAU / w0)
     }
 }
@@ -267,9 +263,7 @@ pub(super) fn response(
     let drive = model.drive.as_ref()?;
     let values: BTreeMap<Symbol, Expr> = model.values();
     let all = model.missing_values().is_empty();
-    let none = BTreeMap::new();
-    let f64_of = |e: &Expr| e.eval_f64(&none).ok().filter(|v| v.is_finite());
-    let wn = omega_n_value.filter(|_| all).and_then(f64_of);
+    let wn = omega_n_value.filter(|_| all).and_then(Expr::to_f64);
     let steady = numeric.map(|c| solve::steady::steady_state(&c.particular).harmonics);
     let mut terms = Vec::new();
     for s in series {
@@ -292,7 +286,7 @@ pub(super) fn response(
         let amplitude_value = harmonic.and_then(|h| h.values()).map(|(_, x, _)| x);
         let ratio = frequency_value
             .as_ref()
-            .and_then(f64_of)
+            .and_then(Expr::to_f64)
             .zip(wn)
             .map(|(w, wn)| w / wn);
         terms.push(FourierTerm {

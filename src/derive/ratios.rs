@@ -374,7 +374,7 @@ pub fn frequency_ratios(
     if let Some((values, omega_n, zeta_value)) = numbers {
         let mut env: BTreeMap<Symbol, f64> = values
             .iter()
-            .filter_map(|(s, v)| Some((s.clone(), v.eval_f64(&BTreeMap::new()).ok()?)))
+            .filter_map(|(s, v)| Some((s.clone(), v.to_f64()?)))
             .collect();
         let rv = env.get(&w).map(|wv| wv / omega_n);
         if let Some(rv) = rv {

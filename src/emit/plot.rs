@@ -534,17 +534,12 @@ struct ZetaCurve {
 /// The system's damping ratio and, per driving frequency, its ratio `r`, magnification and lag
 /// (see [`crate::derive::SteadyState::magnification`]), when the derivation has numbers.
 fn operating(d: &Derivation) -> (Option<f64>, Vec<(f64, f64, f64)>) {
-    let value = |e: &Expr| {
-        e.eval_f64(&std::collections::BTreeMap::new())
-            .ok()
-            .filter(|v| v.is_finite())
-    };
     let zeta = d
         .damping
         .as_ref()
         .and_then(|z| z.zeta_value.as_ref())
-        .and_then(value);
-    let wn = d.standard.omega_n_value.as_ref().and_then(value);
+        .and_then(Expr::to_f64);
+    let wn = d.standard.omega_n_value.as_ref().and_then(Expr::to_f64);
     let points = match wn {
         Some(wn) if wn > 0.0 => d
             .steady

@@ -169,6 +169,12 @@ impl Expr {
         self.eval(&|s: &Symbol| env.get(s).copied())
     }
 
+    /// The value of an expression without symbols, when it is a finite number: `None` for a
+    /// symbol, a division by zero or a result that is not finite.
+    pub fn to_f64(&self) -> Option<f64> {
+        self.eval(&|_: &Symbol| None::<f64>).ok()
+    }
+
     /// Evaluates in `Complex<f64>` with values from a map.
     pub fn eval_complex(&self, env: &BTreeMap<Symbol, Complex64>) -> Result<Complex64, EvalError> {
         self.eval(&|s: &Symbol| env.get(s).copied())

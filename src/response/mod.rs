@@ -87,12 +87,7 @@ impl Plan {
 
     /// The plan with `values` substituted and evaluated, if every number is finite.
     pub fn numbers(&self, values: &BTreeMap<Symbol, Expr>) -> Option<Numbers> {
-        let number = |e: &Expr| {
-            e.subs(values)
-                .eval_f64(&BTreeMap::new())
-                .ok()
-                .filter(|v| v.is_finite())
-        };
+        let number = |e: &Expr| e.subs(values).to_f64();
         let complex = |(re, im): &(Expr, Expr)| Some(kernel::C::new(number(re)?, number(im)?));
         let drives = self
             .drives

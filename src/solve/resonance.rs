@@ -171,7 +171,7 @@ pub fn sign(e: &Expr) -> Option<std::cmp::Ordering> {
     if e.is_identically_zero() {
         return Some(Ordering::Equal);
     }
-    let v = e.eval_f64(&BTreeMap::new()).ok()?;
+    let v = e.to_f64()?;
     // Nonzero for certain (the expression is not identically zero); the margin makes the
     // rounding error of the evaluation irrelevant.
     if v.abs()
@@ -179,7 +179,7 @@ pub fn sign(e: &Expr) -> Option<std::cmp::Ordering> {
             * (1.0
                 + e.terms()
                     .iter()
-                    .filter_map(|t| t.eval_f64(&BTreeMap::new()).ok())
+                    .filter_map(|t| t.to_f64())
                     .map(f64::abs)
                     .sum::<f64>())
     {

@@ -28,9 +28,9 @@ impl Harmonic {
     /// The numeric values `(omega, X, phi)`, if the frequency and coefficients have numbers.
     pub fn values(&self) -> Option<(f64, f64, f64)> {
         let (w, a, b) = (
-            value(&self.frequency)?,
-            value(&self.cos_coefficient)?,
-            value(&self.sin_coefficient)?,
+            self.frequency.to_f64()?,
+            self.cos_coefficient.to_f64()?,
+            self.sin_coefficient.to_f64()?,
         );
         Some((w, a.hypot(b), self.phase))
     }
@@ -45,10 +45,6 @@ pub struct SteadyState {
     pub resonant: Vec<Expr>,
     /// Terms that are a polynomial in `t` of positive degree (polynomial forcing).
     pub polynomial: Vec<Expr>,
-}
-
-fn value(e: &Expr) -> Option<f64> {
-    e.eval_f64(&BTreeMap::new()).ok()
 }
 
 /// `phi` in `[0, 2 pi)` with `cos(phi) = a/X` and `sin(phi) = b/X`.
@@ -117,7 +113,7 @@ pub fn steady_state(particular: &Expr) -> SteadyState {
             let (a, b) = (Expr::add(cs), Expr::add(ss));
             let amplitude =
                 Expr::sqrt(Expr::add([Expr::powi(&a, 2), Expr::powi(&b, 2)]).together());
-            let phase = match (value(&a), value(&b)) {
+            let phase = match (a.to_f64(), b.to_f64()) {
                 (Some(x), Some(y)) => phase(x, y),
                 _ => f64::NAN,
             };

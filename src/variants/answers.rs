@@ -6,16 +6,9 @@
 use crate::derive::Derivation;
 use crate::expr::Expr;
 use crate::model::Quantity;
-use std::collections::BTreeMap;
 
 /// Grid intervals over the duration for the search of the peak, before it is refined.
 const PEAK_GRID: usize = 4000;
-
-fn number(e: &Expr) -> Option<f64> {
-    e.eval_f64(&BTreeMap::new())
-        .ok()
-        .filter(|v: &f64| v.is_finite())
-}
 
 /// Why a quantity has no value for a derivation (a sentence fragment: "the system is ...").
 pub type NotApplicable = String;
@@ -88,19 +81,19 @@ pub fn answer(q: &Quantity, d: &Derivation) -> Result<f64, NotApplicable> {
             .standard
             .omega_n_value
             .as_ref()
-            .and_then(number)
+            .and_then(Expr::to_f64)
             .ok_or_else(none),
         Quantity::DampingRatio => d
             .damping
             .as_ref()
             .and_then(|z| z.zeta_value.as_ref())
-            .and_then(number)
+            .and_then(Expr::to_f64)
             .ok_or_else(none),
         Quantity::DampedFrequency => d
             .damping
             .as_ref()
             .and_then(|z| z.omega_d_value.as_ref())
-            .and_then(number)
+            .and_then(Expr::to_f64)
             .ok_or_else(|| "the variant is not underdamped, so it has no damped frequency".into()),
         Quantity::Amplitude | Quantity::Phase => {
             let steady = crate::steady_state(d)?;
@@ -125,7 +118,7 @@ pub fn answer(q: &Quantity, d: &Derivation) -> Result<f64, NotApplicable> {
             })
         }
         Quantity::PositionAt { t, .. } | Quantity::VelocityAt { t, .. } => {
-            let t = number(&Expr::num(t.clone())).ok_or_else(none)?;
+            let t = Expr::num(t.clone()).to_f64().ok_or_else(none)?;
             let rows = crate::evaluate(d, &[t])?;
             let (_, x, v) = rows.first().copied().ok_or_else(none)?;
             let value = if matches!(q, Quantity::PositionAt { .. }) {

@@ -203,16 +203,10 @@ fn varied(model: &Model) -> Vec<(usize, u64)> {
         .collect()
 }
 
-fn number(e: &Expr) -> Option<f64> {
-    e.eval_f64(&BTreeMap::new())
-        .ok()
-        .filter(|v: &f64| v.is_finite())
-}
-
 impl Value {
     /// The value of an exact constant expression.
     pub fn of(e: &Expr) -> Option<Value> {
-        let value = number(e)?;
+        let value = e.to_f64()?;
         let latex = e
             .as_num()
             .and_then(crate::format::number::exact_decimal)
@@ -271,7 +265,7 @@ fn variant_model(base: &Model, choice: &[u64]) -> Option<Model> {
                 Some(g) if !w.has_symbols() => Expr::mul([w.clone(), g.scale.clone()]),
                 _ => w.subs(&values),
             };
-            if v.is_undefined() || number(&v).is_none() {
+            if v.is_undefined() || v.to_f64().is_none() {
                 return None;
             }
             values.insert(Symbol::new(&p.name), v.clone());
@@ -311,13 +305,13 @@ fn evaluate_choice(base: &Model, choice: &[u64], asked: &[Asked], min_distance: 
             "the variant with {described} has no numeric solution"
         ));
     };
-    let Some(wn) = number(wn_e) else {
+    let Some(wn) = wn_e.to_f64() else {
         return Outcome::Failed(format!(
             "the variant with {described} has no numeric omega_n"
         ));
     };
     for w in answers::drive_frequencies(&case.forcing) {
-        let Some(w) = number(&w) else { continue };
+        let Some(w) = w.to_f64() else { continue };
         if (w.abs() / wn - 1.0).abs() < min_distance {
             return Outcome::Rejected(format!(
                 "within {}% of resonance",
@@ -620,7 +614,7 @@ pub fn generate(
                 .collect()
         }
     };
-    let min_distance_f = number(&Expr::num(min_distance.clone())).unwrap_or(0.0);
+    let min_distance_f = Expr::num(min_distance.clone()).to_f64().unwrap_or(0.0);
 
     let total_needed = count;
     let counts: Vec<u64> = vary.iter().map(|&(_, c)| c).collect();

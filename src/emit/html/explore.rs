@@ -232,8 +232,8 @@ pub(super) fn drive_params<'a>(d: &'a Derivation, plan: &Plan) -> Vec<(&'a Param
 }
 
 pub(super) fn slider(p: &Parameter, first: &Expr, wn: &Expr) -> Option<SliderContext> {
-    let w0 = p.value.as_ref().and_then(value)?;
-    let wn = value(wn)?;
+    let w0 = p.value.as_ref().and_then(Expr::to_f64)?;
+    let wn = wn.to_f64()?;
     let top = (2.0 * wn).max(1.25 * w0.abs());
     if !(top.is_finite() && top > 0.0) {
         return None;

@@ -119,10 +119,6 @@ fn number(x: f64) -> String {
     }
 }
 
-fn value(e: &Expr) -> Option<f64> {
-    e.eval_f64(&BTreeMap::new()).ok().filter(|v| v.is_finite())
-}
-
 /// A case condition as inline MathML, its relations joined by "and".
 fn condition_mathml(c: &Condition) -> String {
     print::sentence::condition(&super::sentence::Html, c)

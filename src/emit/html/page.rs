@@ -511,7 +511,7 @@ pub(super) fn value_mathml(written: Option<&Expr>, exact: &Expr) -> String {
 
 /// `≈ 0.785398` for a value that its decimal does not show exactly; empty otherwise.
 pub(super) fn decimal_reading(e: &Expr) -> String {
-    match (value(e), exact_decimal(e)) {
+    match (e.to_f64(), exact_decimal(e)) {
         (Some(v), None) => format!("≈ {}", number::html(v)),
         _ => String::new(),
     }
@@ -532,7 +532,7 @@ pub(super) fn solution(d: &Derivation) -> SolutionContext {
     let natural_frequency = step(Stage::Model, Rule::NaturalFrequency)
         .map(|s| s.equations.iter().map(equation_block).collect())
         .unwrap_or_default();
-    let wn = d.standard.omega_n_value.as_ref().and_then(value);
+    let wn = d.standard.omega_n_value.as_ref().and_then(Expr::to_f64);
     let natural_frequency_decimal = wn
         .map(|w| {
             format!(

@@ -62,7 +62,7 @@ pub(super) fn fit_constants(rows: &mut [Row], equations: &[Equation]) {
         if !is_constant(&e.rhs) || lhs + visual_width(&r.rhs_read) <= CONSTANT_WIDTH {
             continue;
         }
-        if let Some(v) = value(&e.rhs) {
+        if let Some(v) = e.rhs.to_f64() {
             r.rel = "\\approx";
             r.rhs_read = decimal(v);
             r.lines = Vec::new();
@@ -99,7 +99,7 @@ pub(super) const CONSTANT_WIDTH: f64 = LINE_WIDTH - 10.0;
 /// `\approx decimal`: the relation and the value of an aligned row.
 pub(super) fn constant_relation(lhs: &str, e: &Expr) -> String {
     let exact = constant_latex(e);
-    match value(e) {
+    match e.to_f64() {
         Some(v) if visual_width(lhs) + visual_width(&exact) > CONSTANT_WIDTH => {
             format!("\\approx {}", decimal(v))
         }
@@ -113,7 +113,7 @@ pub(super) fn decimal_relation(e: &Expr) -> String {
     if let Some(dec) = e.as_num().and_then(exact_decimal) {
         return format!("= {dec}");
     }
-    match value(e) {
+    match e.to_f64() {
         Some(v) => format!("\\approx {}", decimal(v)),
         None => format!("= {}", latex(e)),
     }

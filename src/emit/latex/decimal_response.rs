@@ -17,7 +17,7 @@ pub(in crate::emit) fn decimal_response(e: &Expr) -> Option<String> {
         let mut others = Vec::new();
         for f in term.factors() {
             if !f.contains(&t) {
-                coeff *= value(f)?;
+                coeff *= f.to_f64()?;
             } else if f.as_sym() == Some(&t)
                 || matches!(f.node(), Node::Pow(b, _) if b.as_sym() == Some(&t))
             {
@@ -72,7 +72,7 @@ pub(super) fn time_factor(f: &Expr, t: &Symbol) -> Option<String> {
         if g.as_sym() == Some(t) && !has_t {
             has_t = true;
         } else if !g.contains(t) {
-            c *= value(g)?;
+            c *= g.to_f64()?;
         } else {
             return Some(latex(f));
         }

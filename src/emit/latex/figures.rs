@@ -67,12 +67,12 @@ pub(super) fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
         return None;
     }
     let wn_expr = d.standard.omega_n_value.as_ref()?;
-    let wn = value(wn_expr)?;
+    let wn = wn_expr.to_f64()?;
     let zeta = d
         .damping
         .as_ref()
         .and_then(|z| z.zeta_value.as_ref())
-        .and_then(value)?;
+        .and_then(Expr::to_f64)?;
     // Each part with decimal coefficients: its exact terms are those of the total response
     // just above.
     let split = first_step(d, Stage::Numeric, Rule::SteadyState)
@@ -94,7 +94,7 @@ pub(super) fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
         .steady
         .iter()
         .map(|st| {
-            let w = value(&st.frequency).unwrap_or(f64::NAN);
+            let w = st.frequency.to_f64().unwrap_or(f64::NAN);
             let r = w / wn;
             let (_, m, lag) = st.magnification(wn).unwrap_or((r, f64::NAN, f64::NAN));
             let zero = st.frequency.is_zero();
@@ -120,10 +120,10 @@ pub(super) fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
                     let mut row = vec![
                         decimal(w),
                         decimal(r),
-                        value(&st.amplitude).map(decimal).unwrap_or_default(),
+                        st.amplitude.to_f64().map(decimal).unwrap_or_default(),
                         decimal(st.phase.to_degrees()),
                     ];
-                    if let Some(f) = st.forcing_amplitude.as_ref().and_then(value) {
+                    if let Some(f) = st.forcing_amplitude.as_ref().and_then(Expr::to_f64) {
                         row.extend([
                             decimal(f),
                             decimal(st.forcing_phase.to_degrees()),
@@ -150,7 +150,7 @@ pub(super) fn steady_ctx(d: &Derivation) -> Option<SteadyCtx> {
     let r_top = d
         .steady
         .iter()
-        .filter_map(|st| value(&st.frequency))
+        .filter_map(|st| st.frequency.to_f64())
         .map(|w| w / wn)
         .fold(0.0, f64::max);
     let r_max = if r_top > 2.4 {
@@ -232,7 +232,7 @@ pub(super) fn ratios_ctx(d: &Derivation) -> Option<RatiosCtx> {
         .damping
         .as_ref()
         .and_then(|z| z.zeta_value.as_ref())
-        .and_then(value)
+        .and_then(Expr::to_f64)
         .unwrap_or(0.0);
     let r_max = match ratios.ratio {
         Some(r) if r > 2.4 => (1.25 * r).ceil(),
@@ -252,7 +252,7 @@ pub(super) fn ratios_ctx(d: &Derivation) -> Option<RatiosCtx> {
         .model
         .values()
         .iter()
-        .filter_map(|(s, v)| Some((s.clone(), value(v)?)))
+        .filter_map(|(s, v)| Some((s.clone(), v.to_f64()?)))
         .collect();
     let mut plots = Vec::new();
     for q in &ratios.quantities {
@@ -475,8 +475,8 @@ pub(super) fn fourier_ctx(d: &Derivation) -> Option<FourierCtx> {
             }
             [
                 t.n.to_string(),
-                show(t.frequency_value.as_ref().and_then(value)),
-                show(t.coefficient_value.as_ref().and_then(value)),
+                show(t.frequency_value.as_ref().and_then(Expr::to_f64)),
+                show(t.coefficient_value.as_ref().and_then(Expr::to_f64)),
                 show(t.amplitude_value),
                 show(t.ratio),
             ]

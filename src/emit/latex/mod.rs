@@ -126,11 +126,6 @@ fn exact_decimal(q: &Rational) -> Option<String> {
     number::exact(q).map(decimal)
 }
 
-/// The value of an expression without symbols.
-fn value(e: &Expr) -> Option<f64> {
-    e.eval_f64(&BTreeMap::new()).ok().filter(|v| v.is_finite())
-}
-
 /// An exact constant for reading: a short exact decimal as such (`0.01`), otherwise the
 /// exact form followed by its decimal (`\frac{3125}{10442} \approx 0.299272`).
 fn constant_latex(e: &Expr) -> String {
@@ -148,7 +143,7 @@ fn constant_latex(e: &Expr) -> String {
             format!("{} = {dec}", latex(e))
         };
     }
-    match value(e) {
+    match e.to_f64() {
         Some(v) => format!("{} \\approx {}", latex(e), decimal(v)),
         None => latex(e),
     }

@@ -57,7 +57,7 @@ pub(super) fn value_latex(written: &str, exact: Option<&Expr>) -> String {
                 if exact_tex != written {
                     parts.push(format!("= {exact_tex}"));
                 }
-                if let Some(v) = value(e) {
+                if let Some(v) = e.to_f64() {
                     parts.push(format!("\\approx {}", decimal(v)));
                 }
             }
@@ -81,7 +81,7 @@ pub(super) fn given_latex(g: &Given) -> String {
 /// `unit-conversion` has every exact value).
 pub(super) fn converted_latex(given: &str, exact: Option<&Expr>) -> String {
     match exact {
-        Some(e) if e.as_num().is_some_and(|q| exact_decimal(q).is_none()) => match value(e) {
+        Some(e) if e.as_num().is_some_and(|q| exact_decimal(q).is_none()) => match e.to_f64() {
             Some(v) => format!("{given} \\approx {}", decimal(v)),
             None => given.to_string(),
         },
@@ -350,7 +350,7 @@ pub(super) fn damping_ctx(d: &Derivation) -> Option<DampingCtx> {
         regime: damping.regime.map(regime_id),
         omega_d_value: wd.map(constant_latex),
         damped_period: wd
-            .and_then(value)
+            .and_then(Expr::to_f64)
             .map(|w| decimal(2.0 * std::f64::consts::PI / w)),
     })
 }
@@ -409,7 +409,7 @@ impl WorkedExample {
         let values = m.values();
         let values_f64: BTreeMap<Symbol, f64> = values
             .iter()
-            .filter_map(|(s, v)| value(v).map(|x| (s.clone(), x)))
+            .filter_map(|(s, v)| v.to_f64().map(|x| (s.clone(), x)))
             .collect();
         let data = m
             .parameters
@@ -846,7 +846,7 @@ pub(super) fn standard_ctx(d: &Derivation, values: &BTreeMap<Symbol, f64>) -> St
         .map(|(_, st)| rows(&st.equations, None))
         .and_then(|mut r| (!r.is_empty()).then(|| r.remove(0)));
     let wn = s.omega_n_value.as_ref();
-    let wn_f = wn.and_then(value);
+    let wn_f = wn.and_then(Expr::to_f64);
     let amplitudes = s
         .amplitudes
         .iter()
