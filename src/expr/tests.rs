@@ -304,6 +304,19 @@ fn evaluation_errors_are_values() {
 }
 
 #[test]
+fn constants_have_a_finite_value_or_none() {
+    assert_eq!(Expr::sqrt(n(2)).to_f64(), Some(std::f64::consts::SQRT_2));
+    assert_eq!(
+        (Expr::pi() * n(3) / n(4)).to_f64(),
+        Some(0.75 * std::f64::consts::PI)
+    );
+    // A symbol, a division by zero, and a value beyond f64 have none.
+    assert_eq!((x() + n(1)).to_f64(), None);
+    assert_eq!(Expr::pow(n(0), n(-1)).to_f64(), None);
+    assert_eq!(Expr::pow(n(10), n(400)).to_f64(), None);
+}
+
+#[test]
 fn complex_evaluation() {
     use num_complex::Complex64;
     let env: BTreeMap<Symbol, Complex64> = [(Symbol::new("x"), Complex64::new(0.0, 1.0))]
