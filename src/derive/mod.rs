@@ -370,7 +370,7 @@ fn conversions(model: &Model) -> Option<Sentence> {
         .then(Op::Eq, quantity(Operand::Expr((*si).clone()), &g.si_unit));
         let exact_decimal = si.as_num().and_then(crate::format::number::exact).is_some();
         if !exact_decimal {
-            if let Ok(v) = si.eval_f64(&std::collections::BTreeMap::new()) {
+            if let Some(v) = si.to_f64() {
                 f = f.then(Op::Approx, quantity(Operand::Decimal(v), &g.si_unit));
             }
         }
@@ -739,7 +739,7 @@ pub fn derive_model(owned: Model) -> Result<Derivation, DeriveError> {
     );
     let omega_n_sq_value = all_values.then(|| omega_n_squared.subs(&values).together());
     if let Some(w2) = &omega_n_sq_value {
-        if let Ok(v) = w2.eval_f64(&BTreeMap::new()) {
+        if let Some(v) = w2.to_f64() {
             if v <= 0.0 {
                 return Err(DeriveError::NoRestoringForce(w2.to_string()));
             }

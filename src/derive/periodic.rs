@@ -372,10 +372,8 @@ fn record_response(model: &Model, f: &Fourier, omega_n: Option<&Expr>, log: &mut
             .and(Formula::rel(&n_sym, Op::Eq, n.clone()))
             .and(", at ")
             .and(
-                Formula::rel(Expr::mul([n, w0.clone()]), Op::Eq, fv.clone()).then(
-                    Op::Approx,
-                    fv.eval_f64(&BTreeMap::new()).unwrap_or(f64::NAN),
-                ),
+                Formula::rel(Expr::mul([n, w0.clone()]), Op::Eq, fv.clone())
+                    .then(Op::Approx, fv.to_f64().unwrap_or(f64::NAN)),
             )
             .and(" rad/s against ")
             .and(Formula::rel(Expr::var("omega_n"), Op::Eq, wn.clone()))
