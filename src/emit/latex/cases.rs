@@ -110,7 +110,7 @@ pub(super) fn constant_relation(lhs: &str, e: &Expr) -> String {
 /// A constant whose exact form is shown elsewhere, by its decimal: `= 0.01` where that is
 /// exact, `\approx 0.282429` otherwise.
 pub(super) fn decimal_relation(e: &Expr) -> String {
-    if let Some(dec) = e.as_num().and_then(exact_decimal) {
+    if let Some(dec) = e.as_num().and_then(exact_reading) {
         return format!("= {dec}");
     }
     match e.to_f64() {

@@ -120,16 +120,17 @@ pub(super) const WORKED_TEMPLATE: &str = "latex/worked_example.tex.tera";
 /// The name of the LaTeX steps template.
 pub(super) const STEPS_TEMPLATE: &str = "latex/steps.tex.tera";
 
-/// The decimal of an exact rational, when [`decimal`] shows it exactly (`0.01`, `8.16`,
-/// `10^{-8}`).
-fn exact_decimal(q: &Rational) -> Option<String> {
+/// The decimal for reading of an exact rational, when [`decimal`] shows it exactly (`0.01`,
+/// `8.16`, `10^{-8}`); unlike [`number::exact_decimal`] it rounds to six significant digits
+/// and may use an exponent.
+fn exact_reading(q: &Rational) -> Option<String> {
     number::exact(q).map(decimal)
 }
 
 /// An exact constant for reading: a short exact decimal as such (`0.01`), otherwise the
 /// exact form followed by its decimal (`\frac{3125}{10442} \approx 0.299272`).
 fn constant_latex(e: &Expr) -> String {
-    if let Some(dec) = e.as_num().and_then(exact_decimal) {
+    if let Some(dec) = e.as_num().and_then(exact_reading) {
         // A short decimal reads better than its fraction (0.01, 8.16); a long one goes
         // beside it (5/32 = 0.15625).
         let digits = dec

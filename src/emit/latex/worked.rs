@@ -46,7 +46,7 @@ pub(super) struct DataRow {
 pub(super) fn value_latex(written: &str, exact: Option<&Expr>) -> String {
     let mut parts = vec![written.to_string()];
     if let Some(e) = exact {
-        match e.as_num().and_then(exact_decimal) {
+        match e.as_num().and_then(exact_reading) {
             Some(dec) => {
                 if dec != written {
                     parts.push(format!("= {dec}"));
@@ -71,7 +71,7 @@ pub(super) fn given_latex(g: &Given) -> String {
     let number = g
         .value
         .as_num()
-        .and_then(exact_decimal)
+        .and_then(exact_reading)
         .unwrap_or_else(|| latex(&g.value));
     format!("{number}\\,{}", unit::latex_math(&g.unit))
 }
@@ -81,7 +81,7 @@ pub(super) fn given_latex(g: &Given) -> String {
 /// `unit-conversion` has every exact value).
 pub(super) fn converted_latex(given: &str, exact: Option<&Expr>) -> String {
     match exact {
-        Some(e) if e.as_num().is_some_and(|q| exact_decimal(q).is_none()) => match e.to_f64() {
+        Some(e) if e.as_num().is_some_and(|q| exact_reading(q).is_none()) => match e.to_f64() {
             Some(v) => format!("{given} \\approx {}", decimal(v)),
             None => given.to_string(),
         },
@@ -94,7 +94,7 @@ pub(super) fn converted_latex(given: &str, exact: Option<&Expr>) -> String {
 pub(super) fn written_latex(written: &Expr) -> String {
     written
         .as_num()
-        .and_then(exact_decimal)
+        .and_then(exact_reading)
         .unwrap_or_else(|| latex(written))
 }
 
@@ -441,7 +441,7 @@ impl WorkedExample {
                 None => t
                     .expr
                     .as_num()
-                    .and_then(exact_decimal)
+                    .and_then(exact_reading)
                     .unwrap_or_else(|| latex(&t.expr)),
             };
             value_latex(&written, exact)
